@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.18)
+project(hydroid VERSION 0.1.0 DESCRIPTION "Parameter identification of hydraulic systems" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HYDROID_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HYDROID_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+# Every dependency is a Debian 12 package (scripts/setup installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(OpenSSL REQUIRED)  # SHA-256 content hashes in provenance
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+
+# Warnings apply to hydroid's own sources only, not to consumers of the exported targets.
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+include(GNUInstallDirs)
+add_subdirectory(models)
+add_subdirectory(ident)
+add_subdirectory(apps)
+
+if(HYDROID_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(HYDROID_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# Exported CMake package: find_package(hydroid) then link hydroid::ident or hydroid::models.
+include(CMakePackageConfigHelpers)
+install(EXPORT hydroidTargets NAMESPACE hydroid:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hydroid)
+configure_package_config_file(cmake/hydroidConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/hydroidConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hydroid)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hydroidConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hydroidConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/hydroidConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hydroid)

@@ -1,0 +1,6 @@
+# The hydroid command line: one executable, one file per subcommand in commands/,
+# each registering itself with the command registry (so adding a command touches no shared file).
+file(GLOB HYDROID_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cc)
+add_executable(hydroid main.cc command_registry.cc ${HYDROID_COMMAND_SOURCES})
+target_link_libraries(hydroid PRIVATE hydroid_ident CLI11::CLI11 fmt::fmt)
+install(TARGETS hydroid RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,17 @@
+# hydroid::ident: dataset I/O, parameter files, residuals, fits, frequency-domain identification.
+# Sources are collected per area folder (data/, params/, frequency/, fit/, ...).
+file(GLOB_RECURSE HYDROID_IDENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(hydroid_ident ${HYDROID_IDENT_SOURCES})
+add_library(hydroid::ident ALIAS hydroid_ident)
+set_target_properties(hydroid_ident PROPERTIES EXPORT_NAME ident POSITION_INDEPENDENT_CODE ON)
+target_include_directories(hydroid_ident PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hydroid>)
+target_link_libraries(hydroid_ident
+  PUBLIC hydroid_models Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE NLopt::nlopt PkgConfig::MATIO fmt::fmt OpenSSL::Crypto)
+target_compile_definitions(hydroid_ident PUBLIC HYDROID_VERSION="${PROJECT_VERSION}")
+install(TARGETS hydroid_ident EXPORT hydroidTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hydroid/ident
+        FILES_MATCHING PATTERN "*.h")
