@@ -1,7 +1,20 @@
 #pragma once
 // An experiment: one recorded (or generated) run, every signal in SI units on a common time base.
-// The data contract (README "Data contract") is enforced by the loaders; this struct is what every
-// fit, simulation and diagnosis reads. Signals are addressed by name, never by column index.
+// The data contract (README "Data contract", docs-draft/data.md) is enforced by the loaders; this
+// struct is what every fit, simulation and diagnosis reads. Signals are addressed by name, never by
+// column index.
+//
+// Sources:
+//  - CSV: optional leading '#' lines, one header row, comma-separated numbers; first column `t` [s],
+//    strictly increasing. Optional sidecar NAME.json beside NAME.csv:
+//      {"description": "...", "rig": "...", "reference": "...", "notes": "...",
+//       "units":   {"p_chamber_1": "bar", "y": "mm"},      // keys are FILE columns
+//       "columns": {"p_chamber_1": "pA"},                  // file column -> signal name
+//       "noise":   {"p_chamber_1": 0.05}}                  // sensor noise std, in the column's file unit
+//  - MATLAB .mat (v5, v7, v7.3 via libmatio): a struct variable whose fields are equal-length numeric
+//    vectors (e.g. data1.SpoolPOS, data1.QA), or plain top-level vector variables; time field `t`
+//    or `time`. The same sidecar NAME.json applies.
+// Units are converted to SI by the one table in ident/data/units.h.
 
 #include <map>
 #include <string>
@@ -12,8 +25,10 @@ namespace hydroid {
 struct Signal {
   std::string name;           ///< standard name after mapping (u, x, pS, pT, pA, pB, y, v, a, F, qA, qB, theta, theta_ref) or the file's own
   std::string source_column;  ///< column (or .mat field) it was read from
-  std::string file_unit;      ///< unit in the file before conversion ("" = SI already)
+  std::string file_unit;      ///< unit in the file before conversion ("" = none given: SI already, or unknown for non-standard names)
   std::vector<double> values; ///< SI, one per time sample
+  std::string si_unit;        ///< SI unit of `values` ("1" dimensionless; "" unknown: a non-standard column without a unit)
+  double noise_std = 0.0;     ///< sensor noise standard deviation in SI from the sidecar's "noise"; 0 = not stated
 };
 
 struct Experiment {
@@ -25,7 +40,12 @@ struct Experiment {
   std::vector<Signal> signals;
 
   bool uniform_sampling = false;  ///< all steps within 1e-6 relative of the mean step
-  double sample_period = 0.0;     ///< mean step [s]
+  double sample_period = 0.0;     ///< mean step [s] (also when not uniform)
+
+  std::string sidecar_path;   ///< the NAME.json that was applied, "" if none
+  std::string time_column;    ///< column (or .mat field) the time was read from
+  std::string time_unit;      ///< unit of that column in the file ("" = s)
+  int header_line = 0;        ///< CSV: 1-based line of the header row; .mat: 0
 
   std::size_t size() const { return time.size(); }
   const Signal* find(const std::string& name) const;
@@ -47,5 +67,10 @@ struct LoadOptions {
 /// Loads a .csv (with optional NAME.json sidecar) or a .mat file. Throws InputError with file,
 /// line and column for every violation of the data contract.
 Experiment load_experiment(const std::string& path, const LoadOptions& options = {});
+
+/// Parses "COLUMN=VALUE" (a --map or --unit argument) into `into`; throws InputError naming `flag`
+/// and the text if there is no '=' or either side is empty.
+void parse_assignment(const std::string& flag, const std::string& text,
+                      std::map<std::string, std::string>& into);
 
 }  // namespace hydroid

@@ -1,0 +1,289 @@
+// load_experiment: reads the raw table (CSV or .mat), then applies the data contract: sidecar,
+// column mapping, units to SI (ident/data/units.h), time checks and sampling detection.
+
+#include "ident/data/experiment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "ident/core/input_error.h"
+#include "ident/data/raw_table.h"
+#include "ident/data/sidecar.h"
+#include "ident/data/units.h"
+#include "ident/io/sha256.h"
+
+namespace hydroid {
+namespace {
+
+using data_detail::RawColumn;
+using data_detail::RawTable;
+
+/// Relative tolerance on the time step for "uniform sampling" (see Experiment::uniform_sampling).
+constexpr double uniform_step_tolerance = 1e-6;
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
+}
+
+std::string column_list(const RawTable& table) {
+  std::string out;
+  for (const auto& column : table.columns) out += (out.empty() ? "" : ", ") + column.name;
+  return out;
+}
+
+const RawColumn* find_column(const RawTable& table, const std::string& name) {
+  for (const auto& column : table.columns) {
+    if (column.name == name) return &column;
+  }
+  return nullptr;
+}
+
+/// Where a --map/--unit key or a sidecar key came from, for messages.
+struct Origin {
+  SourceLocation where;
+  std::string what;  ///< e.g. "sidecar \"units\"" or "--unit"
+};
+
+}  // namespace
+
+void parse_assignment(const std::string& flag, const std::string& text,
+                      std::map<std::string, std::string>& into) {
+  const std::size_t equals = text.find('=');
+  if (equals == std::string::npos || equals == 0 || equals + 1 == text.size()) {
+    throw InputError(flag + " '" + text + "': expected COLUMN=VALUE, e.g. " + flag +
+                     (flag == "--unit" ? " p_chamber_1=bar" : " p_chamber_1=pA"));
+  }
+  into[text.substr(0, equals)] = text.substr(equals + 1);
+}
+
+const Signal* Experiment::find(const std::string& name) const {
+  for (const auto& signal : signals) {
+    if (signal.name == name) return &signal;
+  }
+  return nullptr;
+}
+
+const std::vector<double>& Experiment::require(const std::string& name, const std::string& needed_by) const {
+  if (const Signal* signal = find(name)) return signal->values;
+  std::string available = "t";
+  for (const auto& signal : signals) available += ", " + signal.name;
+  const StandardSignal* standard = find_standard_signal(name);
+  throw InputError({path, header_line, 0},
+                   "signal '" + name + "'" +
+                       (standard ? " (" + standard->description + " [" + standard->si_unit + "])" : "") +
+                       " is needed by " + needed_by + " but the data lack it; the file has: " + available +
+                       ". Name a column '" + name + "', or map one with --map COLUMN=" + name +
+                       " or the sidecar's \"columns\": {\"COLUMN\": \"" + name + "\"}");
+}
+
+void Experiment::require_uniform_sampling(const std::string& method) const {
+  if (uniform_sampling) return;
+  double min_step = 0.0;
+  double max_step = 0.0;
+  double max_at = 0.0;
+  for (std::size_t i = 1; i < time.size(); ++i) {
+    const double step = time[i] - time[i - 1];
+    if (i == 1 || step < min_step) min_step = step;
+    if (i == 1 || step > max_step) {
+      max_step = step;
+      max_at = time[i - 1];
+    }
+  }
+  throw InputError({path, 0, 0},
+                   method + " needs uniformly sampled data, but the time steps of this file range from " +
+                       number(min_step) + " s to " + number(max_step) + " s (largest after t = " +
+                       number(max_at) + " s; uniform means every step within " + number(uniform_step_tolerance) +
+                       " relative of the mean step). Resample the data to a fixed step first.");
+}
+
+Experiment load_experiment(const std::string& path, const LoadOptions& options) {
+  const std::string ext = lower_extension(path);
+  RawTable table;
+  if (ext == ".mat") {
+    table = data_detail::read_mat_table(path, options.mat_variable);
+  } else if (ext == ".csv" || ext == ".txt") {
+    table = data_detail::read_csv_table(path);
+  } else {
+    if (!std::filesystem::exists(path)) {
+      throw InputError({path, 0, 0}, "cannot open data file: No such file or directory");
+    }
+    throw InputError({path, 0, 0}, "unknown data file type '" + ext + "'; expected .csv or .mat");
+  }
+
+  Sidecar sidecar;
+  const std::string sidecar_path = sidecar_path_for(path);
+  if (std::filesystem::exists(sidecar_path)) sidecar = read_sidecar(sidecar_path);
+
+  // Merge sidecar and command-line maps; the command line wins. Every key must name a column.
+  auto merge = [&](const std::map<std::string, std::string>& from_sidecar, const std::string& section,
+                   const std::map<std::string, std::string>& from_options, const std::string& flag) {
+    std::map<std::string, std::pair<std::string, Origin>> merged;
+    for (const auto& [key, value] : from_sidecar) {
+      Origin origin;
+      origin.where = sidecar.locate(section, key);
+      origin.what = "sidecar \"" + section + "\"";
+      merged.insert_or_assign(key, std::make_pair(value, std::move(origin)));
+    }
+    for (const auto& [key, value] : from_options) {
+      Origin origin;
+      origin.where.file = path;
+      origin.where.line = table.header_line;
+      origin.what = flag + " " + key + "=" + value;
+      merged.insert_or_assign(key, std::make_pair(value, std::move(origin)));
+    }
+    for (const auto& [key, entry] : merged) {
+      if (find_column(table, key) == nullptr) {
+        throw InputError(entry.second.where, entry.second.what + ": key '" + key + "' names no column of " +
+                                                 path + "; its columns are: " + column_list(table));
+      }
+    }
+    return merged;
+  };
+  const auto mapping = merge(sidecar.columns, "columns", options.column_map, "--map");
+  const auto units = merge(sidecar.units, "units", options.units, "--unit");
+  for (const auto& [key, value] : sidecar.noise) {
+    if (find_column(table, key) == nullptr) {
+      throw InputError(sidecar.locate("noise", key), "sidecar \"noise\": key '" + key + "' names no column of " +
+                                                         path + "; its columns are: " + column_list(table));
+    }
+  }
+
+  // Signal name of each column.
+  std::vector<std::string> names;
+  for (const auto& column : table.columns) {
+    const auto mapped = mapping.find(column.name);
+    names.push_back(mapped != mapping.end() ? mapped->second.first : column.name);
+  }
+  // .mat: a field `time` is the time unless something else is named or mapped to `t`.
+  if (!table.is_csv && std::find(names.begin(), names.end(), "t") == names.end()) {
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      if (names[j] == "time") {
+        names[j] = "t";
+        break;
+      }
+    }
+  }
+
+  // Time column.
+  std::size_t time_index = 0;
+  if (table.is_csv) {
+    if (names.front() != "t") {
+      throw InputError(table.header(table.columns.front()),
+                       "header: expected the first column to be 't' (time [s]), found '" + table.columns.front().name +
+                           "'" + (names.front() != table.columns.front().name ? " mapped to '" + names.front() + "'" : "") +
+                           "; rename it or map it with --map " + table.columns.front().name + "=t");
+    }
+  } else {
+    const auto it = std::find(names.begin(), names.end(), "t");
+    if (it == names.end()) {
+      throw InputError({path, 0, 0}, "no time vector: expected a field or variable named 't' or 'time' "
+                                     "(or one mapped to t with --map NAME=t); found: " + column_list(table));
+    }
+    time_index = static_cast<std::size_t>(it - names.begin());
+  }
+  // Unique signal names after mapping.
+  for (std::size_t j = 0; j < names.size(); ++j) {
+    for (std::size_t k = 0; k < j; ++k) {
+      if (names[j] == names[k]) {
+        throw InputError(table.header(table.columns[j]),
+                         table.describe(table.columns[j]) + " and " + table.describe(table.columns[k]) +
+                             " both give signal '" + names[j] + "'; expected each signal name once "
+                             "(check the sidecar's \"columns\" and --map)");
+      }
+    }
+  }
+
+  const std::size_t rows = table.columns.front().values.size();
+  if (rows < 2) {
+    throw InputError({path, table.is_csv ? table.header_line : 0, 0},
+                     "expected at least 2 samples (data rows after the header), found " + std::to_string(rows));
+  }
+
+  Experiment experiment;
+  experiment.path = path;
+  experiment.description = sidecar.description;
+  experiment.rig = sidecar.rig;
+  experiment.sidecar_path = sidecar.path;
+  experiment.header_line = table.is_csv ? table.header_line : 0;
+  experiment.sha256 = sha256_of_file(path);
+
+  for (std::size_t j = 0; j < table.columns.size(); ++j) {
+    RawColumn& column = table.columns[j];
+    const StandardSignal* standard = find_standard_signal(names[j]);
+    std::string file_unit;
+    std::string si_unit = standard ? standard->si_unit : "";
+    double factor = 1.0;
+    if (const auto given = units.find(column.name); given != units.end()) {
+      file_unit = given->second.first;
+      const Origin& origin = given->second.second;
+      const UnitScale* unit = find_unit(file_unit);
+      if (unit == nullptr) {
+        throw InputError(origin.where, origin.what + ": unknown unit '" + file_unit + "' for column '" +
+                                           column.name + "'; known units: " + known_unit_names());
+      }
+      if (standard && unit->si_unit != standard->si_unit) {
+        throw InputError(origin.where, origin.what + ": unit '" + file_unit + "' (" + unit->si_unit +
+                                           ") does not fit column '" + column.name + "' = signal '" + names[j] +
+                                           "' (" + standard->description + "), which needs a unit of " +
+                                           standard->si_unit);
+      }
+      si_unit = unit->si_unit;
+      factor = unit->factor;
+    }
+    if (factor != 1.0) {
+      for (double& value : column.values) value *= factor;
+    }
+    if (j == time_index) {
+      experiment.time = std::move(column.values);
+      experiment.time_column = column.name;
+      experiment.time_unit = file_unit;
+      continue;
+    }
+    Signal signal;
+    signal.name = names[j];
+    signal.source_column = table.is_csv ? column.name : column.mat_path;
+    signal.file_unit = file_unit;
+    signal.si_unit = si_unit;
+    signal.values = std::move(column.values);
+    if (const auto noise = sidecar.noise.find(column.name); noise != sidecar.noise.end()) {
+      signal.noise_std = noise->second * factor;
+    }
+    experiment.signals.push_back(std::move(signal));
+  }
+
+  // Strictly increasing time.
+  const RawColumn& time_column = table.columns[time_index];
+  for (std::size_t i = 1; i < rows; ++i) {
+    if (!(experiment.time[i] > experiment.time[i - 1])) {
+      const SourceLocation previous = table.at(i - 1, time_column);
+      throw InputError(table.at(i, time_column),
+                       "time not strictly increasing" + table.element(i, time_column) + ": t = " +
+                           number(experiment.time[i]) + " s after t = " + number(experiment.time[i - 1]) + " s" +
+                           (table.is_csv ? " on line " + std::to_string(previous.line) : std::string()) +
+                           "; expected each time larger than the one before");
+    }
+  }
+
+  const double mean_step = (experiment.time.back() - experiment.time.front()) / static_cast<double>(rows - 1);
+  experiment.sample_period = mean_step;
+  experiment.uniform_sampling = true;
+  for (std::size_t i = 1; i < rows; ++i) {
+    if (std::abs(experiment.time[i] - experiment.time[i - 1] - mean_step) > uniform_step_tolerance * mean_step) {
+      experiment.uniform_sampling = false;
+      break;
+    }
+  }
+  return experiment;
+}
+
+}  // namespace hydroid

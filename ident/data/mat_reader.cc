@@ -1,0 +1,178 @@
+// MATLAB .mat reader of the data contract (libmatio: v4, v5/v7, and v7.3 when matio has HDF5).
+// Accepted layouts: one struct variable whose fields are equal-length numeric vectors (the seed
+// report's valve data: data1.SpoolPOS, data1.QA), or top-level numeric vector variables.
+// char, cell, nested-struct and empty fields carry no samples and are skipped; any other numeric
+// field of the wrong shape or length is an error.
+
+#include <matio.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+
+#include "ident/data/raw_table.h"
+
+namespace hydroid::data_detail {
+namespace {
+
+struct MatFileCloser {
+  void operator()(mat_t* file) const { Mat_Close(file); }
+};
+struct MatVarFreer {
+  void operator()(matvar_t* var) const { Mat_VarFree(var); }
+};
+using MatFile = std::unique_ptr<mat_t, MatFileCloser>;
+using MatVar = std::unique_ptr<matvar_t, MatVarFreer>;
+
+std::size_t element_count(const matvar_t* var) {
+  std::size_t count = 1;
+  for (int i = 0; i < var->rank; ++i) count *= var->dims[i];
+  return count;
+}
+
+bool is_numeric_class(matio_classes c) {
+  switch (c) {
+    case MAT_C_DOUBLE: case MAT_C_SINGLE: case MAT_C_INT8: case MAT_C_UINT8: case MAT_C_INT16:
+    case MAT_C_UINT16: case MAT_C_INT32: case MAT_C_UINT32: case MAT_C_INT64: case MAT_C_UINT64:
+      return true;
+    default:
+      return false;
+  }
+}
+
+template <typename Stored>
+void append_as_double(const void* data, std::size_t count, std::vector<double>& out) {
+  const Stored* values = static_cast<const Stored*>(data);
+  out.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) out.push_back(static_cast<double>(values[i]));
+}
+
+std::vector<double> to_doubles(const matvar_t* var) {
+  const std::size_t count = element_count(var);
+  std::vector<double> out;
+  switch (var->class_type) {
+    case MAT_C_DOUBLE: append_as_double<double>(var->data, count, out); break;
+    case MAT_C_SINGLE: append_as_double<float>(var->data, count, out); break;
+    case MAT_C_INT8: append_as_double<std::int8_t>(var->data, count, out); break;
+    case MAT_C_UINT8: append_as_double<std::uint8_t>(var->data, count, out); break;
+    case MAT_C_INT16: append_as_double<std::int16_t>(var->data, count, out); break;
+    case MAT_C_UINT16: append_as_double<std::uint16_t>(var->data, count, out); break;
+    case MAT_C_INT32: append_as_double<std::int32_t>(var->data, count, out); break;
+    case MAT_C_UINT32: append_as_double<std::uint32_t>(var->data, count, out); break;
+    case MAT_C_INT64: append_as_double<std::int64_t>(var->data, count, out); break;
+    case MAT_C_UINT64: append_as_double<std::uint64_t>(var->data, count, out); break;
+    default: break;
+  }
+  return out;
+}
+
+std::string shape_of(const matvar_t* var) {
+  std::string out;
+  for (int i = 0; i < var->rank; ++i) out += (i ? "x" : "") + std::to_string(var->dims[i]);
+  return out;
+}
+
+/// Adds `var` (named `mat_path`) as a column if it holds samples; throws for numeric non-vectors.
+void add_column(const std::string& path, const std::string& mat_path, const matvar_t* var, RawTable& table) {
+  if (var == nullptr || !is_numeric_class(var->class_type) || element_count(var) == 0) return;
+  if (var->isComplex) {
+    throw InputError({path, 0, 0}, mat_path + ": complex values; expected a real numeric vector");
+  }
+  const bool vector = var->rank == 2 && (var->dims[0] == 1 || var->dims[1] == 1);
+  if (!vector) {
+    throw InputError({path, 0, 0}, mat_path + ": expected a numeric vector (N x 1 or 1 x N), found a " +
+                                       shape_of(var) + " array");
+  }
+  if (var->data == nullptr) {
+    throw InputError({path, 0, 0}, mat_path + ": matio could not read the data");
+  }
+  RawColumn column;
+  column.name = mat_path.substr(mat_path.find('.') == std::string::npos ? 0 : mat_path.find('.') + 1);
+  column.mat_path = mat_path;
+  column.values = to_doubles(var);
+  for (std::size_t i = 0; i < column.values.size(); ++i) {
+    if (!std::isfinite(column.values[i])) {
+      throw InputError({path, 0, 0}, mat_path + "(" + std::to_string(i + 1) + "): non-finite value " +
+                                         std::to_string(column.values[i]) +
+                                         "; expected a finite number (NaN and inf are not allowed)");
+    }
+  }
+  if (!table.columns.empty() && column.values.size() != table.columns.front().values.size()) {
+    throw InputError({path, 0, 0}, mat_path + ": " + std::to_string(column.values.size()) +
+                                       " elements, expected " +
+                                       std::to_string(table.columns.front().values.size()) + " (as " +
+                                       table.columns.front().mat_path + "): all vectors must have equal length");
+  }
+  table.columns.push_back(std::move(column));
+}
+
+}  // namespace
+
+RawTable read_mat_table(const std::string& path, const std::string& mat_variable) {
+  if (!std::filesystem::exists(path)) {
+    throw InputError({path, 0, 0}, "cannot open data file: No such file or directory");
+  }
+  MatFile file(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+  if (!file) {
+    throw InputError({path, 0, 0}, "not a MATLAB .mat file that libmatio can read (v4, v5/v7, v7.3)");
+  }
+  RawTable table;
+  table.path = path;
+  table.is_csv = false;
+
+  // Inventory: names and classes of the top-level variables.
+  std::vector<std::string> structs;
+  std::vector<std::string> others;
+  for (;;) {
+    MatVar info(Mat_VarReadNextInfo(file.get()));
+    if (!info) break;
+    if (info->name == nullptr) continue;
+    (info->class_type == MAT_C_STRUCT ? structs : others).push_back(info->name);
+  }
+  if (structs.empty() && others.empty()) {
+    throw InputError({path, 0, 0}, "empty .mat file: expected a struct of equal-length vectors or vector variables");
+  }
+
+  std::string chosen = mat_variable;
+  if (chosen.empty() && structs.size() == 1) chosen = structs.front();
+  if (chosen.empty() && structs.size() > 1) {
+    std::string names;
+    for (const auto& s : structs) names += (names.empty() ? "" : ", ") + s;
+    throw InputError({path, 0, 0}, "the file holds several struct variables (" + names +
+                                       "); choose one with --mat-variable NAME (LoadOptions::mat_variable)");
+  }
+
+  if (!chosen.empty()) {
+    MatVar var(Mat_VarRead(file.get(), chosen.c_str()));
+    if (!var) {
+      throw InputError({path, 0, 0}, "no variable '" + chosen + "' in the file");
+    }
+    if (var->class_type != MAT_C_STRUCT) {
+      throw InputError({path, 0, 0}, "variable '" + chosen + "' is not a struct; expected a struct whose fields "
+                                     "are equal-length vectors");
+    }
+    if (element_count(var.get()) != 1) {
+      throw InputError({path, 0, 0}, "variable '" + chosen + "' is a " + shape_of(var.get()) +
+                                         " struct array; expected a 1x1 struct");
+    }
+    const unsigned field_count = Mat_VarGetNumberOfFields(var.get());
+    char* const* names = Mat_VarGetStructFieldnames(var.get());
+    for (unsigned i = 0; i < field_count; ++i) {
+      const matvar_t* field = Mat_VarGetStructFieldByIndex(var.get(), i, 0);
+      add_column(path, chosen + "." + names[i], field, table);
+    }
+  } else {
+    for (const auto& name : others) {
+      MatVar var(Mat_VarRead(file.get(), name.c_str()));
+      add_column(path, name, var.get(), table);
+    }
+  }
+  if (table.columns.empty()) {
+    throw InputError({path, 0, 0}, "no numeric vectors found" +
+                                       (chosen.empty() ? std::string() : " in struct '" + chosen + "'"));
+  }
+  return table;
+}
+
+}  // namespace hydroid::data_detail

@@ -1,0 +1,35 @@
+#pragma once
+// The optional JSON sidecar NAME.json beside a data file NAME.csv / NAME.mat (README "Data
+// contract"). Keys under "units", "columns" and "noise" name FILE columns (or .mat fields).
+
+#include <map>
+#include <string>
+
+#include "ident/core/input_error.h"
+
+namespace hydroid {
+
+struct Sidecar {
+  std::string path;                             ///< "" if there is none
+  std::string description;
+  std::string rig;
+  std::string reference;
+  std::string notes;
+  std::map<std::string, std::string> units;     ///< file column -> unit name (ident/data/units.h)
+  std::map<std::string, std::string> columns;   ///< file column -> signal name
+  std::map<std::string, double> noise;          ///< file column -> noise std in the column's file unit
+  std::string text;                             ///< raw JSON text, to locate keys in messages
+
+  /// file:line:column of `"key"` inside the `section` object ("units", "columns", "noise"); falls
+  /// back to the section, then to the file.
+  SourceLocation locate(const std::string& section, const std::string& key) const;
+};
+
+/// NAME.json for NAME.csv / NAME.mat (same folder, extension replaced).
+std::string sidecar_path_for(const std::string& data_path);
+
+/// Reads and validates the sidecar at `path`. Throws InputError (with the JSON parser's line and
+/// column) for malformed JSON, a non-object top level, unknown keys or values of the wrong type.
+Sidecar read_sidecar(const std::string& path);
+
+}  // namespace hydroid
