@@ -1,0 +1,470 @@
+#include "ident/frequency/frf_fit.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace hydroid::frequency {
+namespace {
+
+using linear::ComplexPair;
+constexpr double kPi = 3.14159265358979323846;
+/// Refinements move each log-scaled parameter at most this far from the linear answer
+/// (a factor e^7 ≈ 1100): keeps weakly identifiable ones (Cm) finite without biasing the others.
+constexpr double kLogBound = 7.0;
+
+struct Line {
+  double w;                  ///< [rad/s]
+  std::complex<double> h;    ///< measured response
+  double sigma;              ///< relative 1σ (floored)
+};
+
+std::complex<double> to_std(const ComplexPair<double>& z) { return {z.re, z.im}; }
+ComplexPair<double> to_pair(const std::complex<double>& z) { return {z.real(), z.imag()}; }
+
+/// The lines of `frf` inside the band with enough coherence, each with its relative 1σ.
+std::vector<Line> select_lines(const Frf& frf, const FitOptions& o, std::string* why) {
+  std::vector<Line> lines;
+  if (frf.response.size() != frf.frequency.size()) {
+    *why = "FRF has different numbers of frequencies and responses";
+    return lines;
+  }
+  const bool has_coherence = frf.coherence.size() == frf.size();
+  const bool has_sigma = frf.relative_sigma.size() == frf.size();
+  const double n = frf.averages > 0.0 ? frf.averages : 1.0;
+  for (std::size_t k = 0; k < frf.size(); ++k) {
+    const double f = frf.frequency[k];
+    if (!(f >= o.minimum_frequency && f <= o.maximum_frequency && f > 0.0)) continue;
+    if (has_coherence && frf.coherence[k] < o.minimum_coherence) continue;
+    if (!(std::abs(frf.response[k]) > 0.0) || !std::isfinite(std::abs(frf.response[k]))) continue;
+    double sigma = 1.0;
+    if (has_sigma) {
+      sigma = frf.relative_sigma[k];
+    } else if (has_coherence) {
+      const double g2 = std::clamp(frf.coherence[k], 1e-12, 1.0);
+      sigma = std::sqrt(1.0 - g2) / (std::sqrt(g2) * std::sqrt(2.0 * n));  // Bendat & Piersol (9.90)
+    }
+    lines.push_back({2.0 * kPi * f, frf.response[k], std::max(sigma, o.minimum_relative_sigma)});
+  }
+  if (lines.size() < 4) {
+    std::ostringstream m;
+    m << "only " << lines.size() << " FRF lines in the band [" << o.minimum_frequency << ", " << o.maximum_frequency
+      << "] Hz with coherence >= " << o.minimum_coherence << "; at least 4 are needed";
+    *why = m.str();
+    lines.clear();
+  }
+  return lines;
+}
+
+/// 0.5 sum |(model - h)/(|h| sigma)|^2.
+double weighted_cost(const std::vector<Line>& lines, const std::vector<std::complex<double>>& model) {
+  double cost = 0.0;
+  for (std::size_t k = 0; k < lines.size(); ++k)
+    cost += 0.5 * std::norm((model[k] - lines[k].h) / (std::abs(lines[k].h) * lines[k].sigma));
+  return cost;
+}
+
+std::vector<std::complex<double>> measured_of(const std::vector<Line>& lines) {
+  std::vector<std::complex<double>> h;
+  for (const auto& l : lines) h.push_back(l.h);
+  return h;
+}
+
+struct LsSolution {
+  bool ok = false;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();
+};
+
+/// Solves sum_k weight_k^2 |rhs_k - M_k p|^2 -> min with column scaling; sigma from (M^T W M)^-1.
+LsSolution solve_weighted(const std::vector<linear::LsRows>& rows, const std::vector<double>& weight) {
+  LsSolution s;
+  const Eigen::Index n = Eigen::Index(rows.size());
+  Eigen::MatrixXd m(2 * n, 3);
+  Eigen::VectorXd rhs(2 * n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    for (int r = 0; r < 2; ++r) {
+      for (int c = 0; c < 3; ++c) m(2 * k + r, c) = weight[std::size_t(k)] * rows[std::size_t(k)].m[r][c];
+      rhs(2 * k + r) = weight[std::size_t(k)] * rows[std::size_t(k)].rhs[r];
+    }
+  }
+  if (!m.allFinite() || !rhs.allFinite()) return s;
+  const Eigen::Vector3d scale = m.colwise().norm().transpose();
+  if (!(scale.minCoeff() > 0.0)) return s;
+  const Eigen::MatrixXd ms = m * scale.cwiseInverse().asDiagonal();
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(ms);
+  if (qr.rank() < 3) return s;
+  const Eigen::Vector3d q = qr.solve(rhs);
+  s.p = q.cwiseQuotient(scale);
+  const Eigen::Matrix3d cov = (ms.transpose() * ms).inverse();
+  s.sigma = cov.diagonal().cwiseSqrt().cwiseQuotient(scale);
+  s.ok = s.p.allFinite();
+  return s;
+}
+
+ceres::Solver::Options solver_options(const FitOptions& o) {
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = o.max_iterations;
+  options.function_tolerance = 1e-14;
+  options.gradient_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-12;
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  return options;
+}
+
+// ----------------------------------------------------------------------------------------- valve
+
+struct ValveResidual {
+  ValveResidual(const Line& l) : line(l) {}
+  template <typename T>
+  bool operator()(const T* const p, T* r) const {
+    const linear::ValveDynamicsParams<T> v{p[0], p[1], p[2]};
+    const ComplexPair<T> m = linear::valve_response(T(line.w), v);
+    const double scale = 1.0 / (std::abs(line.h) * line.sigma);
+    r[0] = (m.re - T(line.h.real())) * T(scale);
+    r[1] = (m.im - T(line.h.imag())) * T(scale);
+    return true;
+  }
+  Line line;
+};
+
+std::vector<std::complex<double>> valve_model(const std::vector<Line>& lines,
+                                              const linear::ValveDynamicsParams<double>& p) {
+  std::vector<std::complex<double>> m;
+  for (const auto& l : lines) m.push_back(to_std(linear::valve_response(l.w, p)));
+  return m;
+}
+
+// ------------------------------------------------------------------------------------ mechanical
+
+struct MechanicalResidual {
+  MechanicalResidual(const Line& l, double mt, const double* start) : line(l), table_mass(mt) {
+    std::copy(start, start + 4, p0);
+  }
+  template <typename T>
+  bool operator()(const T* const theta, T* r) const {
+    using std::exp;
+    const linear::MechanicalParams<T> p{T(table_mass), T(p0[0]) * exp(theta[0]), T(p0[1]) * exp(theta[1]),
+                                        T(p0[2]) * exp(theta[2]), T(p0[3]) * exp(theta[3])};
+    const ComplexPair<T> m = linear::piston_acceleration_response(T(line.w), p);
+    const double scale = 1.0 / (std::abs(line.h) * line.sigma);
+    r[0] = (m.re - T(line.h.real())) * T(scale);
+    r[1] = (m.im - T(line.h.imag())) * T(scale);
+    return true;
+  }
+  Line line;
+  double table_mass;
+  double p0[4];  ///< Km, Cm, Kp, Cp the log-parameters are relative to
+};
+
+std::vector<std::complex<double>> mechanical_model(const std::vector<Line>& lines,
+                                                   const linear::MechanicalParams<double>& p) {
+  std::vector<std::complex<double>> m;
+  for (const auto& l : lines) m.push_back(to_std(linear::piston_acceleration_response(l.w, p)));
+  return m;
+}
+
+// ------------------------------------------------------------------------------------- hydraulic
+
+struct HydraulicResidual {
+  HydraulicResidual(const Line& l, const ComplexPair<double>& v, const ComplexPair<double>& f,
+                    const linear::HydraulicParams<double>& k, const double* start)
+      : line(l), valve(v), force(f), known(k) {
+    std::copy(start, start + 3, p0);
+  }
+  template <typename T>
+  bool operator()(const T* const theta, T* r) const {
+    using std::exp;
+    linear::HydraulicParams<T> p{T(known.piston_area),      T(known.half_volume),      T(p0[1]) * exp(theta[1]),
+                                 T(known.leakage),          T(p0[2]) * exp(theta[2]),  T(known.nominal_pressure),
+                                 T(p0[0]) * exp(theta[0]),  T(known.supply_pressure), T(known.return_pressure)};
+    const ComplexPair<T> v(T(valve.re), T(valve.im)), f(T(force.re), T(force.im));
+    const ComplexPair<T> m = linear::actuator_response(T(line.w), v, f, linear::actuator_coefficients(p));
+    const double scale = 1.0 / (std::abs(line.h) * line.sigma);
+    r[0] = (m.re - T(line.h.real())) * T(scale);
+    r[1] = (m.im - T(line.h.imag())) * T(scale);
+    return true;
+  }
+  Line line;
+  ComplexPair<double> valve, force;
+  linear::HydraulicParams<double> known;
+  double p0[3];  ///< Kv, B, Cb the log-parameters are relative to
+};
+
+HydraulicValues values_from(const linear::ActuatorCoefficients<double>& k, const linear::HydraulicParams<double>& h) {
+  HydraulicValues v;
+  v.stiffness = 1.0 / k.d;
+  v.damping = 1.0 / k.e;
+  v.flow_coefficient = linear::flow_coefficient_from_gain(k.g, h.piston_area, h.supply_pressure, h.return_pressure);
+  v.bulk_modulus = linear::bulk_modulus_from_stiffness(v.stiffness, h.piston_area, h.half_volume);
+  v.bleed = linear::bleed_from_damping(v.damping, h.piston_area, h.leakage, h.nominal_pressure);
+  return v;
+}
+
+}  // namespace
+
+std::string FitOptions::Validate() const {
+  if (!(minimum_frequency >= 0.0) || !(maximum_frequency > minimum_frequency))
+    return "frequency band must satisfy 0 <= minimum < maximum";
+  if (!(minimum_coherence >= 0.0 && minimum_coherence < 1.0)) return "minimum coherence must be in [0, 1)";
+  if (!(minimum_relative_sigma > 0.0)) return "minimum relative sigma must be > 0";
+  if (reweighting_passes < 1) return "reweighting passes must be >= 1";
+  if (max_iterations < 1) return "max iterations must be >= 1";
+  if (!(max_delay > 0.0)) return "maximum valve delay must be > 0";
+  return {};
+}
+
+ResponseError compare_response(const std::vector<std::complex<double>>& model,
+                               const std::vector<std::complex<double>>& measured) {
+  ResponseError e;
+  const std::size_t n = std::min(model.size(), measured.size());
+  double sm = 0.0, sp = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::complex<double> ratio = model[k] / measured[k];
+    const double db = 20.0 * std::log10(std::abs(ratio));
+    const double deg = std::arg(ratio) * 180.0 / kPi;
+    sm += db * db;
+    sp += deg * deg;
+    e.max_magnitude_db = std::max(e.max_magnitude_db, std::abs(db));
+    e.max_phase_deg = std::max(e.max_phase_deg, std::abs(deg));
+  }
+  e.lines = n;
+  if (n > 0) {
+    e.rms_magnitude_db = std::sqrt(sm / double(n));
+    e.rms_phase_deg = std::sqrt(sp / double(n));
+  }
+  return e;
+}
+
+ValveFit fit_valve(const Frf& x_over_u, const FitOptions& options) {
+  ValveFit fit;
+  fit.reason = options.Validate();
+  if (!fit.reason.empty()) return fit;
+  const std::vector<Line> lines = select_lines(x_over_u, options, &fit.reason);
+  if (lines.empty()) return fit;
+  fit.lines = lines.size();
+
+  // Delay scan. For a trial D, e^{-jwD}/X = 1 - alpha w^2 + j beta w with alpha = 1/wnv^2 and
+  // beta = 2 zeta/wnv (eq. 17 inverted): the real part gives alpha, the imaginary part beta, each
+  // by a one-parameter weighted LS. The equation error propagates X's error as sigma/|X|, so rows
+  // are weighted by |X|/sigma. The phase term makes the cost multimodal in D, hence the grid.
+  double w_max = 0.0;
+  for (const auto& l : lines) w_max = std::max(w_max, l.w);
+  const std::size_t grid =
+      options.delay_grid > 0 ? options.delay_grid : std::size_t(std::ceil(options.max_delay * w_max / 0.05)) + 1;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < grid; ++i) {
+    const double delay = options.max_delay * double(i) / double(std::max<std::size_t>(grid - 1, 1));
+    double saa = 0.0, sab = 0.0, sbb = 0.0, sbc = 0.0;
+    for (const auto& l : lines) {
+      const std::complex<double> z = std::polar(1.0, -l.w * delay) / l.h;
+      const double wt2 = std::norm(l.h) / (l.sigma * l.sigma);
+      saa += wt2 * std::pow(l.w, 4);
+      sab += wt2 * (-l.w * l.w) * (z.real() - 1.0);
+      sbb += wt2 * l.w * l.w;
+      sbc += wt2 * l.w * z.imag();
+    }
+    const double alpha = sab / saa, beta = sbc / sbb;
+    if (!(alpha > 0.0) || !(beta > 0.0)) continue;
+    const double wn = 1.0 / std::sqrt(alpha);
+    const linear::ValveDynamicsParams<double> trial{wn, 0.5 * beta * wn, delay};
+    const double cost = weighted_cost(lines, valve_model(lines, trial));
+    if (cost < best) {
+      best = cost;
+      fit.scan = trial;
+    }
+  }
+  if (!std::isfinite(best)) {
+    fit.reason = "no delay in [0, max_delay] gives a second-order lag with positive wnv and zeta_v";
+    return fit;
+  }
+  fit.scan_cost = best;
+  fit.scan_error = compare_response(valve_model(lines, fit.scan), measured_of(lines));
+
+  double p[3] = {fit.scan.natural_frequency, fit.scan.damping_ratio, fit.scan.delay};
+  ceres::Problem problem;
+  for (const auto& l : lines)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ValveResidual, 2, 3>(new ValveResidual(l)), nullptr, p);
+  problem.SetParameterLowerBound(p, 0, 1e-3 * p[0]);
+  problem.SetParameterLowerBound(p, 1, 1e-4);
+  problem.SetParameterLowerBound(p, 2, 0.0);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options(options), &problem, &summary);
+  if (!summary.IsSolutionUsable()) {
+    fit.reason = "valve refinement failed: " + summary.message;
+    return fit;
+  }
+  fit.refined = {p[0], p[1], p[2]};
+  fit.refined_cost = weighted_cost(lines, valve_model(lines, fit.refined));
+  fit.refined_error = compare_response(valve_model(lines, fit.refined), measured_of(lines));
+  fit.ok = true;
+  return fit;
+}
+
+MechanicalFit fit_mechanical(const Frf& accel_over_yc, double table_mass, const FitOptions& options) {
+  MechanicalFit fit;
+  fit.reason = options.Validate();
+  if (!fit.reason.empty()) return fit;
+  if (!(table_mass > 0.0)) {
+    fit.reason = "table mass must be > 0";
+    return fit;
+  }
+  const std::vector<Line> lines = select_lines(accel_over_yc, options, &fit.reason);
+  if (lines.empty()) return fit;
+  fit.lines = lines.size();
+
+  // (A15) with weights 1/(|dE/dG| |G| sigma), dE/dG = w^2 (1 + a) - c - j b w (E = rhs - M p).
+  std::vector<linear::LsRows> rows;
+  for (const auto& l : lines) rows.push_back(linear::mechanical_ls_rows(l.w, l.h.real(), l.h.imag()));
+  Eigen::Vector3d abc = Eigen::Vector3d::Zero();
+  LsSolution s;
+  for (int pass = 0; pass < options.reweighting_passes; ++pass) {
+    std::vector<double> weight;
+    for (const auto& l : lines) {
+      const std::complex<double> dedg(l.w * l.w * (1.0 + abc(0)) - abc(2), -abc(1) * l.w);
+      weight.push_back(1.0 / (std::abs(dedg) * std::abs(l.h) * l.sigma));
+    }
+    s = solve_weighted(rows, weight);
+    if (!s.ok) {
+      fit.reason = "the (A15) least-squares matrix is rank deficient over the band";
+      return fit;
+    }
+    abc = s.p;
+  }
+  fit.coefficients = {abc(0), abc(1), abc(2)};
+  fit.coefficient_sigma = {s.sigma(0), s.sigma(1), s.sigma(2)};
+  if (!(abc(0) > 0.0 && abc(1) > 0.0 && abc(2) > 0.0)) {
+    std::ostringstream m;
+    m << "least squares gives non-physical a = " << abc(0) << ", b = " << abc(1) << ", c = " << abc(2)
+      << " (all must be > 0); check the band and the coherence";
+    fit.reason = m.str();
+    return fit;
+  }
+  fit.linear = linear::mechanical_from_coefficients(fit.coefficients, table_mass);
+  fit.linear_cost = weighted_cost(lines, mechanical_model(lines, fit.linear));
+  fit.linear_error = compare_response(mechanical_model(lines, fit.linear), measured_of(lines));
+
+  const double start[4] = {fit.linear.mount_stiffness, fit.linear.mount_damping, fit.linear.pushrod_stiffness,
+                           fit.linear.pushrod_damping};
+  double theta[4] = {0.0, 0.0, 0.0, 0.0};
+  ceres::Problem problem;
+  for (const auto& l : lines)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MechanicalResidual, 2, 4>(
+                                 new MechanicalResidual(l, table_mass, start)),
+                             nullptr, theta);
+  for (int i = 0; i < 4; ++i) {
+    problem.SetParameterLowerBound(theta, i, -kLogBound);
+    problem.SetParameterUpperBound(theta, i, kLogBound);
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options(options), &problem, &summary);
+  if (!summary.IsSolutionUsable()) {
+    fit.reason = "mechanical refinement failed: " + summary.message;
+    return fit;
+  }
+  fit.refined = {table_mass, start[0] * std::exp(theta[0]), start[1] * std::exp(theta[1]),
+                 start[2] * std::exp(theta[2]), start[3] * std::exp(theta[3])};
+  fit.refined_cost = weighted_cost(lines, mechanical_model(lines, fit.refined));
+  fit.refined_error = compare_response(mechanical_model(lines, fit.refined), measured_of(lines));
+  fit.ok = true;
+  return fit;
+}
+
+HydraulicFit fit_hydraulic(const Frf& yc_over_u, const linear::ValveDynamicsParams<double>& valve,
+                           const linear::MechanicalParams<double>& mechanics,
+                           const linear::HydraulicParams<double>& known, const FitOptions& options) {
+  HydraulicFit fit;
+  fit.reason = options.Validate();
+  if (!fit.reason.empty()) return fit;
+  if (!(known.piston_area > 0.0 && known.half_volume > 0.0 && known.leakage >= 0.0 && known.nominal_pressure > 0.0 &&
+        known.supply_pressure > known.return_pressure)) {
+    fit.reason = "known hydraulic values need A > 0, V > 0, Cl >= 0, dP > 0 and Ps > Pr";
+    return fit;
+  }
+  const std::vector<Line> lines = select_lines(yc_over_u, options, &fit.reason);
+  if (lines.empty()) return fit;
+  fit.lines = lines.size();
+
+  std::vector<ComplexPair<double>> v, f;
+  std::vector<linear::LsRows> rows;
+  for (const auto& l : lines) {
+    v.push_back(linear::valve_response(l.w, valve));
+    f.push_back(linear::table_force_response(l.w, mechanics));
+    rows.push_back(linear::hydraulic_ls_rows(l.w, v.back(), f.back(), to_pair(l.h)));
+  }
+  // (A38) with weights 1/(|dE/dH| |H| sigma), dE/dH = 1 + (d + e/(jw)) F (E = rhs - M p).
+  Eigen::Vector3d gde = Eigen::Vector3d::Zero();
+  LsSolution s;
+  for (int pass = 0; pass < options.reweighting_passes; ++pass) {
+    std::vector<double> weight;
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      const std::complex<double> dedh =
+          1.0 + (gde(1) + gde(2) / std::complex<double>(0.0, lines[k].w)) * to_std(f[k]);
+      weight.push_back(1.0 / (std::abs(dedh) * std::abs(lines[k].h) * lines[k].sigma));
+    }
+    s = solve_weighted(rows, weight);
+    if (!s.ok) {
+      fit.reason = "the (A38) least-squares matrix is rank deficient over the band";
+      return fit;
+    }
+    gde = s.p;
+  }
+  fit.coefficients = {gde(0), gde(1), gde(2)};
+  fit.coefficient_sigma = {s.sigma(0), s.sigma(1), s.sigma(2)};
+  if (!(gde(0) > 0.0 && gde(1) > 0.0 && gde(2) > 0.0)) {
+    std::ostringstream m;
+    m << "least squares gives non-physical g = " << gde(0) << ", d = " << gde(1) << ", e = " << gde(2)
+      << " (all must be > 0); check the band, the coherence and V(s), F(s)";
+    fit.reason = m.str();
+    return fit;
+  }
+  fit.linear = values_from(fit.coefficients, known);
+
+  auto model_of = [&](const linear::ActuatorCoefficients<double>& k) {
+    std::vector<std::complex<double>> m;
+    for (std::size_t i = 0; i < lines.size(); ++i) m.push_back(to_std(linear::actuator_response(lines[i].w, v[i], f[i], k)));
+    return m;
+  };
+  fit.linear_cost = weighted_cost(lines, model_of(fit.coefficients));
+  fit.linear_error = compare_response(model_of(fit.coefficients), measured_of(lines));
+
+  // Refinement in Kv, B, Cb. A linear Cb <= 0 (damping above what the leakage alone gives) starts
+  // the refinement at a bleed equal to 1 % of the leakage's linearised flow instead.
+  const double bleed_floor = 0.01 * known.leakage * 2.0 * std::sqrt(known.nominal_pressure);
+  const double start[3] = {fit.linear.flow_coefficient, fit.linear.bulk_modulus,
+                           fit.linear.bleed > bleed_floor ? fit.linear.bleed : std::max(bleed_floor, 1e-15)};
+  double theta[3] = {0.0, 0.0, 0.0};
+  ceres::Problem problem;
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<HydraulicResidual, 2, 3>(
+                                 new HydraulicResidual(lines[i], v[i], f[i], known, start)),
+                             nullptr, theta);
+  for (int i = 0; i < 3; ++i) {
+    problem.SetParameterLowerBound(theta, i, -kLogBound);
+    problem.SetParameterUpperBound(theta, i, kLogBound);
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options(options), &problem, &summary);
+  if (!summary.IsSolutionUsable()) {
+    fit.reason = "hydraulic refinement failed: " + summary.message;
+    return fit;
+  }
+  linear::HydraulicParams<double> refined = known;
+  refined.flow_coefficient = start[0] * std::exp(theta[0]);
+  refined.bulk_modulus = start[1] * std::exp(theta[1]);
+  refined.bleed = start[2] * std::exp(theta[2]);
+  const linear::ActuatorCoefficients<double> k = linear::actuator_coefficients(refined);
+  fit.refined = values_from(k, known);
+  fit.refined.bleed = refined.bleed;  // exact, not round-tripped through Ch
+  fit.refined_cost = weighted_cost(lines, model_of(k));
+  fit.refined_error = compare_response(model_of(k), measured_of(lines));
+  fit.ok = true;
+  return fit;
+}
+
+}  // namespace hydroid::frequency
