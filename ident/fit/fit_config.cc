@@ -1,0 +1,275 @@
+#include "ident/fit/fit_config.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "ident/fit/fit_model.h"
+
+namespace hydroid::fit {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class Reader {
+ public:
+  Reader(const JsonLocator& locator) : loc_(locator) {}
+
+  void keys(const json& j, const std::string& pointer, const std::vector<std::string>& allowed) const {
+    if (!j.is_object()) throw loc_.error(pointer, "expected an object, found " + std::string(j.type_name()));
+    for (const auto& [key, value] : j.items()) {
+      (void)value;
+      bool ok = false;
+      for (const auto& a : allowed) ok = ok || a == key;
+      if (!ok) {
+        const std::string near = nearest_name(key, allowed);
+        std::string msg = "unknown key \"" + key + "\"";
+        msg += near.empty() ? "; expected one of:" : " (did you mean \"" + near + "\"?); expected one of:";
+        for (const auto& a : allowed) msg += " " + a;
+        throw loc_.error(json_pointer(pointer, key), msg);
+      }
+    }
+  }
+
+  double number(const json& j, const std::string& pointer) const {
+    if (!j.is_number()) throw loc_.error(pointer, "expected a number, found " + std::string(j.type_name()));
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) throw loc_.error(pointer, "expected a finite number");
+    return v;
+  }
+  double positive(const json& j, const std::string& pointer) const {
+    const double v = number(j, pointer);
+    if (!(v > 0.0)) throw loc_.error(pointer, "expected a number > 0, found " + j.dump());
+    return v;
+  }
+  int count(const json& j, const std::string& pointer, int min) const {
+    if (!j.is_number_integer() || j.get<long>() < min)
+      throw loc_.error(pointer, "expected an integer >= " + std::to_string(min) + ", found " + j.dump());
+    return j.get<int>();
+  }
+  std::string string(const json& j, const std::string& pointer) const {
+    if (!j.is_string()) throw loc_.error(pointer, "expected a string, found " + std::string(j.type_name()));
+    return j.get<std::string>();
+  }
+  std::map<std::string, std::string> string_map(const json& j, const std::string& pointer) const {
+    if (!j.is_object()) throw loc_.error(pointer, "expected an object of strings");
+    std::map<std::string, std::string> out;
+    for (const auto& [k, v] : j.items()) out[k] = string(v, json_pointer(pointer, k));
+    return out;
+  }
+
+ private:
+  const JsonLocator& loc_;
+};
+
+std::string resolve(const std::string& config_path, const std::string& path) {
+  const fs::path p(path);
+  if (p.is_absolute()) return path;
+  const fs::path dir = fs::path(config_path).parent_path();
+  return (dir / p).lexically_normal().string();
+}
+
+std::vector<ExperimentSpec> read_experiments(const Reader& r, const JsonLocator& loc, const json& j,
+                                             const std::string& pointer, const std::string& config_path) {
+  if (!j.is_array() || j.empty()) throw loc.error(pointer, "expected a non-empty array of experiments");
+  std::vector<ExperimentSpec> out;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string p = json_pointer(pointer, i);
+    ExperimentSpec e;
+    e.pointer = p;
+    if (j[i].is_string()) {
+      e.given_path = j[i].get<std::string>();
+    } else {
+      r.keys(j[i], p, {"path", "columns", "units", "mat_variable", "label"});
+      if (!j[i].contains("path")) throw loc.error(p, "missing \"path\" (the data file, relative to this file)");
+      e.given_path = r.string(j[i]["path"], json_pointer(p, "path"));
+      if (j[i].contains("columns")) e.options.column_map = r.string_map(j[i]["columns"], json_pointer(p, "columns"));
+      if (j[i].contains("units")) e.options.units = r.string_map(j[i]["units"], json_pointer(p, "units"));
+      if (j[i].contains("mat_variable"))
+        e.options.mat_variable = r.string(j[i]["mat_variable"], json_pointer(p, "mat_variable"));
+    }
+    if (e.given_path.empty()) throw loc.error(p, "empty experiment path");
+    e.path = resolve(config_path, e.given_path);
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+}  // namespace
+
+FitConfig parse_fit_config(const std::string& text, const std::string& path) {
+  FitConfig c;
+  c.path = path;
+  try {
+    c.json = json::parse(text);
+  } catch (const json::parse_error& e) {
+    const auto [line, column] = line_column(text, e.byte > 0 ? e.byte - 1 : 0);
+    throw InputError(SourceLocation{path, line, column}, std::string("not valid JSON: ") + e.what());
+  }
+  c.locator = JsonLocator(text, path);
+  const JsonLocator& loc = c.locator;
+  const Reader r(loc);
+  const json& j = c.json;
+  r.keys(j, "", {"model", "options", "experiments", "validation", "start", "free", "fixed", "signals", "loss",
+                 "global", "solver", "profile", "description"});
+
+  if (!j.contains("model")) throw loc.error("", "missing \"model\" (what to fit, e.g. \"friction_force_balance\")");
+  c.model = r.string(j["model"], "/model");
+  if (j.contains("options")) {
+    if (!j["options"].is_object()) throw loc.error("/options", "expected an object of model options");
+    c.options = j["options"];
+  }
+  if (!j.contains("experiments")) throw loc.error("", "missing \"experiments\" (the data to fit)");
+  c.experiments = read_experiments(r, loc, j["experiments"], "/experiments", path);
+  if (j.contains("validation")) c.validation = read_experiments(r, loc, j["validation"], "/validation", path);
+  if (j.contains("start")) c.start_file = resolve(path, r.string(j["start"], "/start"));
+
+  std::set<std::string> seen;
+  if (j.contains("free")) {
+    if (!j["free"].is_object()) throw loc.error("/free", "expected an object: parameter name -> {start, lower, upper, scale}");
+    for (const auto& [name, spec] : j["free"].items()) {
+      const std::string p = json_pointer("/free", name);
+      ParameterSpec ps;
+      ps.name = name;
+      ps.free = true;
+      ps.pointer = p;
+      if (spec.is_number()) {
+        ps.start = r.number(spec, p);
+      } else {
+        r.keys(spec, p, {"start", "lower", "upper", "scale"});
+        if (spec.contains("start")) ps.start = r.number(spec["start"], json_pointer(p, "start"));
+        if (spec.contains("lower")) ps.lower = r.number(spec["lower"], json_pointer(p, "lower"));
+        if (spec.contains("upper")) ps.upper = r.number(spec["upper"], json_pointer(p, "upper"));
+        if (spec.contains("scale")) ps.scale = r.positive(spec["scale"], json_pointer(p, "scale"));
+      }
+      if (ps.lower && ps.upper && !(*ps.lower < *ps.upper))
+        throw loc.error(json_pointer(p, "upper"), "upper bound " + std::to_string(*ps.upper) +
+                                                      " must be greater than lower bound " + std::to_string(*ps.lower));
+      if (ps.start && ps.lower && *ps.start < *ps.lower)
+        throw loc.error(json_pointer(p, "lower"), "bounds exclude the start value: start " + std::to_string(*ps.start) +
+                                                      " < lower " + std::to_string(*ps.lower));
+      if (ps.start && ps.upper && *ps.start > *ps.upper)
+        throw loc.error(json_pointer(p, "upper"), "bounds exclude the start value: start " + std::to_string(*ps.start) +
+                                                      " > upper " + std::to_string(*ps.upper));
+      seen.insert(name);
+      c.parameters.push_back(ps);
+    }
+  }
+  if (j.contains("fixed")) {
+    if (!j["fixed"].is_object()) throw loc.error("/fixed", "expected an object: parameter name -> value (SI)");
+    for (const auto& [name, value] : j["fixed"].items()) {
+      const std::string p = json_pointer("/fixed", name);
+      if (seen.count(name)) throw loc.error(p, "parameter \"" + name + "\" is listed both in \"free\" and \"fixed\"");
+      ParameterSpec ps;
+      ps.name = name;
+      ps.pointer = p;
+      ps.start = r.number(value, p);
+      c.parameters.push_back(ps);
+    }
+  }
+
+  if (j.contains("signals")) {
+    if (!j["signals"].is_object() || j["signals"].empty())
+      throw loc.error("/signals", "expected a non-empty object: signal name -> {sigma, weight}");
+    for (const auto& [name, spec] : j["signals"].items()) {
+      const std::string p = json_pointer("/signals", name);
+      SignalSpec s;
+      s.name = name;
+      s.pointer = p;
+      r.keys(spec, p, {"sigma", "weight"});
+      if (spec.contains("sigma")) s.sigma = r.positive(spec["sigma"], json_pointer(p, "sigma"));
+      if (spec.contains("weight")) s.weight = r.positive(spec["weight"], json_pointer(p, "weight"));
+      c.signals.push_back(s);
+    }
+  }
+
+  if (j.contains("loss")) {
+    const json& l = j["loss"];
+    r.keys(l, "/loss", {"type", "scale"});
+    const std::string type = l.contains("type") ? r.string(l["type"], "/loss/type") : "squared";
+    if (type == "squared")
+      c.loss.kind = LossKind::kSquared;
+    else if (type == "huber")
+      c.loss.kind = LossKind::kHuber;
+    else if (type == "cauchy")
+      c.loss.kind = LossKind::kCauchy;
+    else
+      throw loc.error("/loss/type", "unknown loss \"" + type + "\"; expected squared, huber or cauchy");
+    if (l.contains("scale")) c.loss.scale = r.positive(l["scale"], "/loss/scale");
+  }
+
+  if (j.contains("global")) {
+    const json& g = j["global"];
+    r.keys(g, "/global", {"method", "starts", "seed", "algorithm", "local", "max_evaluations", "start_iterations"});
+    const std::string method = g.contains("method") ? r.string(g["method"], "/global/method") : "multistart";
+    if (method == "none")
+      c.global.method = GlobalMethod::kNone;
+    else if (method == "multistart")
+      c.global.method = GlobalMethod::kMultistart;
+    else if (method == "nlopt")
+      c.global.method = GlobalMethod::kNlopt;
+    else
+      throw loc.error("/global/method", "unknown global method \"" + method + "\"; expected none, multistart or nlopt");
+    if (g.contains("starts")) c.global.starts = r.count(g["starts"], "/global/starts", 1);
+    if (g.contains("seed")) c.global.seed = static_cast<unsigned>(r.count(g["seed"], "/global/seed", 0));
+    if (g.contains("start_iterations"))
+      c.global.start_iterations = r.count(g["start_iterations"], "/global/start_iterations", 1);
+    if (g.contains("max_evaluations"))
+      c.global.max_evaluations = r.count(g["max_evaluations"], "/global/max_evaluations", 10);
+    if (g.contains("algorithm")) {
+      c.global.algorithm = r.string(g["algorithm"], "/global/algorithm");
+      const std::vector<std::string> known{"GN_CRS2_LM", "GN_DIRECT_L", "G_MLSL_LDS"};
+      bool ok = false;
+      for (const auto& k : known) ok = ok || k == c.global.algorithm;
+      if (!ok) {
+        const std::string near = nearest_name(c.global.algorithm, known);
+        throw loc.error("/global/algorithm", "unknown NLopt algorithm \"" + c.global.algorithm + "\"" +
+                                                 (near.empty() ? "" : " (did you mean \"" + near + "\"?)") +
+                                                 "; expected GN_CRS2_LM, GN_DIRECT_L or G_MLSL_LDS");
+      }
+    }
+    if (g.contains("local")) {
+      c.global.local = r.string(g["local"], "/global/local");
+      if (c.global.local != "ceres" && c.global.local != "LN_BOBYQA")
+        throw loc.error("/global/local", "expected \"ceres\" or \"LN_BOBYQA\", found \"" + c.global.local + "\"");
+    }
+  }
+
+  if (j.contains("solver")) {
+    const json& s = j["solver"];
+    r.keys(s, "/solver", {"max_iterations", "function_tolerance", "gradient_tolerance", "parameter_tolerance"});
+    if (s.contains("max_iterations")) c.solver.max_iterations = r.count(s["max_iterations"], "/solver/max_iterations", 1);
+    if (s.contains("function_tolerance"))
+      c.solver.function_tolerance = r.positive(s["function_tolerance"], "/solver/function_tolerance");
+    if (s.contains("gradient_tolerance"))
+      c.solver.gradient_tolerance = r.positive(s["gradient_tolerance"], "/solver/gradient_tolerance");
+    if (s.contains("parameter_tolerance"))
+      c.solver.parameter_tolerance = r.positive(s["parameter_tolerance"], "/solver/parameter_tolerance");
+  }
+  if (j.contains("profile")) {
+    const json& p = j["profile"];
+    r.keys(p, "/profile", {"points", "refine_points"});
+    if (p.contains("points")) c.profile.points = r.count(p["points"], "/profile/points", 3);
+    if (p.contains("refine_points")) c.profile.refine_points = r.count(p["refine_points"], "/profile/refine_points", 0);
+  }
+  return c;
+}
+
+FitConfig read_fit_config(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(SourceLocation{path, 0, 0}, "cannot read the fit configuration (missing or unreadable file)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_fit_config(text.str(), path);
+}
+
+nlohmann::json to_json(const FitConfig& config) {
+  nlohmann::json j = config.json;
+  j["configuration_file"] = config.path;
+  return j;
+}
+
+}  // namespace hydroid::fit

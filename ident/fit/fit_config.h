@@ -1,0 +1,122 @@
+#pragma once
+// Fit configuration (JSON), read and validated before any work. Format (README "Fitting"):
+//
+// {
+//   "model": "friction_force_balance",                    // see `hydroid fit --list-models`
+//   "options": {"variant": "symmetric"},                  // model-specific, optional
+//   "experiments": [                                      // one or more, fitted jointly
+//     {"path": "../datasets/friction_1.csv",              // relative to this file
+//      "columns": {"Vel": "v", "Fcyl": "F"},              // file column -> signal (hydroid::LoadOptions)
+//      "units": {"Vel": "mm/s", "Fcyl": "kN"},
+//      "mat_variable": "data1"}
+//   ],
+//   "validation": [ {"path": "../datasets/friction_2.csv"} ],   // optional, same shape
+//   "start": "start_parameters.json",                     // optional parameter file with start values
+//   "free": {                                             // estimated parameters
+//     "static_force": {"start": 900, "lower": 0, "upper": 5000, "scale": 1000},
+//     "coulomb_force": {}                                 // start/bounds/scale default to the table
+//   },
+//   "fixed": {"moving_mass": 250.0},                       // held at this value (SI)
+//   "signals": {"friction_force": {"sigma": 20.0, "weight": 1.0}},   // residual = weight (yh - y) / sigma
+//   "loss": {"type": "huber", "scale": 3.0},              // squared | huber | cauchy; scale in sigma units
+//   "global": {"method": "multistart", "starts": 16, "seed": 1},
+//          // or {"method": "nlopt", "algorithm": "GN_CRS2_LM", "max_evaluations": 3000, "local": "ceres"}
+//   "solver": {"max_iterations": 200, "function_tolerance": 1e-10},
+//   "profile": {"points": 21, "refine_points": 21}        // outer grid of profiled parameters (delay)
+// }
+//
+// Parameters not named in "free" or "fixed" keep their start-file value or the model's table
+// default, free or fixed as the table says.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ident/data/experiment.h"
+#include "ident/fit/json_locator.h"
+
+namespace hydroid::fit {
+
+struct ExperimentSpec {
+  std::string path;        ///< resolved (relative to the configuration file)
+  std::string given_path;  ///< as written in the configuration
+  LoadOptions options;
+  std::string pointer;     ///< JSON pointer of the entry, for errors
+};
+
+struct ParameterSpec {
+  std::string name;
+  bool free = false;
+  std::optional<double> start;  ///< free: start value; fixed: the value
+  std::optional<double> lower;
+  std::optional<double> upper;
+  std::optional<double> scale;
+  std::string pointer;
+};
+
+struct SignalSpec {
+  std::string name;
+  double sigma = 1.0;   ///< sensor noise [SI unit of the signal], > 0
+  double weight = 1.0;  ///< extra weight, > 0
+  std::string pointer;
+};
+
+enum class LossKind { kSquared, kHuber, kCauchy };
+
+struct LossSpec {
+  LossKind kind = LossKind::kSquared;
+  double scale = 1.0;  ///< in units of the normalised residual (sigmas), > 0
+};
+
+enum class GlobalMethod { kNone, kMultistart, kNlopt };
+
+struct GlobalSpec {
+  GlobalMethod method = GlobalMethod::kNone;
+  int starts = 8;                  ///< multistart: number of Latin-hypercube starts (plus the given start)
+  unsigned seed = 1;               ///< multistart: RNG seed
+  std::string algorithm = "GN_CRS2_LM";  ///< nlopt: GN_CRS2_LM, GN_DIRECT_L or G_MLSL_LDS
+  std::string local = "ceres";     ///< nlopt: polish with "ceres" only, or "LN_BOBYQA" then Ceres
+  int max_evaluations = 3000;      ///< nlopt: cost evaluations of the global stage
+  int start_iterations = 30;       ///< multistart: Ceres iterations per start before the final polish
+};
+
+struct SolverSpec {
+  int max_iterations = 200;
+  double function_tolerance = 1e-10;
+  double gradient_tolerance = 1e-12;
+  double parameter_tolerance = 1e-10;
+};
+
+struct ProfileSpec {
+  int points = 21;         ///< coarse grid over the bounds
+  int refine_points = 21;  ///< fine grid over +-1 coarse step around the best
+};
+
+struct FitConfig {
+  std::string path;  ///< configuration file
+  nlohmann::json json;
+  JsonLocator locator;
+  std::string model;
+  nlohmann::json options = nlohmann::json::object();
+  std::vector<ExperimentSpec> experiments;
+  std::vector<ExperimentSpec> validation;
+  std::string start_file;  ///< resolved; empty = none
+  std::vector<ParameterSpec> parameters;  ///< "free" entries, then "fixed" entries
+  std::vector<SignalSpec> signals;
+  LossSpec loss;
+  GlobalSpec global;
+  SolverSpec solver;
+  ProfileSpec profile;
+};
+
+/// Parses and checks the shape of a configuration (keys, types, values, bounds against explicit
+/// starts). Model-, parameter- and data-dependent checks happen in prepare_fit (fit_engine.h).
+/// Throws InputError naming `path`, line:column and the JSON pointer.
+FitConfig parse_fit_config(const std::string& text, const std::string& path);
+FitConfig read_fit_config(const std::string& path);
+
+/// Configuration -> JSON as stored in the parameter file's "fit_configuration".
+nlohmann::json to_json(const FitConfig& config);
+
+}  // namespace hydroid::fit

@@ -1,0 +1,781 @@
+#include "ident/fit/fit_engine.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <nlopt.hpp>
+#include <numeric>
+#include <random>
+#include <set>
+
+#include "ident/io/sha256.h"
+
+namespace hydroid::fit {
+namespace {
+
+// A problem built at given parameter values. The scaling must outlive the problem's functors and the
+// block must not move: both live behind unique_ptrs.
+struct Built {
+  std::unique_ptr<ScaledParameters> scaling;
+  std::unique_ptr<std::vector<double>> z;
+  std::unique_ptr<ceres::Problem> problem;
+  std::vector<int> tangent;  ///< parameter indices optimised by Ceres (free, not held)
+  int residuals = 0;
+};
+
+ceres::LossFunction* make_loss(const LossSpec& loss) {
+  switch (loss.kind) {
+    case LossKind::kHuber:
+      return new ceres::HuberLoss(loss.scale);
+    case LossKind::kCauchy:
+      return new ceres::CauchyLoss(loss.scale);
+    case LossKind::kSquared:
+      break;
+  }
+  return nullptr;
+}
+
+/// `held[i]`: entry i is not optimised (fixed or profiled). `with_loss` false: plain least squares.
+Built build(const FitJob& job, const std::vector<double>& theta, const std::vector<bool>& held, bool with_loss) {
+  Built b;
+  const std::size_t n = job.parameters.size();
+  b.scaling = std::make_unique<ScaledParameters>();
+  b.z = std::make_unique<std::vector<double>>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    b.scaling->scale.push_back(job.parameters[i].scale);
+    (*b.z)[i] = theta[i] / job.parameters[i].scale;
+  }
+  b.problem = std::make_unique<ceres::Problem>();
+  ResidualSink sink{b.problem.get(), b.z->data(), with_loss ? make_loss(job.loss) : nullptr};
+  for (const auto& e : job.estimation)
+    for (const auto& s : job.signals) job.model->add_residuals(e, s.name, s.weight / s.sigma, *b.scaling, sink);
+  if (sink.loss != nullptr && b.problem->NumResidualBlocks() == 0) delete sink.loss;
+  b.residuals = b.problem->NumResiduals();
+  if (b.problem->NumResidualBlocks() == 0) return b;
+
+  std::vector<int> constant;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (held[i])
+      constant.push_back(static_cast<int>(i));
+    else
+      b.tangent.push_back(static_cast<int>(i));
+  }
+  double* z = b.z->data();
+  if (b.tangent.empty()) {
+    b.problem->SetParameterBlockConstant(z);
+  } else {
+    if (!constant.empty()) b.problem->SetManifold(z, new ceres::SubsetManifold(static_cast<int>(n), constant));
+    for (const int i : b.tangent) {
+      const ParameterState& p = job.parameters[static_cast<std::size_t>(i)];
+      b.problem->SetParameterLowerBound(z, i, p.lower / p.scale);
+      b.problem->SetParameterUpperBound(z, i, p.upper / p.scale);
+    }
+  }
+  return b;
+}
+
+std::vector<double> theta_of(const FitJob& job, const Built& b) {
+  std::vector<double> theta(job.parameters.size());
+  for (std::size_t i = 0; i < theta.size(); ++i) theta[i] = (*b.z)[i] * job.parameters[i].scale;
+  return theta;
+}
+
+double cost_of(Built& b) {
+  double cost = 0.0;
+  if (b.problem->NumResidualBlocks() == 0) return 0.0;
+  b.problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
+  return cost;
+}
+
+/// Dense Jacobian in scaled units (columns = b.tangent).
+Eigen::MatrixXd jacobian_of(Built& b) {
+  ceres::CRSMatrix crs;
+  b.problem->Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &crs);
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int r = 0; r < crs.num_rows; ++r)
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) j(r, crs.cols[k]) = crs.values[k];
+  return j;
+}
+
+class ProgressCallback final : public ceres::IterationCallback {
+ public:
+  explicit ProgressCallback(std::ostream& out) : out_(out) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    out_ << fmt::format("  iteration {:>4}  cost {:>13.6e}  step {:>10.3e}  elapsed {:>7.2f} s\n", s.iteration, s.cost,
+                        s.step_norm, s.cumulative_time_in_seconds)
+         << std::flush;
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  std::ostream& out_;
+};
+
+ceres::Solver::Summary solve(const FitJob& job, Built& b, int max_iterations, std::ostream* progress) {
+  ceres::Solver::Options o;
+  o.linear_solver_type = ceres::DENSE_QR;
+  o.max_num_iterations = max_iterations;
+  o.function_tolerance = job.solver.function_tolerance;
+  o.gradient_tolerance = job.solver.gradient_tolerance;
+  o.parameter_tolerance = job.solver.parameter_tolerance;
+  o.num_threads = 1;
+  o.logging_type = ceres::SILENT;
+  ProgressCallback callback(progress ? *progress : std::cout);
+  if (progress) {
+    o.callbacks.push_back(&callback);
+    o.update_state_every_iteration = false;
+  }
+  ceres::Solver::Summary summary;
+  if (b.tangent.empty()) return summary;
+  ceres::Solve(o, b.problem.get(), &summary);
+  return summary;
+}
+
+std::vector<bool> held_mask(const FitJob& job, int profiled) {
+  std::vector<bool> held(job.parameters.size());
+  for (std::size_t i = 0; i < held.size(); ++i)
+    held[i] = !job.parameters[i].free || static_cast<int>(i) == profiled;
+  return held;
+}
+
+/// Log-uniform sampling for positive ranges spanning more than two decades, uniform otherwise.
+double sample_in(const ParameterState& p, double u) {
+  if (p.lower > 0.0 && p.upper / p.lower > 100.0)
+    return std::exp(std::log(p.lower) + u * (std::log(p.upper) - std::log(p.lower)));
+  return p.lower + u * (p.upper - p.lower);
+}
+
+void global_multistart(const FitJob& job, const std::vector<bool>& held, std::vector<double>& theta, FitResult& r) {
+  const int k = job.global.starts;
+  std::mt19937 rng(job.global.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<std::vector<double>> starts{theta};
+  std::vector<std::vector<int>> strata(job.parameters.size());
+  for (auto& s : strata) {
+    s.resize(static_cast<std::size_t>(k));
+    std::iota(s.begin(), s.end(), 0);
+    std::shuffle(s.begin(), s.end(), rng);
+  }
+  for (int j = 0; j < k; ++j) {
+    std::vector<double> start = theta;
+    for (std::size_t i = 0; i < start.size(); ++i)
+      if (!held[i]) start[i] = sample_in(job.parameters[i], (strata[i][static_cast<std::size_t>(j)] + unit(rng)) / k);
+    starts.push_back(start);
+  }
+  r.global_method = "multistart";
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& start : starts) {
+    Built b = build(job, start, held, true);
+    const ceres::Solver::Summary s = solve(job, b, job.global.start_iterations, nullptr);
+    (void)s;
+    Built plain = build(job, theta_of(job, b), held, false);
+    const double cost = cost_of(plain);
+    r.global_evaluations += s.num_residual_evaluations;
+    r.starts.push_back({start, theta_of(job, b), cost});
+    if (std::isfinite(cost) && cost < best) {
+      best = cost;
+      theta = theta_of(job, b);
+    }
+  }
+}
+
+void global_nlopt(const FitJob& job, const std::vector<bool>& held, std::vector<double>& theta, FitResult& r) {
+  Built b = build(job, theta, held, true);
+  const std::vector<int>& free = b.tangent;
+  const unsigned n = static_cast<unsigned>(free.size());
+  std::vector<double> lo(n), hi(n), x(n);
+  for (unsigned i = 0; i < n; ++i) {
+    const ParameterState& p = job.parameters[static_cast<std::size_t>(free[i])];
+    lo[i] = p.lower / p.scale;
+    hi[i] = p.upper / p.scale;
+    x[i] = (*b.z)[static_cast<std::size_t>(free[i])];
+  }
+  struct Context {
+    Built* b;
+    const std::vector<int>* free;
+    double best = std::numeric_limits<double>::infinity();
+    std::vector<double> best_x;
+    int evaluations = 0;
+  } context{&b, &free, std::numeric_limits<double>::infinity(), x, 0};
+  auto objective = [](unsigned n_x, const double* xs, double*, void* data) -> double {
+    auto* c = static_cast<Context*>(data);
+    for (unsigned i = 0; i < n_x; ++i) (*c->b->z)[static_cast<std::size_t>((*c->free)[i])] = xs[i];
+    double cost = cost_of(*c->b);
+    ++c->evaluations;
+    if (!std::isfinite(cost)) cost = std::numeric_limits<double>::max();
+    if (cost < c->best) {
+      c->best = cost;
+      c->best_x.assign(xs, xs + n_x);
+    }
+    return cost;
+  };
+  const std::string& name = job.global.algorithm;
+  const nlopt::algorithm algorithm = name == "GN_DIRECT_L" ? nlopt::GN_DIRECT_L
+                                     : name == "G_MLSL_LDS" ? nlopt::G_MLSL_LDS
+                                                            : nlopt::GN_CRS2_LM;
+  auto run = [&](nlopt::algorithm a, int evaluations) {
+    nlopt::opt opt(a, n);
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    opt.set_min_objective(objective, &context);
+    opt.set_maxeval(evaluations);
+    if (a == nlopt::G_MLSL_LDS) {
+      nlopt::opt local(nlopt::LN_BOBYQA, n);
+      local.set_xtol_rel(1e-4);
+      local.set_maxeval(std::max(50, evaluations / 20));
+      opt.set_local_optimizer(local);
+    }
+    if (a == nlopt::LN_BOBYQA) opt.set_xtol_rel(1e-8);
+    std::vector<double> xx = context.best_x;
+    for (unsigned i = 0; i < n; ++i) xx[i] = std::clamp(xx[i], lo[i], hi[i]);
+    double f = 0.0;
+    try {
+      opt.optimize(xx, f);
+    } catch (const std::exception&) {
+      // roundoff_limited / forced stop: the best point seen so far is kept by the objective.
+    }
+  };
+  run(algorithm, job.global.max_evaluations);
+  r.global_method = "nlopt " + name;
+  if (job.global.local == "LN_BOBYQA") {
+    run(nlopt::LN_BOBYQA, std::max(200, job.global.max_evaluations / 4));
+    r.global_method += " + LN_BOBYQA";
+  }
+  r.global_evaluations = context.evaluations;
+  std::vector<double> start = theta;
+  for (unsigned i = 0; i < n; ++i) theta[static_cast<std::size_t>(free[i])] = context.best_x[i] * job.parameters[static_cast<std::size_t>(free[i])].scale;
+  Built plain = build(job, theta, held, false);
+  r.starts.push_back({start, theta, cost_of(plain)});
+}
+
+std::string format_value(double v) { return fmt::format("{:.6g}", v); }
+
+std::string iso_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+bool satisfied(const Experiment& e, const std::string& alternative) {
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t plus = alternative.find('+', start);
+    const std::string name = alternative.substr(start, plus == std::string::npos ? std::string::npos : plus - start);
+    if (e.find(name) == nullptr) return false;
+    if (plus == std::string::npos) return true;
+    start = plus + 1;
+  }
+}
+
+}  // namespace
+
+std::vector<double> FitJob::values() const {
+  std::vector<double> v;
+  for (const auto& p : parameters) v.push_back(p.value);
+  return v;
+}
+
+int FitJob::index(const std::string& name) const {
+  for (std::size_t i = 0; i < parameters.size(); ++i)
+    if (parameters[i].info.name == name) return static_cast<int>(i);
+  return -1;
+}
+
+FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, std::vector<Experiment> validation,
+                   const ParameterSet* start) {
+  FitJob job;
+  job.config_path = config.path;
+  job.locator = config.locator;
+  const JsonLocator& loc = job.locator;
+  job.model = make_fit_model(config.model, config.options, loc, "/model", "/options");
+  job.estimation = std::move(estimation);
+  job.validation = std::move(validation);
+  job.loss = config.loss;
+  job.global = config.global;
+  job.solver = config.solver;
+  job.profile = config.profile;
+  job.configuration = to_json(config);
+
+  std::vector<std::string> names;
+  for (const auto& info : job.model->parameters()) {
+    ParameterState p;
+    p.info = info;
+    p.value = info.default_value;
+    p.free = info.default_free;
+    p.lower = info.lower;
+    p.upper = info.upper;
+    p.scale = info.scale;
+    if (start != nullptr) {
+      if (const Parameter* s = start->find(info.name)) p.value = s->value;
+    }
+    names.push_back(info.name);
+    job.parameters.push_back(p);
+  }
+  for (const auto& spec : config.parameters) {
+    const int i = job.index(spec.name);
+    if (i < 0) {
+      const std::string near = nearest_name(spec.name, names);
+      std::string list;
+      for (const auto& n : names) list += " " + n;
+      throw loc.error(spec.pointer, "unknown parameter \"" + spec.name + "\" of model " + job.model->name() +
+                                        (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; known:" + list);
+    }
+    ParameterState& p = job.parameters[static_cast<std::size_t>(i)];
+    p.pointer = spec.pointer;
+    p.free = spec.free;
+    if (spec.start) p.value = *spec.start;
+    if (spec.lower) p.lower = *spec.lower;
+    if (spec.upper) p.upper = *spec.upper;
+    if (spec.scale) p.scale = *spec.scale;
+  }
+  // Every parameter: its value inside its bounds (free) or its physical domain (fixed).
+  for (auto& p : job.parameters) {
+    const std::string where = p.pointer.empty() ? "/free" : p.pointer;
+    if (p.free && !(p.lower < p.upper))
+      throw loc.error(where, "parameter \"" + p.info.name + "\": lower bound " + format_value(p.lower) +
+                                 " is not below upper bound " + format_value(p.upper) + " " + p.info.unit);
+    if (p.value < p.lower || p.value > p.upper) {
+      const std::string which = p.value < p.lower ? "lower" : "upper";
+      throw loc.error(p.free && !p.pointer.empty() ? where : where,
+                      "bounds exclude the start value of \"" + p.info.name + "\": " + format_value(p.value) + " " +
+                          p.info.unit + " is outside [" + format_value(p.lower) + ", " + format_value(p.upper) +
+                          "]" + (p.free ? "; move the start or widen the " + which + " bound" : " (its domain)"));
+    }
+    if (p.scale <= 0.0) p.scale = 1.0;
+  }
+
+  // Signals.
+  std::vector<std::string> signal_names;
+  for (const auto& s : job.model->signals()) signal_names.push_back(s.name);
+  if (config.signals.empty()) {
+    for (const auto& s : signal_names) job.signals.push_back({s, 1.0, 1.0, "/signals"});
+    job.notes.push_back("no \"signals\" given: matching every model signal with sigma = 1 (SI unit)");
+  }
+  for (const auto& s : config.signals) {
+    if (std::find(signal_names.begin(), signal_names.end(), s.name) == signal_names.end()) {
+      const std::string near = nearest_name(s.name, signal_names);
+      std::string list;
+      for (const auto& n : signal_names) list += " " + n;
+      throw loc.error(s.pointer, "unknown signal \"" + s.name + "\" of model " + job.model->name() +
+                                     (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; known:" + list);
+    }
+    job.signals.push_back(s);
+  }
+
+  // Data: every experiment has what every matched signal needs.
+  auto check_data = [&](const std::vector<Experiment>& list, const std::vector<ExperimentSpec>& specs) {
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const Experiment& e = list[k];
+      const std::string pointer = k < specs.size() ? specs[k].pointer : "/experiments";
+      std::vector<std::string> available;
+      for (const auto& s : e.signals) available.push_back(s.name);
+      for (const auto& s : job.signals)
+        for (const auto& alternatives : job.model->required_inputs(s.name)) {
+          bool ok = false;
+          for (const auto& a : alternatives) ok = ok || satisfied(e, a);
+          if (ok) continue;
+          std::string need;
+          for (const auto& a : alternatives) need += (need.empty() ? "" : " or ") + a;
+          std::string have;
+          for (const auto& a : available) have += " " + a;
+          const std::string near = nearest_name(alternatives.front(), available);
+          throw loc.error(pointer, "experiment " + e.path + " lacks signal " + need + " needed for \"" + s.name +
+                                       "\"" + (near.empty() ? "" : " (a column is named \"" + near + "\": map it in \"columns\"?)") +
+                                       "; it has:" + have);
+        }
+    }
+  };
+  check_data(job.estimation, config.experiments);
+  check_data(job.validation, config.validation);
+
+  // Profiled parameters: at most one free.
+  int profiled = -1;
+  for (const auto& name : job.model->profiled_parameters()) {
+    const int i = job.index(name);
+    if (i >= 0 && job.parameters[static_cast<std::size_t>(i)].free) {
+      if (profiled >= 0) throw loc.error("/free", "at most one profiled parameter (" + name + ") may be free");
+      profiled = i;
+    }
+  }
+  int free_count = 0;
+  for (const auto& p : job.parameters) free_count += p.free ? 1 : 0;
+  if (free_count == 0) throw loc.error("/free", "no free parameter: name at least one in \"free\"");
+
+  // The data must inform every free parameter: a zero Jacobian column at the start means the
+  // residuals do not depend on it (e.g. a mass with zero acceleration, an area with F recorded).
+  Built b = build(job, job.values(), held_mask(job, profiled), false);
+  if (b.residuals <= free_count)
+    throw loc.error("/experiments", fmt::format("{} residuals cannot determine {} free parameters", b.residuals, free_count));
+  if (!std::isfinite(cost_of(b)))
+    throw loc.error("/free", "the model cannot be evaluated at the start values (cost is not finite)");
+  const Eigen::MatrixXd j = jacobian_of(b);
+  const Eigen::VectorXd norms = j.colwise().norm();
+  const double largest = norms.size() ? norms.maxCoeff() : 0.0;
+  for (int c = 0; c < j.cols(); ++c) {
+    if (!(norms[c] <= 1e-12 * largest) && norms[c] > 0.0) continue;
+    const ParameterState& p = job.parameters[static_cast<std::size_t>(b.tangent[static_cast<std::size_t>(c)])];
+    throw loc.error(p.pointer.empty() ? "/free" : p.pointer,
+                    "the data cannot inform free parameter \"" + p.info.name +
+                        "\": no residual depends on it at the start value " + format_value(p.value) + " " + p.info.unit +
+                        " (zero Jacobian column over " + std::to_string(b.residuals) +
+                        " residuals); fix it in \"fixed\" or add data that excites it");
+  }
+  return job;
+}
+
+FitJob prepare_fit(const FitConfig& config) {
+  std::vector<Experiment> estimation, validation;
+  for (const auto& e : config.experiments) estimation.push_back(load_experiment(e.path, e.options));
+  for (const auto& e : config.validation) validation.push_back(load_experiment(e.path, e.options));
+  if (config.start_file.empty()) return prepare_fit(config, std::move(estimation), std::move(validation), nullptr);
+  const ParameterSet start = read_parameter_set(config.start_file);
+  return prepare_fit(config, std::move(estimation), std::move(validation), &start);
+}
+
+double evaluate_cost(const FitJob& job, const std::vector<double>& theta) {
+  Built b = build(job, theta, std::vector<bool>(job.parameters.size(), true), false);
+  return cost_of(b);
+}
+
+std::vector<quality::SignalQuality> evaluate_quality(const FitJob& job, const std::vector<Experiment>& experiments,
+                                                     const std::vector<double>& theta) {
+  std::vector<quality::SignalQuality> rows;
+  for (const auto& e : experiments)
+    for (const auto& s : job.signals) {
+      const SignalComparison c = job.model->compare(e, s.name, theta);
+      if (c.measured.size() < 2) continue;
+      quality::SignalQuality q = quality::compute_signal_quality(c.measured, c.predicted, c.input);
+      q.experiment = e.path;
+      q.signal = s.name;
+      q.input = c.input_name;
+      for (const auto& ms : job.model->signals())
+        if (ms.name == s.name) q.unit = ms.unit;
+      rows.push_back(q);
+    }
+  return rows;
+}
+
+FitResult run_fit(const FitJob& job, const RunOptions& options) {
+  FitResult r;
+  r.start = job.values();
+  std::vector<double> theta = r.start;
+  int profiled = -1;
+  for (const auto& name : job.model->profiled_parameters()) {
+    const int i = job.index(name);
+    if (i >= 0 && job.parameters[static_cast<std::size_t>(i)].free) profiled = i;
+  }
+  const std::vector<bool> held = held_mask(job, profiled);
+  r.initial_cost = evaluate_cost(job, theta);
+  r.global_method = "none";
+
+  // 1. Global stage.
+  if (job.global.method == GlobalMethod::kMultistart) global_multistart(job, held, theta, r);
+  if (job.global.method == GlobalMethod::kNlopt) global_nlopt(job, held, theta, r);
+
+  // 2. Local solve (3. inside the profile when a parameter is profiled).
+  auto local = [&](std::vector<double>& at, std::ostream* progress) {
+    Built b = build(job, at, held, true);
+    ceres::Solver::Summary s = solve(job, b, job.solver.max_iterations, progress);
+    at = theta_of(job, b);
+    Built plain = build(job, at, held, false);
+    return std::make_pair(cost_of(plain), s);
+  };
+  if (profiled >= 0) {
+    const ParameterState& p = job.parameters[static_cast<std::size_t>(profiled)];
+    r.profiled_parameter = p.info.name;
+    double best_cost = std::numeric_limits<double>::infinity();
+    std::vector<double> best = theta;
+    auto scan = [&](double from, double to, int points) {
+      for (int k = 0; k < points; ++k) {
+        std::vector<double> at = best;
+        at[static_cast<std::size_t>(profiled)] = points == 1 ? from : from + (to - from) * k / (points - 1);
+        const double c = local(at, nullptr).first;
+        r.profile.push_back({at[static_cast<std::size_t>(profiled)], c});
+        if (c < best_cost) {
+          best_cost = c;
+          best = at;
+        }
+      }
+    };
+    scan(p.lower, p.upper, job.profile.points);
+    const double step = (p.upper - p.lower) / std::max(1, job.profile.points - 1);
+    const double centre = best[static_cast<std::size_t>(profiled)];
+    if (job.profile.refine_points > 0)
+      scan(std::max(p.lower, centre - step), std::min(p.upper, centre + step), job.profile.refine_points);
+    std::sort(r.profile.begin(), r.profile.end(),
+              [](const ProfilePoint& a, const ProfilePoint& b) { return a.value < b.value; });
+    theta = best;
+  }
+  auto [cost, summary] = local(theta, options.progress);
+  r.summary = summary;
+  r.cost = cost;
+  r.estimate = theta;
+
+  if (!std::isfinite(cost) || (!summary.IsSolutionUsable() && !held.empty() && summary.termination_type == ceres::FAILURE)) {
+    r.success = false;
+    r.message = "the solver failed: " + summary.message + fmt::format(" (cost {})", cost);
+    return r;
+  }
+  r.success = true;
+  r.message = summary.message;
+  const int iterations = std::max<int>(1, static_cast<int>(summary.iterations.size()) - 1);
+  r.residual_evaluations_per_iteration = static_cast<double>(summary.num_residual_evaluations) / iterations;
+  r.jacobian_evaluations_per_iteration = static_cast<double>(summary.num_jacobian_evaluations) / iterations;
+  if (summary.termination_type == ceres::NO_CONVERGENCE)
+    r.warnings.push_back(fmt::format("the solver stopped at the iteration limit ({}) before converging",
+                                     job.solver.max_iterations));
+
+  // 4. Uncertainty. Covariance and Jacobian of the plain least-squares problem at the estimate.
+  Built b = build(job, theta, held, false);
+  r.residuals = b.residuals;
+  for (std::size_t i = 0; i < job.parameters.size(); ++i)
+    if (job.parameters[i].free) {
+      r.free_names.push_back(job.parameters[i].info.name);
+      ++r.free_count;
+    }
+  r.residual_variance = r.residuals > r.free_count ? 2.0 * cost / (r.residuals - r.free_count) : 1.0;
+  const std::size_t n = job.parameters.size();
+  Eigen::MatrixXd cov_z = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  bool covariance_ok = false;
+  if (!b.tangent.empty()) {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;  // pseudo-inverse: rank deficiency is reported below, not fatal
+    ceres::Covariance covariance(co);
+    const double* z = b.z->data();
+    std::vector<std::pair<const double*, const double*>> blocks{{z, z}};
+    if (covariance.Compute(blocks, b.problem.get())) {
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(n, n);
+      covariance.GetCovarianceBlock(z, z, c.data());
+      cov_z = c;
+      covariance_ok = true;
+    } else {
+      r.warnings.push_back("ceres::Covariance failed: no standard errors");
+    }
+  }
+  // Free parameters in the covariance: the Ceres-optimised ones; a profiled parameter gets its
+  // standard error from the curvature of the profile instead.
+  const Eigen::Index nf = r.free_count;
+  r.covariance = Eigen::MatrixXd::Zero(nf, nf);
+  std::vector<int> free_index;
+  for (std::size_t i = 0; i < n; ++i)
+    if (job.parameters[i].free) free_index.push_back(static_cast<int>(i));
+  for (Eigen::Index a = 0; a < nf; ++a)
+    for (Eigen::Index c = 0; c < nf; ++c) {
+      const std::size_t ia = static_cast<std::size_t>(free_index[static_cast<std::size_t>(a)]);
+      const std::size_t ic = static_cast<std::size_t>(free_index[static_cast<std::size_t>(c)]);
+      r.covariance(a, c) = cov_z(static_cast<Eigen::Index>(ia), static_cast<Eigen::Index>(ic)) *
+                           job.parameters[ia].scale * job.parameters[ic].scale * r.residual_variance;
+    }
+  r.standard_error.assign(static_cast<std::size_t>(nf), std::nullopt);
+  for (Eigen::Index a = 0; a < nf; ++a) {
+    const int i = free_index[static_cast<std::size_t>(a)];
+    if (i == profiled) {
+      // Parabola through the best profile point and its neighbours: cost ~ c0 + k (p - p0)^2; one
+      // sigma where the cost rises by s^2/2 (chi-square rises by 1 at the residual variance).
+      std::size_t m = 0;
+      for (std::size_t q = 0; q < r.profile.size(); ++q)
+        if (r.profile[q].cost < r.profile[m].cost) m = q;
+      if (m > 0 && m + 1 < r.profile.size()) {
+        const double x0 = r.profile[m - 1].value, x1 = r.profile[m].value, x2 = r.profile[m + 1].value;
+        const double y0 = r.profile[m - 1].cost, y1 = r.profile[m].cost, y2 = r.profile[m + 1].cost;
+        const double k = ((y2 - y1) / (x2 - x1) - (y1 - y0) / (x1 - x0)) / (x2 - x0);
+        if (k > 0.0) r.standard_error[static_cast<std::size_t>(a)] = std::sqrt(0.5 * r.residual_variance / k);
+      }
+      continue;
+    }
+    if (covariance_ok && r.covariance(a, a) >= 0.0) r.standard_error[static_cast<std::size_t>(a)] = std::sqrt(r.covariance(a, a));
+  }
+  r.correlation = Eigen::MatrixXd::Identity(nf, nf);
+  for (Eigen::Index a = 0; a < nf; ++a)
+    for (Eigen::Index c = 0; c < nf; ++c) {
+      const double d = std::sqrt(r.covariance(a, a) * r.covariance(c, c));
+      if (a != c && d > 0.0) r.correlation(a, c) = r.covariance(a, c) / d;
+    }
+  for (Eigen::Index a = 0; a < nf; ++a)
+    for (Eigen::Index c = a + 1; c < nf; ++c)
+      if (std::abs(r.correlation(a, c)) > 0.95)
+        r.warnings.push_back(fmt::format("nearly unidentifiable: {} and {} are correlated (corr = {:+.3f})",
+                                         r.free_names[static_cast<std::size_t>(a)],
+                                         r.free_names[static_cast<std::size_t>(c)], r.correlation(a, c)));
+  // Rank of the (column-scaled) Jacobian: null-space directions name the combinations the data
+  // cannot separate.
+  if (!b.tangent.empty()) {
+    Eigen::MatrixXd j = jacobian_of(b);
+    const Eigen::VectorXd norms = j.colwise().norm();
+    for (Eigen::Index c = 0; c < j.cols(); ++c)
+      if (norms[c] > 0.0) j.col(c) /= norms[c];
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(j, Eigen::ComputeThinV);
+    const Eigen::VectorXd sv = svd.singularValues();
+    for (Eigen::Index k = 0; k < sv.size(); ++k) {
+      if (sv[k] > 1e-7 * sv[0]) continue;
+      std::string direction;
+      const Eigen::VectorXd v = svd.matrixV().col(k);
+      for (Eigen::Index c = 0; c < v.size(); ++c)
+        if (std::abs(v[c]) > 0.1)
+          direction += fmt::format(" {:+.2f}*{}", v[c],
+                                   job.parameters[static_cast<std::size_t>(b.tangent[static_cast<std::size_t>(c)])].info.name);
+      r.warnings.push_back(fmt::format("rank-deficient Jacobian (singular value ratio {:.1e}): the data cannot "
+                                       "separate the direction{} (column-normalised units)",
+                                       sv[k] / sv[0], direction));
+    }
+  }
+  for (std::size_t a = 0; a < r.standard_error.size(); ++a) {
+    const ParameterState& p = job.parameters[static_cast<std::size_t>(free_index[a])];
+    const double v = r.estimate[static_cast<std::size_t>(free_index[a])];
+    const double span = p.upper - p.lower;
+    if (std::abs(v - p.lower) < 1e-6 * span || std::abs(v - p.upper) < 1e-6 * span)
+      r.warnings.push_back(fmt::format("{} = {} is at its {} bound; its standard error assumes an interior optimum",
+                                       p.info.name, format_value(v), std::abs(v - p.lower) < 1e-6 * span ? "lower" : "upper"));
+  }
+
+  // 5. Quality.
+  r.estimation_quality = evaluate_quality(job, job.estimation, theta);
+  r.validation_quality = evaluate_quality(job, job.validation, theta);
+  return r;
+}
+
+ParameterSet to_parameter_set(const FitJob& job, const FitResult& result) {
+  ParameterSet set;
+  set.model = job.model->parameter_set_model();
+  std::size_t a = 0;
+  for (std::size_t i = 0; i < job.parameters.size(); ++i) {
+    const ParameterState& p = job.parameters[i];
+    Parameter out;
+    out.name = p.info.name;
+    out.value = result.estimate.empty() ? p.value : result.estimate[i];
+    out.unit = p.info.unit;
+    out.free = p.free;
+    if (p.free) {
+      if (a < result.standard_error.size()) out.standard_error = result.standard_error[a];
+      out.lower = p.lower;
+      out.upper = p.upper;
+      ++a;
+    }
+    set.parameters.push_back(out);
+  }
+  set.effects = job.model->effects();
+  set.hydroid_version = HYDROID_VERSION;
+  set.created = iso_now();
+  for (const auto* list : {&job.estimation, &job.validation})
+    for (const auto& e : *list) set.datasets.push_back({e.path, e.sha256});
+  set.fit_configuration = job.configuration;
+  nlohmann::json q;
+  q["cost"] = result.cost;
+  q["initial_cost"] = result.initial_cost;
+  q["residuals"] = result.residuals;
+  q["free_parameters"] = result.free_count;
+  q["residual_variance"] = result.residual_variance;
+  q["solver"] = {{"termination", ceres::TerminationTypeToString(result.summary.termination_type)},
+                 {"iterations", result.summary.iterations.size()},
+                 {"residual_evaluations_per_iteration", result.residual_evaluations_per_iteration},
+                 {"jacobian_evaluations_per_iteration", result.jacobian_evaluations_per_iteration}};
+  q["global_stage"] = {{"method", result.global_method}, {"starts", result.starts.size()},
+                       {"evaluations", result.global_evaluations}};
+  if (!result.profile.empty()) {
+    nlohmann::json profile = nlohmann::json::array();
+    for (const auto& pt : result.profile) profile.push_back({pt.value, pt.cost});
+    q["profile"] = {{"parameter", result.profiled_parameter}, {"value_cost", profile}};
+  }
+  q["estimation"] = nlohmann::json::array();
+  for (const auto& row : result.estimation_quality) q["estimation"].push_back(quality::to_json(row));
+  q["validation"] = nlohmann::json::array();
+  for (const auto& row : result.validation_quality) q["validation"].push_back(quality::to_json(row));
+  q["warnings"] = result.warnings;
+  set.fit_quality = q;
+  nlohmann::json matrix = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < result.correlation.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index k = 0; k < result.correlation.cols(); ++k) row.push_back(result.correlation(i, k));
+    matrix.push_back(row);
+  }
+  set.correlation = {{"names", result.free_names}, {"matrix", matrix}};
+  return set;
+}
+
+std::string format_fit_summary(const FitJob& job, const FitResult& r) {
+  std::string out;
+  out += fmt::format("model {}  ({} experiment(s), {} residuals, {} free parameters)\n", job.model->name(),
+                     job.estimation.size(), r.residuals, r.free_count);
+  for (const auto& note : job.notes) out += "note: " + note + "\n";
+  if (!r.starts.empty()) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    int at_best = 0;
+    for (const auto& s : r.starts) {
+      lo = std::min(lo, s.cost);
+      hi = std::max(hi, s.cost);
+    }
+    for (const auto& s : r.starts) at_best += s.cost <= lo * (1.0 + 1e-3) + 1e-12 ? 1 : 0;
+    out += fmt::format("global stage: {}, {} start(s), {} cost evaluations; optima cost {:.6g} .. {:.6g}, {} within 0.1 % of the best\n",
+                       r.global_method, r.starts.size(), r.global_evaluations, lo, hi, at_best);
+    if (r.starts.size() > 1) {
+      out += "  spread of the start optima (min .. max):";
+      for (std::size_t i = 0; i < job.parameters.size(); ++i) {
+        if (!job.parameters[i].free) continue;
+        double a = std::numeric_limits<double>::infinity(), b = -a;
+        for (const auto& s : r.starts) {
+          a = std::min(a, s.optimum[i]);
+          b = std::max(b, s.optimum[i]);
+        }
+        out += fmt::format(" {} {:.4g}..{:.4g};", job.parameters[i].info.name, a, b);
+      }
+      out += "\n";
+    }
+  }
+  out += fmt::format("solver: {} after {} iterations, cost {:.6g} -> {:.6g} (start {:.6g}); {:.2f} residual and {:.2f} "
+                     "Jacobian evaluations per iteration\n",
+                     ceres::TerminationTypeToString(r.summary.termination_type),
+                     std::max<int>(0, static_cast<int>(r.summary.iterations.size()) - 1), r.summary.initial_cost,
+                     r.cost, r.initial_cost, r.residual_evaluations_per_iteration, r.jacobian_evaluations_per_iteration);
+  out += fmt::format("residual variance s^2 = 2 cost/(m - n) = {:.4g} (about 1 when the sigmas match the noise)\n",
+                     r.residual_variance);
+  if (!r.profile.empty()) {
+    out += "profile of " + r.profiled_parameter + " (value: cost):";
+    std::size_t best = 0;
+    for (std::size_t k = 0; k < r.profile.size(); ++k)
+      if (r.profile[k].cost < r.profile[best].cost) best = k;
+    const std::size_t from = best >= 4 ? best - 4 : 0, to = std::min(r.profile.size(), best + 5);
+    for (std::size_t k = from; k < to; ++k)
+      out += fmt::format(" {:.5g}:{:.5g}{}", r.profile[k].value, r.profile[k].cost, k == best ? "*" : "");
+    out += fmt::format("  ({} points)\n", r.profile.size());
+  }
+  out += fmt::format("\n  {:<26} {:>14} {:>12} {:>8} {:<8} {:>12} {:>12}\n", "parameter", "value", "std. error", "rel.",
+                     "unit", "start", "bounds");
+  std::size_t a = 0;
+  for (std::size_t i = 0; i < job.parameters.size(); ++i) {
+    const ParameterState& p = job.parameters[i];
+    if (p.free) {
+      const auto& se = r.standard_error[a++];
+      const double v = r.estimate[i];
+      out += fmt::format("  {:<26} {:>14.6g} {:>12} {:>8} {:<8} {:>12.4g} [{:.4g}, {:.4g}]\n", p.info.name, v,
+                         se ? fmt::format("{:.3g}", *se) : std::string("-"),
+                         se && v != 0.0 ? fmt::format("{:.2f}%", 100.0 * *se / std::abs(v)) : std::string("-"),
+                         p.info.unit, r.start[i], p.lower, p.upper);
+    } else {
+      out += fmt::format("  {:<26} {:>14.6g} {:>12} {:>8} {:<8}\n", p.info.name, r.estimate[i], "fixed", "", p.info.unit);
+    }
+  }
+  if (r.free_count > 1) {
+    out += "\n  correlation:\n";
+    for (Eigen::Index i = 0; i < r.correlation.rows(); ++i) {
+      out += fmt::format("  {:<26}", r.free_names[static_cast<std::size_t>(i)]);
+      for (Eigen::Index k = 0; k <= i; ++k) out += fmt::format(" {:+.2f}", r.correlation(i, k));
+      out += "\n";
+    }
+  }
+  out += "\n";
+  for (const auto& w : r.warnings) out += "warning: " + w + "\n";
+  if (!r.warnings.empty()) out += "\n";
+  out += quality::format_quality_table(r.estimation_quality, "fit quality, estimation data:");
+  if (!r.validation_quality.empty())
+    out += quality::format_quality_table(r.validation_quality, "fit quality, validation data:");
+  return out;
+}
+
+}  // namespace hydroid::fit

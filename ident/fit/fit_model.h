@@ -1,0 +1,113 @@
+#pragma once
+// What `hydroid fit` can fit: a model names its parameters (one table), the signals it predicts, the
+// experiment signals it needs, and adds Ceres residual blocks for one experiment and signal.
+//
+// The engine (ident/fit/fit_engine.h) owns ONE parameter block per fit, holding every parameter of
+// the model's table in scaled units z_i = theta_i / s_i (s_i = scale). Fixed entries are held by a
+// SubsetManifold, bounds are set in scaled units. Residual functors therefore read
+// theta_i = z_i * s_i (see ScaledParameters) and divide their residual by the noise sigma.
+
+#include <ceres/ceres.h>
+
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "ident/data/experiment.h"
+#include "ident/fit/json_locator.h"
+#include "models/core/parameter_info.h"
+
+namespace hydroid::fit {
+
+/// One row of a fit model's parameter table (owned strings: tables of variants are built at run time).
+struct FitParameter {
+  std::string name;         ///< as in configurations and parameter files
+  std::string symbol;       ///< notation of the source
+  std::string unit;         ///< SI
+  double default_value;     ///< SI start value (or fixed constant)
+  double lower;             ///< default fit bound, SI
+  double upper;             ///< default fit bound, SI
+  double scale;             ///< typical magnitude (> 0), solver units
+  std::string description;  ///< one line
+  bool default_free;        ///< free when a configuration does not say (false = fixed constant)
+};
+
+/// A component table row as a fit parameter (optionally renamed, e.g. "static_force_negative").
+FitParameter from_info(const ParameterInfo& info, bool default_free, const std::string& rename = "");
+
+/// theta_i = z_i * s_i, the bridge from the engine's scaled block to SI values inside functors.
+struct ScaledParameters {
+  std::vector<double> scale;
+  template <typename T>
+  T operator()(const T* z, int i) const {
+    return z[i] * T(scale[static_cast<std::size_t>(i)]);
+  }
+};
+
+struct ModelSignal {
+  std::string name;         ///< name used in the configuration's "signals"
+  std::string unit;         ///< SI
+  std::string description;
+};
+
+/// Measured and predicted values of one signal over one experiment (for quality metrics).
+struct SignalComparison {
+  std::vector<double> measured;
+  std::vector<double> predicted;
+  std::string input_name;    ///< the input the residual should be independent of ("" = none)
+  std::vector<double> input;
+};
+
+/// Where residuals go: the problem, the engine's block, the loss (may be null; the problem owns it).
+struct ResidualSink {
+  ceres::Problem* problem = nullptr;
+  double* block = nullptr;
+  ceres::LossFunction* loss = nullptr;
+  void add(ceres::CostFunction* cost) const { problem->AddResidualBlock(cost, loss, block); }
+};
+
+class FitModel {
+ public:
+  virtual ~FitModel() = default;
+  virtual std::string name() const = 0;
+  /// The parameter table; its order is the order of the engine's block.
+  virtual const std::vector<FitParameter>& parameters() const = 0;
+  virtual std::vector<ModelSignal> signals() const = 0;
+  /// Experiment signals needed to predict `signal`: each entry lists alternatives (any one suffices,
+  /// a "+"-joined entry means all of them, e.g. {"F", "pA+pB"}).
+  virtual std::vector<std::vector<std::string>> required_inputs(const std::string& signal) const = 0;
+  /// Adds the residual blocks of `signal` in `experiment`; residuals are multiplied by `weight`/`sigma`.
+  virtual void add_residuals(const Experiment& experiment, const std::string& signal, double weight_over_sigma,
+                             const ScaledParameters& scaling, const ResidualSink& sink) const = 0;
+  /// Measured and predicted `signal` at SI parameters `theta` (table order).
+  virtual SignalComparison compare(const Experiment& experiment, const std::string& signal,
+                                   const std::vector<double>& theta) const = 0;
+  /// Parameters searched by an outer 1-D profile (grid, then a finer grid around the best) instead of
+  /// by Ceres, because the cost is not smooth in them (e.g. a sampled pure delay).
+  virtual std::vector<std::string> profiled_parameters() const { return {}; }
+  /// Effect switches to record in the parameter file.
+  virtual std::map<std::string, bool> effects() const { return {}; }
+  /// Name of the model written to the parameter file ("friction", "valve_dynamics", ...).
+  virtual std::string parameter_set_model() const { return name(); }
+};
+
+/// Builds the model `name` with its configuration `options` (the config's "options" object;
+/// `locator` and `pointer` locate it for errors). Throws InputError for an unknown name (suggesting
+/// the nearest) or bad options.
+std::unique_ptr<FitModel> make_fit_model(const std::string& name, const nlohmann::json& options,
+                                         const JsonLocator& locator, const std::string& name_pointer,
+                                         const std::string& options_pointer);
+
+/// Names accepted by make_fit_model, with a one-line description each.
+std::vector<std::pair<std::string, std::string>> fit_model_names();
+
+/// The candidate nearest to `name` by edit distance ("" if none is reasonably close).
+std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates);
+
+/// Central-difference derivative of x over time t (one-sided at the ends), for signals a model may
+/// derive when they are not recorded (e.g. acceleration from velocity).
+std::vector<double> differentiate(const std::vector<double>& t, const std::vector<double>& x);
+
+}  // namespace hydroid::fit

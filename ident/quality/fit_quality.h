@@ -1,0 +1,69 @@
+#pragma once
+// Fit-quality metrics of one predicted signal against its measurement, the table a person reads at a
+// glance, and the JSON stored as a parameter file's "fit_quality".
+//
+// Definitions (y measured, yh predicted, e = y - yh, N samples, ybar = mean(y)):
+//   RMSE      = sqrt(sum e^2 / N)
+//   NRMSE     = RMSE / (max(y) - min(y))                     (range-normalised; 0 = perfect)
+//   fit %     = 100 (1 - ||e|| / ||y - ybar||)                (MATLAB System Identification Toolbox,
+//                                                               `compare`; 100 = perfect, can be < 0)
+//   R^2       = 1 - sum e^2 / sum (y - ybar)^2
+//   max |e|   = max_k |e_k|
+//   whiteness: r_e(k) = sum_t (e_t - ebar)(e_{t+k} - ebar) / sum_t (e_t - ebar)^2 for lags k = 1..25;
+//              each within the 99 % band +-2.576/sqrt(N) of a white sequence. The residual counts as
+//              white when at most one of the 25 lags lies outside (each lag leaves the band with 1 %
+//              probability for white noise, so 0 or 1 excursions are expected).
+//   independence of input u: r_eu(k) = sum_t (e_t - ebar)(u_{t-k} - ubar) / sqrt(sum (e-ebar)^2 sum (u-ubar)^2)
+//              for k = -25..25, same band; independent when at most one of the 51 lags lies outside.
+// Residual tests only say something when samples are not oversampled far beyond the dynamics; they
+// are reported, never used to reject a fit.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace hydroid::quality {
+
+struct QualityOptions {
+  int max_lag = 25;           ///< lags 1..max_lag for whiteness, -max_lag..max_lag for cross-correlation
+  double band_z = 2.576;      ///< 99 % two-sided normal quantile
+  int allowed_excursions = 1; ///< lags outside the band still accepted as "white"/"independent"
+};
+
+struct SignalQuality {
+  std::string experiment;  ///< experiment path (or label)
+  std::string signal;      ///< signal name
+  std::string unit;        ///< SI unit of the signal
+  std::size_t samples = 0;
+  double rmse = 0.0;           ///< [unit]
+  double nrmse = 0.0;          ///< [-]
+  double fit_percent = 0.0;    ///< [%]
+  double r_squared = 0.0;      ///< [-]
+  double max_abs_error = 0.0;  ///< [unit]
+  // Residual whiteness.
+  double band = 0.0;                 ///< 2.576/sqrt(N)
+  double max_autocorrelation = 0.0;  ///< max_k |r_e(k)|, k = 1..max_lag
+  int autocorrelation_outside = 0;   ///< lags outside the band
+  bool white = false;
+  // Residual vs input.
+  std::string input;                   ///< input signal used ("" = none tested)
+  double max_cross_correlation = 0.0;  ///< max_k |r_eu(k)|
+  int cross_correlation_outside = 0;
+  bool independent = false;
+};
+
+/// Metrics of `predicted` against `measured` (same length >= 2); `input` may be empty.
+SignalQuality compute_signal_quality(const std::vector<double>& measured, const std::vector<double>& predicted,
+                                     const std::vector<double>& input, const QualityOptions& options = {});
+
+/// Normalised autocorrelation r(k), k = 0..max_lag, of x (mean removed).
+std::vector<double> autocorrelation(const std::vector<double>& x, int max_lag);
+/// Normalised cross-correlation r_xy(k), k = -max_lag..max_lag (index k + max_lag), of x_t and y_{t-k}.
+std::vector<double> cross_correlation(const std::vector<double>& x, const std::vector<double>& y, int max_lag);
+
+/// Fixed-width table, one row per signal, with a title line.
+std::string format_quality_table(const std::vector<SignalQuality>& rows, const std::string& title);
+
+nlohmann::json to_json(const SignalQuality& q);
+
+}  // namespace hydroid::quality
