@@ -156,7 +156,7 @@ RawTable read_csv_table(const std::string& path) {
     }
     split(line, fields);
     if (fields.size() != width) {
-      throw InputError({path, line_number, static_cast<int>(std::min(fields.size(), width + 1))},
+      throw InputError({path, line_number, static_cast<int>(std::min(fields.size(), width) + 1)},
                        "ragged row: expected " + std::to_string(width) + " fields (as in the header, line " +
                            std::to_string(table.header_line) + "), found " + std::to_string(fields.size()));
     }

@@ -1,0 +1,167 @@
+// The data contract for MATLAB .mat input: files written here with libmatio's own API (v5, and
+// v7.3 where matio was built with HDF5), in the layout of the seed report's valve data
+// (a struct data1 with fields SpoolPOS, QA, ...).
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <matio.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ident/core/input_error.h"
+#include "ident/data/experiment.h"
+#include "tests/data/temp_files.h"
+
+namespace hydroid {
+namespace {
+
+using ::testing::HasSubstr;
+using testing_data::temp_dir;
+using testing_data::write_temp;
+
+struct Field {
+  std::string name;
+  std::vector<double> values;
+};
+
+matvar_t* vector_var(const Field& f) {
+  size_t dims[2] = {f.values.size(), 1};
+  // matio copies the data (no MAT_F_DONT_COPY_DATA).
+  return Mat_VarCreate(f.name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims,
+                       const_cast<double*>(f.values.data()), 0);
+}
+
+/// Writes structs (name -> fields) and top-level vectors; returns false if matio cannot create `version`.
+bool write_mat(const std::string& path, mat_ft version, const std::vector<std::pair<std::string, std::vector<Field>>>& structs,
+               const std::vector<Field>& vectors = {}) {
+  std::filesystem::remove(path);
+  mat_t* file = Mat_CreateVer(path.c_str(), nullptr, version);
+  if (file == nullptr) return false;
+  for (const auto& [name, fields] : structs) {
+    std::vector<const char*> names;
+    for (const auto& f : fields) names.push_back(f.name.c_str());
+    size_t dims[2] = {1, 1};
+    matvar_t* s = Mat_VarCreateStruct(name.c_str(), 2, dims, names.data(), static_cast<unsigned>(names.size()));
+    for (const auto& f : fields) Mat_VarSetStructFieldByName(s, f.name.c_str(), 0, vector_var(f));
+    EXPECT_EQ(Mat_VarWrite(file, s, MAT_COMPRESSION_NONE), 0);
+    Mat_VarFree(s);
+  }
+  for (const auto& f : vectors) {
+    matvar_t* v = vector_var(f);
+    EXPECT_EQ(Mat_VarWrite(file, v, MAT_COMPRESSION_NONE), 0);
+    Mat_VarFree(v);
+  }
+  Mat_Close(file);
+  return true;
+}
+
+std::vector<Field> valve_fields(std::size_t n) {
+  Field t{"t", {}}, spool{"SpoolPOS", {}}, qa{"QA", {}};
+  for (std::size_t i = 0; i < n; ++i) {
+    t.values.push_back(0.001 * static_cast<double>(i));
+    spool.values.push_back(-1.0 + 2.0 * static_cast<double>(i) / static_cast<double>(n - 1));
+    qa.values.push_back(30.0 * spool.values.back());  // l/min
+  }
+  return {t, spool, qa};
+}
+
+std::string message_of(const std::string& path, const LoadOptions& options = {}) {
+  try {
+    load_experiment(path, options);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "<no error>";
+}
+
+void expect_valve_struct_loads(const std::string& path) {
+  const std::string sidecar = std::filesystem::path(path).replace_extension(".json").string();
+  write_temp(std::filesystem::path(sidecar).filename().string(),
+             R"({"description": "valve flow sweep", "units": {"QA": "l/min"}, "columns": {"SpoolPOS": "x", "QA": "qA"}})");
+  const Experiment e = load_experiment(path);
+  ASSERT_EQ(e.size(), 101u);
+  EXPECT_TRUE(e.uniform_sampling);
+  EXPECT_NEAR(e.sample_period, 0.001, 1e-15);
+  EXPECT_EQ(e.description, "valve flow sweep");
+  EXPECT_EQ(e.header_line, 0);
+  const Signal* x = e.find("x");
+  ASSERT_NE(x, nullptr);
+  EXPECT_EQ(x->source_column, "data1.SpoolPOS");
+  EXPECT_EQ(x->values.front(), -1.0);
+  EXPECT_EQ(x->values.back(), 1.0);
+  const Signal* q = e.find("qA");
+  ASSERT_NE(q, nullptr);
+  EXPECT_EQ(q->file_unit, "l/min");
+  EXPECT_NEAR(q->values.back(), 30.0 / 60000.0, 1e-18);  // 30 l/min = 5e-4 m^3/s, factor exact to 1 ulp
+  EXPECT_EQ(e.time_column, "t");
+}
+
+TEST(MatLoader, Version5StructLikeTheReportsValveData) {
+  const std::string path = (temp_dir() / "valve_v5.mat").string();
+  ASSERT_TRUE(write_mat(path, MAT_FT_MAT5, {{"data1", valve_fields(101)}}));
+  expect_valve_struct_loads(path);
+}
+
+TEST(MatLoader, Version73ViaHdf5) {
+  const std::string path = (temp_dir() / "valve_v73.mat").string();
+  if (!write_mat(path, MAT_FT_MAT73, {{"data1", valve_fields(101)}})) {
+    GTEST_SKIP() << "this libmatio was built without HDF5 (Mat_CreateVer(MAT_FT_MAT73) returned NULL)";
+  }
+  expect_valve_struct_loads(path);
+}
+
+TEST(MatLoader, TopLevelVectorsWithTimeNamedTime) {
+  const std::string path = (temp_dir() / "vectors.mat").string();
+  ASSERT_TRUE(write_mat(path, MAT_FT_MAT5, {},
+                        {{"time", {0.0, 0.5, 1.0}}, {"pA", {1e5, 2e5, 3e5}}, {"theta_deg", {0.0, 90.0, 180.0}}}));
+  LoadOptions options;
+  options.column_map["theta_deg"] = "theta";
+  options.units["theta_deg"] = "deg";
+  const Experiment e = load_experiment(path, options);
+  EXPECT_EQ(e.time_column, "time");
+  EXPECT_EQ(e.time[2], 1.0);
+  EXPECT_EQ(e.find("pA")->values[1], 2e5);
+  EXPECT_NEAR(e.find("theta")->values[2], std::acos(-1.0), 1e-15);
+}
+
+TEST(MatLoader, SeveralStructsNeedMatVariable) {
+  const std::string path = (temp_dir() / "two_structs.mat").string();
+  ASSERT_TRUE(write_mat(path, MAT_FT_MAT5, {{"data1", valve_fields(11)}, {"data2", valve_fields(21)}}));
+  const std::string message = message_of(path);
+  EXPECT_THAT(message, HasSubstr("two_structs.mat: the file holds several struct variables (data1, data2)"));
+  EXPECT_THAT(message, HasSubstr("--mat-variable"));
+  LoadOptions options;
+  options.mat_variable = "data2";
+  EXPECT_EQ(load_experiment(path, options).size(), 21u);
+  options.mat_variable = "data9";
+  EXPECT_THAT(message_of(path, options), HasSubstr("two_structs.mat: no variable 'data9'"));
+}
+
+TEST(MatLoader, BadContentsAreNamedByFieldAndElement) {
+  const std::string unequal = (temp_dir() / "unequal.mat").string();
+  ASSERT_TRUE(write_mat(unequal, MAT_FT_MAT5, {{"data1", {{"t", {0, 1, 2}}, {"QA", {1, 2}}}}}));
+  EXPECT_THAT(message_of(unequal), HasSubstr("unequal.mat: data1.QA: 2 elements, expected 3 (as data1.t)"));
+
+  const std::string no_time = (temp_dir() / "no_time.mat").string();
+  ASSERT_TRUE(write_mat(no_time, MAT_FT_MAT5, {{"data1", {{"SpoolPOS", {0, 1}}, {"QA", {1, 2}}}}}));
+  EXPECT_THAT(message_of(no_time), HasSubstr("no_time.mat: no time vector: expected a field or variable named 't' or 'time'"));
+
+  const std::string nan = (temp_dir() / "nan.mat").string();
+  ASSERT_TRUE(write_mat(nan, MAT_FT_MAT5, {{"data1", {{"t", {0, 1, 2}}, {"QA", {1, std::nan(""), 2}}}}}));
+  EXPECT_THAT(message_of(nan), HasSubstr("nan.mat: data1.QA(2): non-finite value"));
+
+  const std::string backwards = (temp_dir() / "backwards.mat").string();
+  ASSERT_TRUE(write_mat(backwards, MAT_FT_MAT5, {{"data1", {{"t", {0, 2, 1}}, {"QA", {1, 2, 3}}}}}));
+  EXPECT_THAT(message_of(backwards),
+              HasSubstr("backwards.mat: time not strictly increasing (element 3 of data1.t): t = 1 s after t = 2 s"));
+
+  const std::string not_mat = write_temp("not_really.mat", "t,u\n0,1\n");
+  EXPECT_THAT(message_of(not_mat), HasSubstr("not_really.mat: not a MATLAB .mat file"));
+  EXPECT_THAT(message_of((temp_dir() / "absent.mat").string()), HasSubstr("absent.mat: cannot open data file"));
+}
+
+}  // namespace
+}  // namespace hydroid
