@@ -68,7 +68,8 @@ nlohmann::json to_json(const Experiment& e, const ExperimentSummary& s) {
     }
     signals.push_back({{"name", sig.name}, {"column", sig.source_column}, {"file_unit", sig.file_unit},
                        {"si_unit", sig.si_unit}, {"min", sig.min}, {"max", sig.max}, {"mean", sig.mean},
-                       {"std", sig.std}, {"constant", sig.constant}, {"clipping", clips}});
+                       {"std", sig.std}, {"constant", sig.constant}, {"clipping", clips},
+                       {"outside_range", sig.outside_range}});
   }
   out["signals"] = signals;
   nlohmann::json gaps = nlohmann::json::array();
@@ -138,6 +139,15 @@ void print_text(const Experiment& e, const ExperimentSummary& s, std::ostream& o
     if (sig.constant) constants += (constants.empty() ? "" : ", ") + sig.name + " = " + num(sig.min);
   }
   out << "  constant:  " << (constants.empty() ? "none" : constants) << "\n";
+  bool any_range = false;
+  for (const auto& sig : s.signals) {
+    if (!sig.outside_range) continue;
+    out << "  range:     " << sig.name << " leaves its contract range [" << num(sig.range_lower) << ", "
+        << num(sig.range_upper) << "]: min " << num(sig.min) << ", max " << num(sig.max)
+        << " (normalise it, e.g. --unit COLUMN=% for a percentage)\n";
+    any_range = true;
+  }
+  if (!any_range) out << "  range:     ok\n";
 }
 
 std::function<int()> setup(CLI::App& app) {

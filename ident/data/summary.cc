@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ident/data/units.h"
+
 namespace hydroid {
 namespace {
 
@@ -82,6 +84,11 @@ ExperimentSummary summarize(const Experiment& experiment) {
       for (double value : v) squares += (value - s.mean) * (value - s.mean);
       s.std = std::sqrt(squares / static_cast<double>(v.size()));
       s.constant = s.min == s.max;
+      if (const StandardSignal* standard = find_standard_signal(s.name); standard && standard->bounded) {
+        s.range_lower = standard->lower;
+        s.range_upper = standard->upper;
+        s.outside_range = s.min < standard->lower || s.max > standard->upper;
+      }
       if (!s.constant) {
         for (const bool at_max : {false, true}) {
           ClipFinding finding = runs_at(v, t, at_max ? s.max : s.min, at_max);

@@ -4,7 +4,8 @@
 //  - gaps:     a time step larger than 1.5 x the median step;
 //  - clipping: a signal sitting at its exact minimum or maximum for runs of >= 3 consecutive samples
 //              that together make >= 0.5 % of the samples (sensor or amplifier saturation);
-//  - constant: a signal with min == max (carries no information for a fit).
+//  - constant: a signal with min == max (carries no information for a fit);
+//  - range:    a standard signal with a contract range (u, x in [-1, 1]) that leaves it.
 
 #include <cstddef>
 #include <string>
@@ -39,6 +40,8 @@ struct SignalSummary {
   double std = 0.0;        ///< population standard deviation (divides by N)
   bool constant = false;   ///< min == max
   std::vector<ClipFinding> clipping;  ///< at most two: minimum, maximum
+  bool outside_range = false;  ///< a bounded standard signal (u, x) leaves [range_lower, range_upper]
+  double range_lower = 0.0, range_upper = 0.0;
 };
 
 struct Gap {

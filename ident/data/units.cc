@@ -52,8 +52,8 @@ std::string known_unit_names() {
 const std::vector<StandardSignal>& standard_signals() {
   static const std::vector<StandardSignal> table = {
       {"t", "s", "time, strictly increasing (first CSV column)"},
-      {"u", "1", "valve command, normalised to [-1, 1]"},
-      {"x", "1", "valve spool position, normalised to [-1, 1]"},
+      {"u", "1", "valve command, normalised to [-1, 1]", true, -1.0, 1.0},
+      {"x", "1", "valve spool position, normalised to [-1, 1]", true, -1.0, 1.0},
       {"pS", "Pa", "supply pressure"},
       {"pT", "Pa", "tank (return) pressure"},
       {"pA", "Pa", "pressure in chamber / port A"},

@@ -30,6 +30,9 @@ struct StandardSignal {
   std::string name;         ///< e.g. "pA"
   std::string si_unit;      ///< e.g. "Pa"; "1" = dimensionless
   std::string description;  ///< e.g. "pressure in chamber A"
+  bool bounded = false;     ///< the contract fixes a range (u, x: normalised to [-1, 1])
+  double lower = 0.0;       ///< range, SI; only if bounded
+  double upper = 0.0;
 };
 
 /// The standard signal names of the data contract (README "Data contract").

@@ -94,6 +94,17 @@ TEST(Summary, ClippingNeedsHalfAPercentOfSamples) {
   }
 }
 
+TEST(Summary, NormalisedSignalsOutsideTheirRangeAreFlagged) {
+  Experiment e;
+  e.time = {0.0, 1.0, 2.0};
+  e.signals = {{"x", "spool", "", {-0.5, 1.2, 0.0}, "1", 0.0}, {"u", "u", "", {-1.0, 1.0, 0.0}, "1", 0.0},
+               {"pA", "pA", "", {-5.0, 5.0, 0.0}, "Pa", 0.0}};
+  const ExperimentSummary s = summarize(e);
+  EXPECT_TRUE(s.signals[0].outside_range);   // 1.2 > 1
+  EXPECT_FALSE(s.signals[1].outside_range);  // exactly at the bounds is inside
+  EXPECT_FALSE(s.signals[2].outside_range);  // pressures have no contract range
+}
+
 struct CommandRun {
   int exit_code;
   std::string output;
@@ -125,6 +136,7 @@ TEST(InspectCommand, TextOutputShowsSamplingSignalsAndFindings) {
   EXPECT_THAT(r.output, HasSubstr("gaps:      1 step(s) > 1.5 x median step 0.001 s: 0.002 s after t = 0.005 s"));
   EXPECT_THAT(r.output, HasSubstr("clipping:  u sits at its max 1 in 1 run(s) of >= 3 samples, 3 samples (30 %), first at t = 0.002 s"));
   EXPECT_THAT(r.output, HasSubstr("constant:  c = 5"));
+  EXPECT_THAT(r.output, HasSubstr("range:     ok"));
 }
 
 TEST(InspectCommand, JsonOutputCarriesTheSameValues) {
