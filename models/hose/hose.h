@@ -1,0 +1,125 @@
+#pragma once
+// Hose between a valve port and a cylinder chamber: one hydraulic volume (pressure build-up through
+// the effective bulk modulus) followed by one orifice (the hose's flow resistance), report §"Hoses"
+// (Fig. 11-12: "2 volume and 2 orifice blocks ... one volume and one orifice block acts as a hose to
+// port A and the other to port B"). One HoseParams per cylinder line.
+//
+// Governing equations:
+//
+//   dp_h/dt = (B_h / V_h) · (q_in - q_out)                         volume (continuity, constant B_h, V_h)
+//   q_out   = K_h · ssqrt(p_h - p_c),  ssqrt(dp) = dp / (dp^2 + dp_t^2)^(1/4)      orifice
+//
+// p_h: pressure in the hose volume; q_in: flow from the valve port into the hose; p_c: pressure at the
+// downstream (cylinder) end; q_out: flow out of the hose into the cylinder chamber.
+//
+// B_h is an EFFECTIVE bulk modulus: oil compressibility in series with the radial expansion of the hose
+// wall (1/B_h = 1/B_oil + 1/B_wall), typically 0.3-1 GPa for reinforced rubber hoses against ~1.5 GPa
+// for oil. K_h follows from the pressure loss at a nominal flow: K_h = Q_n / sqrt(dp_n). The signed
+// square root is regularised like the valve orifices (laminar below dp_t = 1e3 Pa, relative error
+// < 0.25 (dp_t/dp)^2 above it); dp_t is smaller than at the valve because hose drops are small.
+//
+// Schematic (port 1 = valve side, port 2 = cylinder side; positive flow from 1 to 2):
+//
+//    valve port --q_in-->  [ volume V_h, p_h ]  --[ orifice K_h ]--q_out--> cylinder chamber (p_c)
+//        (1)                                                                     (2)
+//
+// Values: the report gives no hose data in the extracted text; the defaults are assumed for a mid-size
+// excavator arm line: 3 m of 3/4" (19 mm) hose, V_h = pi/4 0.019^2 3 = 8.5e-4 m^3, B_h = 7e8 Pa, and
+// a loss of 2 bar at 100 L/min (K_h = 1.667e-3 / sqrt(2e5) = 3.727e-6 m^3/(s Pa^0.5)).
+
+#include <array>
+#include <cmath>
+
+#include "models/core/parameter_info.h"
+#include "models/numerics/smooth.h"
+
+namespace hydroid {
+
+// ----------------------------------------------------------------------------------------------
+// Declarations
+// ----------------------------------------------------------------------------------------------
+
+/// Hose parameters (SI). Order of fields = kHoseParameterTable.
+template <typename T>
+struct HoseParams {
+  T volume;            ///< V_h [m^3], > 0; hose volume; assumed (3 m of 19 mm hose)
+  T bulk_modulus;      ///< B_h [Pa], > 0; effective bulk modulus of oil and hose wall; assumed
+  T flow_coefficient;  ///< K_h [m^3/(s Pa^0.5)], > 0; hose resistance q = K_h ssqrt(dp); assumed
+  /// dp_t [Pa], FIXED numerical constant: laminar transition pressure of the orifice's signed_sqrt.
+  double laminar_transition_pressure = 1.0e3;
+};
+
+inline constexpr std::array<ParameterInfo, 4> kHoseParameterTable{{
+    {"volume", "V_h", "m^3", 8.5e-4, 1e-6, 1e-2, 1e-3, "assumed (3 m of 19 mm hose; report gives no data)",
+     "oil volume of the hose"},
+    {"bulk_modulus", "B_h", "Pa", 7.0e8, 1e7, 2.0e9, 1e9, "assumed (reinforced rubber hose, effective)",
+     "effective bulk modulus of oil and hose wall"},
+    {"flow_coefficient", "K_h", "m^3/(s Pa^0.5)", 3.727e-6, 1e-8, 1e-3, 3.727e-6,
+     "assumed (2 bar at 100 L/min)", "flow resistance of the hose, q = K_h sqrt(dp)"},
+    {"laminar_transition_pressure", "dp_t", "Pa", 1.0e3, 1.0e3, 1.0e3, 1.0e3,
+     "numerical constant (signed_sqrt width), fixed", "pressure below which the hose loss is laminar-like"},
+}};
+
+template <typename T>
+HoseParams<T> default_hose_params();
+
+/// dp_h/dt [Pa/s] = B_h / V_h (q_in - q_out).
+template <typename T>
+T hose_pressure_rate(const T& q_in, const T& q_out, const HoseParams<T>& p);
+
+/// Orifice flow from the hose volume (p_h) to the downstream end (p_c) [m^3/s].
+template <typename T>
+T hose_outflow(const T& p_h, const T& p_c, const HoseParams<T>& p);
+
+/// Pressure drop p_h - p_c [Pa] that carries the flow q through the hose orifice (inverse of
+/// hose_outflow for the regularised law; used for consistent initial states). A fixed 30 Newton
+/// steps on the monotone signed_sqrt (concave for dp > 0, so the iterates approach the root from
+/// one side) from the turbulent (|dp| > dp_t) or laminar estimate; no convergence test, so the Jet
+/// derivative is that of the converged root (implicit-function derivative).
+template <typename T>
+T hose_pressure_drop(const T& q, const HoseParams<T>& p);
+
+// ----------------------------------------------------------------------------------------------
+// Implementation
+// ----------------------------------------------------------------------------------------------
+
+template <typename T>
+HoseParams<T> default_hose_params() {
+  HoseParams<T> p;
+  p.volume = T(kHoseParameterTable[0].default_value);
+  p.bulk_modulus = T(kHoseParameterTable[1].default_value);
+  p.flow_coefficient = T(kHoseParameterTable[2].default_value);
+  p.laminar_transition_pressure = kHoseParameterTable[3].default_value;
+  return p;
+}
+
+template <typename T>
+T hose_pressure_rate(const T& q_in, const T& q_out, const HoseParams<T>& p) {
+  return p.bulk_modulus / p.volume * (q_in - q_out);
+}
+
+template <typename T>
+T hose_outflow(const T& p_h, const T& p_c, const HoseParams<T>& p) {
+  return p.flow_coefficient * signed_sqrt(T(p_h - p_c), p.laminar_transition_pressure);
+}
+
+template <typename T>
+T hose_pressure_drop(const T& q, const HoseParams<T>& p) {
+  using std::abs;
+  using std::sqrt;
+  const double dpt = p.laminar_transition_pressure;
+  const T r = q / p.flow_coefficient;  // target signed_sqrt(dp) [Pa^0.5]
+  // Start: turbulent inverse r|r| where that is beyond the transition, laminar r sqrt(dp_t) otherwise.
+  T dp = r * abs(r);
+  if (abs(dp) < T(dpt)) dp = r * T(sqrt(dpt));
+  for (int i = 0; i < 30; ++i) {
+    // s(dp) = dp (dp^2 + dpt^2)^(-1/4);  s'(dp) = (dp^2/2 + dpt^2) (dp^2 + dpt^2)^(-5/4) > 0.
+    const T w = dp * dp + T(dpt * dpt);
+    const T s = dp / sqrt(sqrt(w));
+    const T ds = (T(0.5) * dp * dp + T(dpt * dpt)) / (w * sqrt(sqrt(w)));
+    dp = dp - (s - r) / ds;
+  }
+  return dp;
+}
+
+}  // namespace hydroid
