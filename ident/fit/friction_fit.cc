@@ -1,5 +1,6 @@
 #include "ident/fit/friction_fit.h"
 
+#include "models/cylinder/differential_cylinder.h"
 #include "models/friction/friction.h"
 
 namespace hydroid::fit {
@@ -7,6 +8,7 @@ namespace {
 
 // Block layout. Symmetric:  Fs Fc vs b | m F0 A_A A_B             (8)
 //               Asymmetric: Fs+ Fc+ vs+ b+ Fs- Fc- vs- b- | m F0 A_A A_B   (12)
+// F_h = hydraulic_force(pA, pB) of models/cylinder/differential_cylinder.h when F is not recorded.
 constexpr int kFrictionCoefficients = 4;
 
 template <bool kAsymmetric>
@@ -41,7 +43,13 @@ class FrictionForceBalanceResidual {
   template <typename T>
   T measured_friction(const T* z) const {
     const ScaledParameters& s = *scaling_;
-    const T hydraulic = has_force_ ? T(force_) : T(p_a_) * s(z, Layout::kAreaA) - T(p_b_) * s(z, Layout::kAreaB);
+    T hydraulic = T(force_);
+    if (!has_force_) {
+      DifferentialCylinderParams<T> cylinder{};
+      cylinder.area_A = s(z, Layout::kAreaA);
+      cylinder.area_B = s(z, Layout::kAreaB);
+      hydraulic = hydraulic_force(T(p_a_), T(p_b_), cylinder);
+    }
     return hydraulic - s(z, Layout::kMass) * T(a_) - T(load_) - s(z, Layout::kOffset);
   }
 
@@ -93,10 +101,9 @@ class FrictionForceBalanceModel final : public FitModel {
                       "moving mass reduced to the piston (fixed 0 = neglected)", false});
     table_.push_back({"force_offset", "F_0", "N", 0.0, -1.0e5, 1.0e5, 1.0e3,
                       "constant force: sensor offset or constant load", false});
-    table_.push_back({"piston_area_a", "A_A", "m^2", 7.854e-3, 1.0e-6, 1.0, 1.0e-3,
-                      "piston area, chamber A (used when F is computed from pA, pB)", false});
-    table_.push_back({"piston_area_b", "A_B", "m^2", 4.712e-3, 1.0e-6, 1.0, 1.0e-3,
-                      "annulus area, chamber B (used when F is computed from pA, pB)", false});
+    // Piston areas from the cylinder's table (used only when F is computed from pA, pB).
+    table_.push_back(from_info(kDifferentialCylinderParameterTable[0], false));
+    table_.push_back(from_info(kDifferentialCylinderParameterTable[1], false));
   }
 
   std::string name() const override { return "friction_force_balance"; }

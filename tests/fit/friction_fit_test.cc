@@ -1,0 +1,327 @@
+// Friction from the force balance: recovery of static, Coulomb, viscous friction, Stribeck velocity,
+// moving mass and force offset from pressures with noise, quantisation and offset.
+//
+// Truth path: the piston velocity is an analytic multi-sine v(t) with analytic acceleration a(t); the
+// chamber pressures are solved from the exact balance pA·A_A - pB·A_B = m a + F_f(v) + F_0 at the true
+// velocity, then corrupted (noise, 1 kPa ADC steps); the fit sees a noisy velocity and acceleration.
+// Only the friction map itself is shared with the fit (it is the law under test).
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "fit_test_support.h"
+#include "ident/fit/fit_config.h"
+#include "ident/fit/fit_engine.h"
+#include "models/cylinder/differential_cylinder.h"
+#include "models/friction/friction.h"
+
+namespace hydroid::fit {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::add_signal;
+using testing::make_experiment;
+
+constexpr double kAreaA = 7.854e-3, kAreaB = 5.027e-3;
+constexpr double kPressureSigma = 20e3;  // Pa per transducer
+// Force noise of pA·A_A - pB·A_B: sqrt((20 kPa·A_A)^2 + (20 kPa·A_B)^2) = 186 N (quantisation of
+// 1 kPa adds (1 kPa)^2/12 per sensor, negligible).
+const double kForceSigma = std::hypot(kPressureSigma * kAreaA, kPressureSigma * kAreaB);
+
+struct FrictionTruth {
+  double Fs = 1200.0, Fc = 800.0, vs = 0.02, b = 3000.0;   // positive (or symmetric) branch
+  double Fs_n = 1500.0, Fc_n = 950.0, vs_n = 0.03, b_n = 2000.0;  // negative branch (asymmetric)
+  double m = 150.0, F0 = 400.0;
+};
+
+double true_friction(double v, const FrictionTruth& t, bool asymmetric) {
+  FrictionParams<double> pos{t.Fs, t.Fc, t.vs, t.b};
+  if (!asymmetric) return friction_force(v, pos);
+  FrictionParams<double> neg{t.Fs_n, t.Fc_n, t.vs_n, t.b_n};
+  return friction_force(v, AsymmetricFrictionParams<double>{pos, neg});
+}
+
+/// Velocity: sum of two sines (amplitudes in m/s, frequencies in Hz).
+Experiment friction_experiment(const std::string& label, const FrictionTruth& truth, bool asymmetric, unsigned seed,
+                               double amp1, double f1, double amp2, double f2, double duration = 8.0) {
+  const std::vector<double> t = testing::uniform_time(duration, 2e-3);
+  testing::Sensor pa_sensor(seed, kPressureSigma, 1e3), pb_sensor(seed + 1, kPressureSigma, 1e3);
+  testing::Sensor v_sensor(seed + 2, 2e-5), a_sensor(seed + 3, 0.01);
+  std::vector<double> v, a, pA, pB;
+  const double w1 = 2 * M_PI * f1, w2 = 2 * M_PI * f2;
+  for (const double tk : t) {
+    const double vk = amp1 * std::sin(w1 * tk) + amp2 * std::sin(w2 * tk + 0.3);
+    const double ak = amp1 * w1 * std::cos(w1 * tk) + amp2 * w2 * std::cos(w2 * tk + 0.3);
+    const double force = truth.m * ak + true_friction(vk, truth, asymmetric) + truth.F0;
+    const double pb = 2.0e6 + 0.5e6 * std::sin(0.7 * tk);
+    const double pa = (force + pb * kAreaB) / kAreaA;
+    v.push_back(v_sensor(vk));
+    a.push_back(a_sensor(ak));
+    pA.push_back(pa_sensor(pa));
+    pB.push_back(pb_sensor(pb));
+  }
+  Experiment e = make_experiment(label, t);
+  add_signal(e, "v", v);
+  add_signal(e, "a", a);
+  add_signal(e, "pA", pA);
+  add_signal(e, "pB", pB);
+  return e;
+}
+
+std::string symmetric_config(const std::string& global, const FrictionTruth& start_from, double factor) {
+  (void)start_from;
+  return R"({
+  "model": "friction_force_balance",
+  "experiments": [{"path": "friction_estimation.csv"}],
+  "validation": [{"path": "friction_validation.csv"}],
+  "free": {
+    "static_force": {"start": )" + std::to_string(1200.0 * factor) + R"(, "lower": 0, "upper": 5000},
+    "coulomb_force": {"start": )" + std::to_string(800.0 * factor) + R"(, "lower": 0, "upper": 5000},
+    "stribeck_velocity": {"start": )" + std::to_string(0.02 * factor) + R"(, "lower": 0.001, "upper": 0.2},
+    "viscous_coefficient": {"start": )" + std::to_string(3000.0 * factor) + R"(, "lower": 0, "upper": 20000},
+    "moving_mass": {"start": )" + std::to_string(150.0 * factor) + R"(, "lower": 0, "upper": 1000},
+    "force_offset": {"start": )" + std::to_string(400.0 * factor) + R"(, "lower": -3000, "upper": 3000}
+  },
+  "fixed": {"area_A": 7.854e-3, "area_B": 5.027e-3},
+  "signals": {"friction_force": {"sigma": )" + std::to_string(kForceSigma) + R"(}},
+  "global": )" + global + R"(
+})";
+}
+
+FitJob symmetric_job(const std::string& global, double factor) {
+  const FrictionTruth truth;
+  const FitConfig config = parse_fit_config(symmetric_config(global, truth, factor), "friction_fit.json");
+  std::vector<Experiment> est{friction_experiment("friction_estimation.csv", truth, false, 11, 0.12, 0.4, 0.04, 1.7)};
+  std::vector<Experiment> val{friction_experiment("friction_validation.csv", truth, false, 23, 0.08, 0.25, 0.06, 1.1)};
+  return prepare_fit(config, std::move(est), std::move(val));
+}
+
+std::vector<double> truth_vector(const FitJob& job, const FrictionTruth& t) {
+  std::vector<double> theta = job.values();
+  theta[job.index("static_force")] = t.Fs;
+  theta[job.index("coulomb_force")] = t.Fc;
+  theta[job.index("stribeck_velocity")] = t.vs;
+  theta[job.index("viscous_coefficient")] = t.b;
+  theta[job.index("moving_mass")] = t.m;
+  theta[job.index("force_offset")] = t.F0;
+  return theta;
+}
+
+TEST(FrictionFit, RecoversSymmetricMapFromNearStart) {
+  const FrictionTruth truth;
+  const FitJob job = symmetric_job(R"({"method": "none"})", 1.1);
+  const FitResult r = run_fit(job);
+  testing::print_quality(job, r, "friction_symmetric");
+  ASSERT_TRUE(r.success) << r.message;
+  // k = 4 sigma: a 4-sigma excursion of one of six parameters happens with probability < 4e-4.
+  // Percentages: what 8 s of data at 186 N force noise determine (sigma ~0.2-3 %), with margin.
+  testing::expect_recovered(job, r, "static_force", truth.Fs, 4.0, 0.05);
+  testing::expect_recovered(job, r, "coulomb_force", truth.Fc, 4.0, 0.03);
+  testing::expect_recovered(job, r, "stribeck_velocity", truth.vs, 4.0, 0.15);
+  testing::expect_recovered(job, r, "viscous_coefficient", truth.b, 4.0, 0.10);
+  testing::expect_recovered(job, r, "moving_mass", truth.m, 4.0, 0.10);
+  testing::expect_recovered(job, r, "force_offset", truth.F0, 4.0, 0.10);
+  EXPECT_LE(r.cost, evaluate_cost(job, truth_vector(job, truth)));
+  // sigma matches the noise: s^2 = 2 cost/(m - n) within 10 % of 1 (m ~ 4000: sd of s^2 ~ 2 %).
+  EXPECT_NEAR(r.residual_variance, 1.0, 0.1);
+  ASSERT_EQ(r.validation_quality.size(), 1u);
+  // Validation floor: the friction signal spans ~+-1.5 kN against 186 N noise, so the best possible
+  // fit % is ~80; 70 % leaves room for the validation set's different velocity content.
+  EXPECT_GT(r.validation_quality[0].fit_percent, 70.0);
+  EXPECT_TRUE(r.estimation_quality[0].white);
+}
+
+TEST(FrictionFit, PoorStartConvergesWithMultistart) {
+  const FrictionTruth truth;
+  // Every start a factor of 3 off the truth (within the bounds).
+  const FitJob job = symmetric_job(R"({"method": "multistart", "starts": 12, "seed": 5})", 3.0);
+  const FitResult r = run_fit(job);
+  testing::print_quality(job, r, "friction_poor_start");
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.starts.size(), 13u);  // the given start plus 12 Latin-hypercube starts
+  testing::expect_recovered(job, r, "static_force", truth.Fs, 4.0, 0.05);
+  testing::expect_recovered(job, r, "coulomb_force", truth.Fc, 4.0, 0.03);
+  testing::expect_recovered(job, r, "stribeck_velocity", truth.vs, 4.0, 0.15);
+  EXPECT_LE(r.cost, evaluate_cost(job, truth_vector(job, truth)));
+}
+
+TEST(FrictionFit, PoorStartConvergesWithNlopt) {
+  const FrictionTruth truth;
+  const FitJob job =
+      symmetric_job(R"({"method": "nlopt", "algorithm": "G_MLSL_LDS", "max_evaluations": 3000, "local": "ceres"})", 3.0);
+  const FitResult r = run_fit(job);
+  testing::print_quality(job, r, "friction_nlopt");
+  ASSERT_TRUE(r.success) << r.message;
+  testing::expect_recovered(job, r, "static_force", truth.Fs, 4.0, 0.05);
+  testing::expect_recovered(job, r, "coulomb_force", truth.Fc, 4.0, 0.03);
+  EXPECT_LE(r.cost, evaluate_cost(job, truth_vector(job, truth)));
+}
+
+std::string asymmetric_config(bool offset_free) {
+  return R"({
+  "model": "friction_force_balance", "options": {"variant": "asymmetric"},
+  "experiments": [{"path": "asym.csv"}],
+  "free": {"static_force_positive": {"start": 1000}, "coulomb_force_positive": {"start": 700},
+           "stribeck_velocity_positive": {"start": 0.015}, "viscous_coefficient_positive": {"start": 2500},
+           "static_force_negative": {"start": 1300}, "coulomb_force_negative": {"start": 900},
+           "stribeck_velocity_negative": {"start": 0.025}, "viscous_coefficient_negative": {"start": 2500})" +
+         std::string(offset_free ? R"(, "force_offset": {"start": 300}}, "fixed": {"moving_mass": 150.0},)"
+                                 : R"(}, "fixed": {"moving_mass": 150.0, "force_offset": 400.0},)") +
+         R"(
+  "signals": {"friction_force": {"sigma": )" + std::to_string(kForceSigma) + "}}}";
+}
+
+TEST(FrictionFit, RecoversAsymmetricMap) {
+  const FrictionTruth truth;
+  // Offset known (calibrated load cell): extension and retraction levels separate cleanly.
+  const FitJob job = prepare_fit(parse_fit_config(asymmetric_config(false), "asym.json"),
+                                 {friction_experiment("asym.csv", truth, true, 31, 0.12, 0.4, 0.04, 1.7, 12.0)}, {});
+  const FitResult r = run_fit(job);
+  testing::print_quality(job, r, "friction_asymmetric");
+  ASSERT_TRUE(r.success) << r.message;
+  testing::expect_recovered(job, r, "static_force_positive", truth.Fs, 4.0, 0.05);
+  testing::expect_recovered(job, r, "coulomb_force_positive", truth.Fc, 4.0, 0.05);
+  testing::expect_recovered(job, r, "stribeck_velocity_positive", truth.vs, 4.0, 0.15);
+  testing::expect_recovered(job, r, "static_force_negative", truth.Fs_n, 4.0, 0.05);
+  testing::expect_recovered(job, r, "coulomb_force_negative", truth.Fc_n, 4.0, 0.05);
+  testing::expect_recovered(job, r, "viscous_coefficient_negative", truth.b_n, 4.0, 0.15);
+}
+
+TEST(FrictionFit, AsymmetricLevelsWithFreeOffsetAreFlaggedAsCorrelated) {
+  // F_0 shifts both branches' levels up while (F_c+ - F_c-)/2 shifts them apart: only the Stribeck
+  // shape separates an offset from an asymmetry, so the engine must name the correlated pair.
+  const FitJob job = prepare_fit(parse_fit_config(asymmetric_config(true), "asym.json"),
+                                 {friction_experiment("asym.csv", FrictionTruth{}, true, 31, 0.12, 0.4, 0.04, 1.7, 12.0)},
+                                 {});
+  const FitResult r = run_fit(job);
+  ASSERT_TRUE(r.success) << r.message;
+  bool named = false;
+  for (const auto& w : r.warnings) named = named || (w.find("nearly unidentifiable") != std::string::npos &&
+                                                     w.find("force_offset") != std::string::npos);
+  EXPECT_TRUE(named) << "no correlation warning naming force_offset";
+}
+
+// ---- configuration errors ------------------------------------------------------------------------
+
+std::string config_with(const std::string& free, const std::string& extra = "") {
+  return R"({
+  "model": "friction_force_balance",
+  "experiments": [{"path": "e.csv"}],
+  "free": )" + free + R"(,
+  "signals": {"friction_force": {"sigma": 186.0}})" + extra + "\n}";
+}
+
+FitJob prepare(const std::string& text, Experiment e) {
+  return prepare_fit(parse_fit_config(text, "bad.json"), {std::move(e)}, {});
+}
+
+Experiment small_experiment() {
+  return friction_experiment("e.csv", FrictionTruth{}, false, 3, 0.1, 0.5, 0.0, 1.0, 2.0);
+}
+
+TEST(FrictionFitConfig, UnknownParameterSuggestsNearest) {
+  try {
+    prepare(config_with(R"({"static_forse": {}})"), small_experiment());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bad.json:4:28: at /free/static_forse"));
+    EXPECT_THAT(e.what(), HasSubstr("/free/static_forse"));
+    EXPECT_THAT(e.what(), HasSubstr("did you mean \"static_force\""));
+  }
+}
+
+TEST(FrictionFitConfig, UnknownSignalSuggestsNearest) {
+  const std::string text = R"({"model": "friction_force_balance", "experiments": ["e.csv"],
+    "free": {"coulomb_force": {}}, "signals": {"friction_forces": {"sigma": 1}}})";
+  try {
+    prepare(text, small_experiment());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/signals/friction_forces"));
+    EXPECT_THAT(e.what(), HasSubstr("did you mean \"friction_force\""));
+  }
+}
+
+TEST(FrictionFitConfig, BoundsExcludingStartAreRejected) {
+  EXPECT_THROW(
+      {
+        try {
+          parse_fit_config(config_with(R"({"coulomb_force": {"start": 900, "lower": 0, "upper": 500}})"), "bad.json");
+        } catch (const InputError& e) {
+          EXPECT_THAT(e.what(), HasSubstr("/free/coulomb_force/upper"));
+          EXPECT_THAT(e.what(), HasSubstr("bounds exclude the start value"));
+          throw;
+        }
+      },
+      InputError);
+  // Start from the table default (Fs = 8 kN) outside explicit bounds: caught in prepare_fit.
+  try {
+    prepare(config_with(R"({"static_force": {"upper": 5000}})"), small_experiment());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/free/static_force"));
+    EXPECT_THAT(e.what(), HasSubstr("bounds exclude the start value"));
+  }
+}
+
+TEST(FrictionFitConfig, ParameterTheDataCannotInformIsRejected) {
+  // Actuator force F recorded: the piston areas do not enter the residual.
+  Experiment e = small_experiment();
+  std::vector<double> force(e.size(), 1000.0);
+  add_signal(e, "F", force);
+  try {
+    prepare(config_with(R"({"coulomb_force": {"start": 800}, "area_A": {}})"), std::move(e));
+    FAIL() << "no error";
+  } catch (const InputError& err) {
+    EXPECT_THAT(err.what(), HasSubstr("/free/area_A"));
+    EXPECT_THAT(err.what(), HasSubstr("the data cannot inform free parameter \"area_A\""));
+  }
+  // Mass free but zero acceleration recorded.
+  Experiment still = small_experiment();
+  for (auto& s : still.signals)
+    if (s.name == "a") std::fill(s.values.begin(), s.values.end(), 0.0);
+  try {
+    prepare(config_with(R"({"coulomb_force": {"start": 800}, "moving_mass": {"start": 10}})"), std::move(still));
+    FAIL() << "no error";
+  } catch (const InputError& err) {
+    EXPECT_THAT(err.what(), HasSubstr("the data cannot inform free parameter \"moving_mass\""));
+  }
+}
+
+TEST(FrictionFitConfig, MissingSignalIsNamed) {
+  Experiment e = small_experiment();
+  e.signals.erase(e.signals.begin());  // drop v
+  try {
+    prepare(config_with(R"({"coulomb_force": {"start": 800}})"), std::move(e));
+    FAIL() << "no error";
+  } catch (const InputError& err) {
+    EXPECT_THAT(err.what(), HasSubstr("/experiments/0"));
+    EXPECT_THAT(err.what(), HasSubstr("lacks signal v"));
+  }
+}
+
+TEST(FrictionFitConfig, UnknownKeysAndModelsSuggestNearest) {
+  try {
+    parse_fit_config(R"({"model": "friction_force_balance", "experiment": []})", "bad.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("did you mean \"experiments\""));
+  }
+  try {
+    prepare(R"({"model": "friction_force_balanse", "experiments": ["e.csv"]})", small_experiment());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bad.json:1:11: at /model"));
+    EXPECT_THAT(e.what(), HasSubstr("did you mean \"friction_force_balance\""));
+  }
+  try {
+    parse_fit_config("{\"model\": \"x\",\n  \"experiments\": [}", "bad.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bad.json:2:"));
+    EXPECT_THAT(e.what(), HasSubstr("not valid JSON"));
+  }
+}
+
+}  // namespace
+}  // namespace hydroid::fit
