@@ -35,11 +35,17 @@ TEST(PController, DerivativesMatchFiniteDifferences) {
     PControllerParams<T> q{in[2]};
     out[0] = p_controller_output(in[0], in[1], q);
   };
-  for (double e : {-0.5, -0.125, -0.1, 0.0, 0.05, 0.125, 0.3}) {
+  // |Kp e| <= 1.5: linear range and both corners. Deep in saturation (|Kp e| >> 1) the derivative is
+  // ~eps^2/(4 d^2) and its double value is rounding noise of smooth_positive; asserted small below.
+  for (double e : {-0.1875, -0.125, -0.1, 0.0, 0.05, 0.125, 0.1875}) {
     for (double kp : {-8.0, -2.0, 4.0}) {
       hydroid::testing::expect_derivatives_match<3>(f, {-1.0 + e, -1.0, kp}, {1e-2, 1e-2, 1.0}, 1, "e");
     }
   }
+  using J = ceres::Jet<double, 1>;
+  const J u = p_controller_output(J(-1.5), J(-1.0, 0), PControllerParams<J>{J(-8.0)});
+  EXPECT_TRUE(std::isfinite(u.v[0]));
+  EXPECT_LT(std::abs(u.v[0]), 1e-4);  // exact: Kp · eps^2/36 = 2.2e-5 at distance 3 from the corner
 }
 
 }  // namespace
