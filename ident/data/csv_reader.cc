@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string_view>
@@ -63,6 +64,10 @@ CellStatus parse_cell(std::string_view text, double& value) {
 }  // namespace
 
 std::string read_whole_file(const std::string& path, const std::string& what) {
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) {
+    throw InputError({path, 0, 0}, "is a directory; expected a " + what + " file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError({path, 0, 0}, "cannot open " + what + " file: " + std::strerror(errno));

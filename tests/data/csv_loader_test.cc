@@ -206,6 +206,17 @@ TEST(CsvLoader, RequireNamesFileSignalAndWhoNeedsIt) {
   }
 }
 
+TEST(CsvLoader, ADirectoryIsNotADataFile) {
+  const auto dir = testing_data::temp_dir() / "folder.csv";
+  std::filesystem::create_directories(dir);
+  try {
+    load_experiment(dir.string());
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("folder.csv: is a directory; expected a data file"));
+  }
+}
+
 TEST(CsvLoader, UnknownExtensionIsRefused) {
   const std::string path = write_temp("data.xlsx", "t,u\n0,1\n");
   try {
