@@ -70,8 +70,8 @@ TEST(SystemDeclaration, ValidateFindsInconsistencies) {
   d.effects.push_back({Effect::coulomb_friction, {"friction.coulomb"}, ""});
   EXPECT_THAT(d.Validate(), HasSubstr("effect coulomb_friction names undeclared parameter friction.coulomb"));
   d = Oscillator::declaration();
-  d.states[1].name = "x";
-  EXPECT_THAT(d.Validate(), HasSubstr("duplicate state x"));
+  d.states[1].name = "y";
+  EXPECT_THAT(d.Validate(), HasSubstr("duplicate state y"));
 }
 
 TEST(EffectSet, NamesRoundTripAndUnsupportedEffectsAreListed) {
@@ -185,7 +185,7 @@ TEST(Rk4, DivergenceGuardReportsTimeAndStateInsteadOfNaN) {
       simulate_rk4(Oscillator(EffectSet{}), p.data(), InputSource<double>(table), time, {}, &out, x0);
   ASSERT_FALSE(status.ok);
   EXPECT_THAT(status.message, HasSubstr("diverged"));
-  EXPECT_TRUE(status.state == "x" || status.state == "v") << status.state;
+  EXPECT_TRUE(status.state == "y" || status.state == "v") << status.state;
   EXPECT_GT(status.time, 0.05);
   EXPECT_LT(status.time, 0.3);
   EXPECT_LT(out.samples(), time.size());

@@ -3,7 +3,7 @@
 // models/system/system.h exactly like the real systems (boom, actuator, table) do.
 //
 //   Oscillator: mass-spring-damper, force input F (optionally delayed by input.delay), analytic
-//     solutions known. States x [m], v [m/s]; outputs x, v, a.
+//     solutions known. States y [m], v [m/s]; outputs y, v, a (data contract names).
 //
 //   OilColumn: a stiff chamber + mass. Flow q (input "qA") into a chamber of volume V with
 //     bulk modulus B (B/V = 1e12 Pa/m^3) and a leakage orifice K_l to tank; the chamber
@@ -30,9 +30,9 @@ class Oscillator {
       SystemDeclaration d;
       d.name = "oscillator";
       d.description = "mass on a spring and damper, force input (test toy)";
-      d.states = {{"x", "m", 1e-2, "position"}, {"v", "m/s", 1e-1, "velocity"}};
+      d.states = {{"y", "m", 1e-2, "position"}, {"v", "m/s", 1e-1, "velocity"}};
       d.inputs = {{"F", "N", "applied force"}};
-      d.outputs = {{"x", "m", "position"}, {"v", "m/s", "velocity"}, {"a", "m/s^2", "acceleration"}};
+      d.outputs = {{"y", "m", "position"}, {"v", "m/s", "velocity"}, {"a", "m/s^2", "acceleration"}};
       d.parameters = {
           {"load.mass", "m", "kg", 10.0, 0.1, 1e4, 10.0, "assumed", "moving mass"},
           {"load.stiffness", "k", "N/m", 1e4, 0.0, 1e9, 1e4, "assumed", "spring rate"},
@@ -83,10 +83,10 @@ class OilColumn {
       d.name = "oil_column";
       d.description = "stiff oil chamber driving a mass-spring (test toy)";
       d.states = {{"pA", "Pa", 1e6, "chamber pressure"},
-                  {"x", "m", 1e-2, "piston position"},
+                  {"y", "m", 1e-2, "piston position"},
                   {"v", "m/s", 1e-1, "piston velocity"}};
       d.inputs = {{"qA", "m^3/s", "flow into the chamber"}};
-      d.outputs = {{"pA", "Pa", "chamber pressure"}, {"x", "m", "position"}, {"v", "m/s", "velocity"}};
+      d.outputs = {{"pA", "Pa", "chamber pressure"}, {"y", "m", "position"}, {"v", "m/s", "velocity"}};
       d.parameters = {
           {"chamber.bulk_over_volume", "B/V", "Pa/m^3", 1e12, 1e9, 1e15, 1e12, "assumed", "oil stiffness B/V"},
           {"chamber.leakage", "K_l", "m^3/(s Pa)", 1e-7, 0.0, 1e-5, 1e-7, "assumed", "laminar leakage to tank"},
