@@ -111,7 +111,7 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
   RawTable table;
   if (ext == ".mat") {
     table = data_detail::read_mat_table(path, options.mat_variable);
-  } else if (ext == ".csv" || ext == ".txt") {
+  } else if (ext == ".csv") {
     table = data_detail::read_csv_table(path);
   } else {
     if (!std::filesystem::exists(path)) {

@@ -91,6 +91,17 @@ TEST(CsvLoader, SidecarUnitsAndColumnsConvertToSi) {
   near(e.require("u", "test")[0], 0.5);
 }
 
+TEST(CsvLoader, AFirstColumnWithAnotherNameCanBeMappedToTime) {
+  const std::string path = write_temp("time_named.csv", "time,u\n0,1\n0.5,2\n");
+  LoadOptions options;
+  options.column_map["time"] = "t";
+  const Experiment e = load_experiment(path, options);
+  EXPECT_EQ(e.time_column, "time");
+  EXPECT_EQ(e.time[1], 0.5);
+  ASSERT_EQ(e.signals.size(), 1u);
+  EXPECT_EQ(e.signals[0].name, "u");
+}
+
 TEST(CsvLoader, OptionsOverrideTheSidecar) {
   const std::string path = write_temp("override.csv", "t,p1,p2\n0,1,2\n1,3,4\n");
   write_temp("override.json", R"({"units": {"p1": "bar"}, "columns": {"p1": "pA", "p2": "pB"}})");

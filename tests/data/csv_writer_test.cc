@@ -68,6 +68,31 @@ TEST(CsvWriter, WriteThenLoadGivesIdenticalValues) {
   }
 }
 
+// The size the performance note in the contract is about: 20 s at 2 kHz, time + 9 signals
+// (400 010 values). No timing assert; this checks the whole-buffer parser at scale.
+TEST(CsvWriter, TwentySecondsAtTwoKilohertzRoundTrips) {
+  Experiment e;
+  const int n = 40001;
+  e.time.resize(n);
+  for (int i = 0; i < n; ++i) e.time[i] = i / 2000.0;
+  for (int k = 1; k <= 9; ++k) {
+    Signal s{"s" + std::to_string(k), "", "", std::vector<double>(n), "", 0.0};
+    for (int i = 0; i < n; ++i) s.values[i] = 1e5 * std::sin(k * e.time[i]) + k;
+    e.signals.push_back(std::move(s));
+  }
+  const std::string path = (testing_data::temp_dir() / "large.csv").string();
+  CsvWriteOptions options;
+  options.force = true;
+  write_csv(path, e, options);
+  const Experiment loaded = load_experiment(path);
+  ASSERT_EQ(loaded.size(), static_cast<std::size_t>(n));
+  EXPECT_TRUE(loaded.uniform_sampling);
+  EXPECT_NEAR(loaded.sample_period, 5e-4, 1e-15);
+  ASSERT_EQ(loaded.signals.size(), 9u);
+  EXPECT_EQ(loaded.signals[8].values, e.signals[8].values);
+  EXPECT_EQ(loaded.time, e.time);
+}
+
 TEST(CsvWriter, ExistingFileNeedsForce) {
   const Experiment e = awkward_experiment();
   const std::string path = (testing_data::temp_dir() / "exists.csv").string();
