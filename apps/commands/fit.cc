@@ -1,0 +1,125 @@
+// hydroid fit CONFIG.json [-o PARAMS.json] [--report DIR] [--quiet] [--force] [--list-models]
+// Time-domain fit with Ceres (ident/fit/fit_engine.h): validates the configuration against the model
+// and the data before any work (exit 2 naming file:line:column and the JSON pointer), runs the
+// global stage, the local solve and the uncertainty analysis, prints the summary (parameters with
+// standard errors, warnings, quality on estimation and validation data) and writes the parameter
+// file. A fit that fails exits 3 with the reason.
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "apps/command_registry.h"
+#include "ident/core/run_failure.h"
+#include "ident/fit/fit_config.h"
+#include "ident/fit/fit_engine.h"
+#include "ident/io/output_file.h"
+#include "ident/params/parameter_set.h"
+#include "ident/report/report_builder.h"
+#include "ident/report/html_report.h"
+
+namespace hydroid {
+namespace {
+
+struct FitArgs {
+  std::string config;
+  std::string output;
+  std::string report;
+  bool quiet = false;
+  bool force = false;
+  bool list_models = false;
+};
+
+std::string default_output(const std::string& config) {
+  std::filesystem::path p(config);
+  return (p.parent_path() / (p.stem().string() + ".params.json")).string();
+}
+
+void write_fit_report(const fit::FitJob& job, const fit::FitResult& result, const ParameterSet& set,
+                      const std::string& dir, bool force) {
+  ReportData report;
+  report.title = "hydroid fit: " + job.model->name();
+  report.kind = ReportKind::kFit;
+  report.summary = fit::format_fit_summary(job, result);
+  report.parameters = set.parameters;
+  report.correlation_names = result.free_names;
+  for (Eigen::Index i = 0; i < result.correlation.rows(); ++i) {
+    std::vector<double> row;
+    for (Eigen::Index k = 0; k < result.correlation.cols(); ++k) row.push_back(result.correlation(i, k));
+    report.correlation_matrix.push_back(row);
+  }
+  auto add = [&](const std::vector<Experiment>& list, ExperimentRole role) {
+    for (const auto& e : list)
+      for (const auto& s : job.signals) {
+        const fit::SignalComparison c = job.model->compare(e, s.name, result.estimate);
+        if (c.measured.size() != e.time.size()) continue;
+        TimeSeriesComparison t;
+        t.experiment = e.path;
+        t.role = role;
+        t.signal = s.name;
+        for (const auto& ms : job.model->signals())
+          if (ms.name == s.name) t.unit = ms.unit;
+        t.t = e.time;
+        t.measured = c.measured;
+        t.simulated = c.predicted;
+        std::vector<NamedSeries> inputs;
+        if (!c.input_name.empty()) inputs.push_back({c.input_name, c.input});
+        add_comparison(report, std::move(t), inputs);
+      }
+  };
+  add(job.estimation, ExperimentRole::kEstimation);
+  add(job.validation, ExperimentRole::kValidation);
+  report.provenance.datasets = set.datasets;
+  report.provenance.configuration = set.fit_configuration;
+  ReportOptions options;
+  options.force = force;
+  write_report(report, dir, options);
+}
+
+int run_fit_command(const FitArgs& args) {
+  if (args.list_models) {
+    for (const auto& [name, description] : fit::fit_model_names()) std::cout << name << "  " << description << "\n";
+    return 0;
+  }
+  if (args.config.empty()) throw InputError("hydroid fit: a configuration file is required (hydroid fit CONFIG.json)");
+  const fit::FitConfig config = fit::read_fit_config(args.config);
+  const std::string output = args.output.empty() ? default_output(args.config) : args.output;
+  check_may_write(output, args.force);
+  if (!args.report.empty() && std::filesystem::exists(args.report) && !args.force)
+    throw InputError(SourceLocation{args.report, 0, 0}, "report directory exists; use --force to replace it");
+
+  const fit::FitJob job = fit::prepare_fit(config);
+  fit::RunOptions options;
+  if (!args.quiet && isatty(STDOUT_FILENO)) options.progress = &std::cout;
+  const fit::FitResult result = fit::run_fit(job, options);
+  if (!result.success) throw RunFailure("fit of " + args.config + " failed: " + result.message);
+
+  const ParameterSet set = fit::to_parameter_set(job, result);
+  write_parameter_set(set, output, args.force);
+  if (args.quiet) {
+    for (const auto& w : result.warnings) std::cout << "warning: " << w << "\n";
+  } else {
+    std::cout << fit::format_fit_summary(job, result);
+  }
+  if (!args.report.empty()) write_fit_report(job, result, set, args.report, args.force);
+  std::cout << "wrote " << output << (args.report.empty() ? "" : " and report " + args.report) << "\n";
+  return 0;
+}
+
+std::function<int()> setup(CLI::App& app) {
+  auto args = std::make_shared<FitArgs>();
+  app.add_option("config", args->config, "fit configuration (JSON; README \"Fitting\")");
+  app.add_option("-o,--output", args->output, "parameter file to write (default: CONFIG stem + .params.json)");
+  app.add_option("--report", args->report, "also write an HTML report into this directory");
+  app.add_flag("--quiet", args->quiet, "no progress lines and no summary tables (warnings only)");
+  app.add_flag("--force", args->force, "replace an existing parameter file / report directory");
+  app.add_flag("--list-models", args->list_models, "list the models hydroid fit knows and exit");
+  return [args] { return run_fit_command(*args); };
+}
+
+const bool registered = register_command({"fit", "Fit model parameters to experiments (Ceres, time domain)", setup});
+
+}  // namespace
+}  // namespace hydroid
