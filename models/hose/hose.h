@@ -15,8 +15,12 @@
 // B_h is an EFFECTIVE bulk modulus: oil compressibility in series with the radial expansion of the hose
 // wall (1/B_h = 1/B_oil + 1/B_wall), typically 0.3-1 GPa for reinforced rubber hoses against ~1.5 GPa
 // for oil. K_h follows from the pressure loss at a nominal flow: K_h = Q_n / sqrt(dp_n). The signed
-// square root is regularised like the valve orifices (laminar below dp_t = 1e3 Pa, relative error
-// < 0.25 (dp_t/dp)^2 above it); dp_t is smaller than at the valve because hose drops are small.
+// square root is regularised like the valve orifices: laminar below dp_t = 0.5 bar, relative error
+// < 0.25 (dp_t/dp)^2 above it (1.6 % at the nominal 2 bar). dp_t also sets the stiffness of the
+// hose node: the laminar conductance K_h / sqrt(dp_t) with the hose capacitance V_h / B_h gives the
+// time constant V_h sqrt(dp_t) / (B_h K_h) = 7e-5 s, i.e. an eigenvalue of 1.4e4 1/s that bounds the
+// explicit step (RK4: h < 1.4e-4 s). A smaller dp_t is more exact but proportionally stiffer. (Hose
+// flow at small drops is in fact laminar, Hagen-Poiseuille, so the laminar region is not unphysical.)
 //
 // Schematic (port 1 = valve side, port 2 = cylinder side; positive flow from 1 to 2):
 //
@@ -46,7 +50,7 @@ struct HoseParams {
   T bulk_modulus;      ///< B_h [Pa], > 0; effective bulk modulus of oil and hose wall; assumed
   T flow_coefficient;  ///< K_h [m^3/(s Pa^0.5)], > 0; hose resistance q = K_h ssqrt(dp); assumed
   /// dp_t [Pa], FIXED numerical constant: laminar transition pressure of the orifice's signed_sqrt.
-  double laminar_transition_pressure = 1.0e3;
+  double laminar_transition_pressure = 5.0e4;
 };
 
 inline constexpr std::array<ParameterInfo, 4> kHoseParameterTable{{
@@ -56,7 +60,7 @@ inline constexpr std::array<ParameterInfo, 4> kHoseParameterTable{{
      "effective bulk modulus of oil and hose wall"},
     {"flow_coefficient", "K_h", "m^3/(s Pa^0.5)", 3.727e-6, 1e-8, 1e-3, 3.727e-6,
      "assumed (2 bar at 100 L/min)", "flow resistance of the hose, q = K_h sqrt(dp)"},
-    {"laminar_transition_pressure", "dp_t", "Pa", 1.0e3, 1.0e3, 1.0e3, 1.0e3,
+    {"laminar_transition_pressure", "dp_t", "Pa", 5.0e4, 5.0e4, 5.0e4, 5.0e4,
      "numerical constant (signed_sqrt width), fixed", "pressure below which the hose loss is laminar-like"},
 }};
 
