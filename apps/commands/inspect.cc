@@ -69,7 +69,7 @@ nlohmann::json to_json(const Experiment& e, const ExperimentSummary& s) {
     signals.push_back({{"name", sig.name}, {"column", sig.source_column}, {"file_unit", sig.file_unit},
                        {"si_unit", sig.si_unit}, {"min", sig.min}, {"max", sig.max}, {"mean", sig.mean},
                        {"std", sig.std}, {"constant", sig.constant}, {"clipping", clips},
-                       {"outside_range", sig.outside_range}});
+                       {"outside_range", sig.outside_range}, {"noise_std", sig.noise_std}});
   }
   out["signals"] = signals;
   nlohmann::json gaps = nlohmann::json::array();

@@ -86,7 +86,7 @@ RawTable read_csv_table(const std::string& path) {
 
   std::string_view rest(bytes);
   if (rest.substr(0, 3) == "\xEF\xBB\xBF") rest.remove_prefix(3);  // UTF-8 byte-order mark
-  if (is_blank(rest) || rest.find_first_not_of(" \t\r\n") == std::string_view::npos) {
+  if (rest.find_first_not_of(" \t\r\n") == std::string_view::npos) {
     throw InputError({path, 0, 0}, "empty file: expected optional '#' comment lines, a header row "
                                    "starting with 't', and numeric rows");
   }

@@ -4,6 +4,7 @@
 #include "ident/data/experiment.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

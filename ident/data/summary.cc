@@ -72,6 +72,7 @@ ExperimentSummary summarize(const Experiment& experiment) {
     s.source_column = signal.source_column;
     s.file_unit = signal.file_unit;
     s.si_unit = signal.si_unit;
+    s.noise_std = signal.noise_std;
     const auto& v = signal.values;
     if (!v.empty()) {
       const auto [lo, hi] = std::minmax_element(v.begin(), v.end());

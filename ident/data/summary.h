@@ -36,6 +36,7 @@ struct SignalSummary {
   std::string source_column;
   std::string file_unit;   ///< "" = none given
   std::string si_unit;     ///< "" = unknown
+  double noise_std = 0.0;  ///< from the sidecar's "noise", SI; 0 = not stated
   double min = 0.0, max = 0.0, mean = 0.0;
   double std = 0.0;        ///< population standard deviation (divides by N)
   bool constant = false;   ///< min == max

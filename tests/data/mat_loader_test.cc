@@ -140,6 +140,23 @@ TEST(MatLoader, SeveralStructsNeedMatVariable) {
   EXPECT_THAT(message_of(path, options), HasSubstr("two_structs.mat: no variable 'data9'"));
 }
 
+TEST(MatLoader, InspectCommandReadsAChosenStruct) {
+  const std::string path = (temp_dir() / "inspect_two.mat").string();
+  ASSERT_TRUE(write_mat(path, MAT_FT_MAT5, {{"data1", valve_fields(11)}, {"data2", valve_fields(21)}}));
+  const std::string command = std::string(HYDROID_BINARY) + " inspect " + path +
+                              " --mat-variable data2 --map SpoolPOS=x --unit QA=l/min 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[4096];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
+  EXPECT_EQ(pclose(pipe), 0) << output;
+  EXPECT_THAT(output, HasSubstr("samples:     21"));
+  EXPECT_THAT(output, HasSubstr("x     data2.SpoolPOS  1"));
+  EXPECT_THAT(output, HasSubstr("QA    data2.QA        l/min -> m^3/s  -0.0005       0.0005"));
+}
+
 TEST(MatLoader, BadContentsAreNamedByFieldAndElement) {
   const std::string unequal = (temp_dir() / "unequal.mat").string();
   ASSERT_TRUE(write_mat(unequal, MAT_FT_MAT5, {{"data1", {{"t", {0, 1, 2}}, {"QA", {1, 2}}}}}));
