@@ -41,6 +41,29 @@ std::string pad(const std::string& text, std::size_t width) {
   return text.size() >= width ? text + " " : text + std::string(width - text.size(), ' ');
 }
 
+/// Word-wraps `text` to lines of at most `width` characters; continuation lines start with `indent`.
+std::string wrap(const std::string& text, std::size_t width, const std::string& indent) {
+  std::string out;
+  std::size_t line_length = 0;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find(' ', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string word = text.substr(start, end - start);
+    if (line_length > 0 && line_length + 1 + word.size() > width) {
+      out += "\n" + indent;
+      line_length = 0;
+    } else if (line_length > 0) {
+      out += ' ';
+      ++line_length;
+    }
+    out += word;
+    line_length += word.size();
+    start = end + 1;
+  }
+  return out;
+}
+
 nlohmann::json to_json(const Experiment& e, const ExperimentSummary& s) {
   nlohmann::json out;
   out["file"] = e.path;
@@ -83,8 +106,9 @@ nlohmann::json to_json(const Experiment& e, const ExperimentSummary& s) {
 void print_text(const Experiment& e, const ExperimentSummary& s, std::ostream& out) {
   out << "file:        " << e.path << "\n";
   if (!e.sidecar_path.empty()) out << "sidecar:     " << e.sidecar_path << "\n";
-  if (!e.description.empty()) out << "description: " << e.description << "\n";
-  if (!e.rig.empty()) out << "rig:         " << e.rig << "\n";
+  const std::string indent(13, ' ');
+  if (!e.description.empty()) out << "description: " << wrap(e.description, 87, indent) << "\n";
+  if (!e.rig.empty()) out << "rig:         " << wrap(e.rig, 87, indent) << "\n";
   out << "sha256:      " << e.sha256 << "\n";
   out << "samples:     " << s.samples << "\n";
   out << "duration:    " << num(s.duration) << " s (t = " << num(s.t_start) << " .. " << num(s.t_end) << " s"
