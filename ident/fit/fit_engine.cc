@@ -652,12 +652,21 @@ ParameterSet to_parameter_set(const FitJob& job, const FitResult& result) {
     out.value = result.estimate.empty() ? p.value : result.estimate[i];
     out.unit = p.info.unit;
     out.free = p.free;
+    out.description = p.info.description;
     if (p.free) {
       if (a < result.standard_error.size()) out.standard_error = result.standard_error[a];
       out.lower = p.lower;
       out.upper = p.upper;
       ++a;
     }
+    set.parameters.push_back(out);
+  }
+  for (const auto& d : job.model->derived(result.estimate.empty() ? job.values() : result.estimate)) {
+    Parameter out;
+    out.name = d.name;
+    out.value = d.value;
+    out.unit = d.unit;
+    out.description = d.description;
     set.parameters.push_back(out);
   }
   set.effects = job.model->effects();

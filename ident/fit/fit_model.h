@@ -89,6 +89,18 @@ class FitModel {
   virtual std::vector<std::string> profiled_parameters() const { return {}; }
   /// Effect switches to record in the parameter file.
   virtual std::map<std::string, bool> effects() const { return {}; }
+  /// Quantities computed from the estimate that the parameter file should carry as fixed entries
+  /// (e.g. an opening table's values from its log-increments): name, value, unit, description.
+  struct Derived {
+    std::string name;
+    double value;
+    std::string unit;
+    std::string description;
+  };
+  virtual std::vector<Derived> derived(const std::vector<double>& theta) const {
+    (void)theta;
+    return {};
+  }
   /// Name of the model written to the parameter file ("friction", "valve_dynamics", ...).
   virtual std::string parameter_set_model() const { return name(); }
 };
