@@ -242,9 +242,10 @@ std::string two_panel_commands(const std::string& title, Range t_range, const st
   if (t_range.valid && t_range.hi > t_range.lo) {
     gp << "set xrange [" << data_number(t_range.lo) << ":" << data_number(t_range.hi) << "]\n";
   }
-  gp << "set label 1 " << gp_string(title) << " at screen 0.10, screen 0.965 left font \",11\"\n"
-     << "set key at screen 0.97, screen 0.99 right top horizontal\n"
-     << "set tmargin at screen 0.90\nset bmargin at screen 0.42\n"
+  // Title on the first row, the key on its own row below it, so neither covers the other or the data.
+  gp << "set label 1 " << gp_string(title) << " at screen 0.10, screen 0.972 left font \",11\"\n"
+     << "set key at screen 0.97, screen 0.955 right top horizontal samplen 3\n"
+     << "set tmargin at screen 0.885\nset bmargin at screen 0.42\n"
      << "set format x \"\"\n"
      << "set ylabel " << gp_string(upper_ylabel) << "\n"
      << "plot " << upper_plot << "\n"
@@ -430,8 +431,8 @@ class ReportBuilder {
     const std::string file = "\"data/" + plot.stem + ".dat\"";
     Range t_range;
     for (double t : c.t) t_range.add(t);
-    const std::string upper = file + " index 0 using 1:2 with lines lw 1.3 lc rgb \"#1f4e9c\" title \"measured\", " +
-                              file + " index 1 using 1:2 with lines lw 1.3 lc rgb \"#d62728\" title \"simulated\"";
+    const std::string upper = file + " index 0 using 1:2 with lines lw 3 lc rgb \"#7fa7df\" title \"measured\", " +
+                              file + " index 1 using 1:2 with lines lw 1.2 lc rgb \"#d62728\" title \"simulated\"";
     const std::string lower = any_finite(residual)
                                   ? file + " index 2 using 1:2 with lines lw 1 lc rgb \"#333333\" title \"measured - simulated\""
                                   : "0 with lines lc rgb \"#333333\" title \"no finite residual\"";
@@ -439,7 +440,7 @@ class ReportBuilder {
                                        label_with_unit("residual", unit));
     plot.alt = "measured and simulated " + c.signal + " of " + c.experiment + " with residual";
     plot.caption = "<b>" + html_escape(c.signal) + "</b> in <i>" + html_escape(c.experiment) + "</i> (" +
-                   to_string(c.role) + "): measured (blue) and simulated (red), residual below." +
+                   to_string(c.role) + "): measured (light blue, wide) and simulated (red), residual below." +
                    caption_note_decimated(decimated, c.t.size(), options_.plot_buckets);
     return plots_.add(std::move(plot));
   }
@@ -486,7 +487,7 @@ class ReportBuilder {
     Plot plot;
     plot.stem = plots_.next_stem("corr");
     plot.width = std::max(320, options_.image_width / 2);
-    plot.height = plot.width * 3 / 5;
+    plot.height = plot.width * 2 / 3;
     std::ostringstream dat;
     dat << "# lag k [samples], r(k), r(k) where outside the band (else NaN); band = " << data_number(band) << "\n";
     Range y;
@@ -509,7 +510,7 @@ class ReportBuilder {
     char band_title[64];
     std::snprintf(band_title, sizeof band_title, "%.0f %% band +/-%.3g", band_confidence_percent(c.band_z), band);
     std::ostringstream gp;
-    gp << "set title " << gp_string(c.experiment + " - " + name) << "\n"
+    gp << "set label 1 " << gp_string(c.experiment + " - " + name) << " at screen 0.5, screen 0.965 center\n"
        << "set xrange [" << k_min - 0.5 << ":" << k_max + 0.5 << "]\n"
        << "set yrange [" << data_number(y.lo - margin) << ":" << data_number(y.hi + margin) << "]\n"
        << "set xlabel " << gp_string(c.sample_period > 0.0
@@ -517,17 +518,18 @@ class ReportBuilder {
                                           : std::string("lag k [samples]"))
        << "\n"
        << "set ylabel " << gp_string(cross ? "cross-correlation r_eu [-]" : "autocorrelation r_ee [-]") << "\n"
-       << "set key top right\n"
+       << "set key at screen 0.5, screen 0.925 center top horizontal samplen 2 font \",9\"\n"
+       << "set tmargin at screen 0.84\n"
        << "set xzeroaxis lt 1 lc rgb \"#888888\"\n"
        << "band = " << data_number(band) << "\n"
        << "set samples 2\n"
        << "plot " << file << " using 1:2 with impulses lw 2 lc rgb \"#1f4e9c\" title \"r(k)\", "
-       << file << " using 1:3 with points pt 7 ps 0.7 lc rgb \"#d62728\" title \"outside band\", "
+       << file << " using 1:3 with points pt 7 ps 0.7 lc rgb \"#d62728\" notitle, "
        << "band with lines dt 2 lw 1.5 lc rgb \"#d62728\" title " << gp_string(band_title) << ", "
        << "-band with lines dt 2 lw 1.5 lc rgb \"#d62728\" notitle\n";
     plot.commands = gp.str();
     plot.alt = name;
-    plot.caption = html_escape(c.experiment) + ": " + html_escape(name) + ".";
+    plot.caption = html_escape(c.experiment) + ": " + html_escape(name) + "; red dots: outside the band.";
     return plots_.add(std::move(plot));
   }
 
@@ -876,7 +878,7 @@ class ReportBuilder {
     Range t_range;
     for (double t : c.t) t_range.add(t);
     const std::string upper =
-        file + " index 0 using 1:2 with lines lw 1.3 lc rgb \"#1f4e9c\" title \"measured\", " + file +
+        file + " index 0 using 1:2 with lines lw 3 lc rgb \"#7fa7df\" title \"measured\", " + file +
         " index 1 using 1:2 with lines lw 1.3 lc rgb \"#ff7f0e\" dt 2 title " + gp_string(c.before_label) + ", " +
         file + " index 2 using 1:2 with lines lw 1.3 lc rgb \"#2ca02c\" title " + gp_string(c.after_label);
     const std::string lower =
@@ -886,7 +888,7 @@ class ReportBuilder {
                                        label_with_unit("residual", unit));
     plot.alt = "validation " + c.signal + " before and after";
     plot.caption = "<b>" + html_escape(c.signal) + "</b> in <i>" + html_escape(c.experiment) +
-                   "</i>: measured (blue), " + html_escape(c.before_label) + " (orange, dashed) and " +
+                   "</i>: measured (light blue, wide), " + html_escape(c.before_label) + " (orange, dashed) and " +
                    html_escape(c.after_label) + " (green); residuals below." +
                    caption_note_decimated(decimated, n, options_.plot_buckets);
     return plots_.add(std::move(plot));

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "ident/core/input_error.h"
-#include "ident/report/correlation.h"
+#include "ident/quality/fit_quality.h"
 
 namespace hydroid {
 namespace {
@@ -48,7 +48,7 @@ void add_residual_correlations(ReportData& report, const std::string& experiment
   auto_plot.signal = signal;
   auto_plot.samples = e.size();
   auto_plot.sample_period = sample_period;
-  auto_plot.values = normalised_autocorrelation(e, max_lag);
+  auto_plot.values = quality::autocorrelation(e, max_lag);
   for (int k = 0; k <= max_lag; ++k) auto_plot.lags.push_back(k);
   report.correlations.push_back(std::move(auto_plot));
 
@@ -64,7 +64,7 @@ void add_residual_correlations(ReportData& report, const std::string& experiment
     cross.input = input.name;
     cross.samples = e.size();
     cross.sample_period = sample_period;
-    cross.values = normalised_cross_correlation(e, finite_or_zero(input.values), max_lag);
+    cross.values = quality::cross_correlation(e, finite_or_zero(input.values), max_lag);
     for (int k = -max_lag; k <= max_lag; ++k) cross.lags.push_back(k);
     report.correlations.push_back(std::move(cross));
   }

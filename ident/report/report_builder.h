@@ -16,9 +16,11 @@ struct NamedSeries {
   std::vector<double> values;
 };
 
-/// Appends to `report.correlations` the residual's autocorrelation at lags 0..max_lag and its
-/// cross-correlation with each input at lags -max_lag..max_lag (ident/report/correlation.h), with
-/// the 99 % band ±2.576/sqrt(N). Throws InputError if an input's length differs from the residual's.
+/// Appends to `report.correlations` the residual's normalised autocorrelation at lags 0..max_lag and
+/// its cross-correlation with each input at lags -max_lag..max_lag (quality::autocorrelation and
+/// quality::cross_correlation, ident/quality/fit_quality.h: positive lag = residual after the input),
+/// with the 99 % band ±2.576/sqrt(N). Non-finite residual or input samples count as 0 (the mean of a
+/// white residual), which biases |r| low by the fraction of such samples. Throws InputError if an input's length differs from the residual's.
 void add_residual_correlations(ReportData& report, const std::string& experiment,
                                const std::string& signal, const std::vector<double>& residual,
                                const std::vector<NamedSeries>& inputs, double sample_period,
