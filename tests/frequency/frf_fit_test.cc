@@ -1,0 +1,189 @@
+// Recovery of the appendix parameters from FRFs estimated on time-domain data: pink-noise command
+// to the LINEAR actuator of the appendix (state-space model from the component equations,
+// actuator_simulation.h; parameters in the range of Table 2), sensor noise on every measured
+// channel, Welch FRFs, then (a) valve, (b) mechanical, (c) hydraulic fits with (d) refinement.
+// Prints a table of true, estimated and relative error and records each error as a property.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "ident/frequency/frf.h"
+#include "ident/frequency/frf_fit.h"
+#include "tests/frequency/actuator_simulation.h"
+
+namespace hydroid {
+namespace {
+
+using frequency::FitOptions;
+using frequency::Frf;
+
+constexpr double kSamplePeriod = 1.0 / 4096.0;
+constexpr int kOversample = 8;
+
+struct Measured {
+  Frf valve;      ///< x/u
+  Frf mechanics;  ///< ÿa/yc (with u as reference)
+  Frf actuator;   ///< yc/u
+};
+
+/// 64 s of pink noise (0.5-400 Hz, rms 0.1 of full command) into the linear actuator.
+/// Sensor noise (white, 1σ): spool position 1e-3 (0.1 % of full stroke), LVDT 5 µm,
+/// piston accelerometer 0.02 m/s^2. Segments of 8192 samples (0.5 Hz lines), 63 averages.
+const Measured& measured() {
+  static const Measured m = [] {
+    const auto truth = testing::table2_truth();
+    const std::size_t n = std::size_t(1) << 18;
+    const std::vector<double> u_half =
+        testing::pink_noise(2 * kOversample * n, kSamplePeriod / (2 * kOversample), 0.5, 400.0, 0.1, 2008);
+    auto rec = testing::simulate_actuator(truth, u_half, kSamplePeriod, kOversample);
+    testing::add_noise(rec.x, 1e-3, 1);
+    testing::add_noise(rec.yc, 5e-6, 2);
+    testing::add_noise(rec.accel, 0.02, 3);
+    frequency::FrfOptions o;
+    o.segment_length = 8192;
+    Measured out;
+    auto check = [](const frequency::FrfEstimate& e) {
+      if (!e.ok) throw std::runtime_error(e.reason);
+      return e.frf;
+    };
+    out.valve = check(frequency::estimate_frf(rec.u, rec.x, kSamplePeriod, o));
+    out.actuator = check(frequency::estimate_frf(rec.u, rec.yc, kSamplePeriod, o));
+    // yc is itself measured with noise; H1 with yc as input would be biased low where the LVDT
+    // noise matters, so ÿa/yc is formed with the command u as reference (P_u,ÿa / P_u,yc).
+    out.mechanics = check(frequency::estimate_frf_with_reference(rec.u, rec.yc, rec.accel, kSamplePeriod, o));
+    return out;
+  }();
+  return m;
+}
+
+FitOptions band() {
+  FitOptions o;
+  o.minimum_frequency = 1.0;    // the paper's plots span 1-100+ Hz
+  o.maximum_frequency = 200.0;
+  o.minimum_coherence = 0.5;
+  return o;
+}
+
+struct Row {
+  std::string name;
+  double truth, estimate, tolerance;
+};
+
+void report(const std::vector<Row>& rows, const std::string& title) {
+  std::printf("\n%s\n  %-22s %14s %14s %10s %10s\n", title.c_str(), "parameter", "true", "estimated", "rel.err",
+              "tolerance");
+  for (const auto& r : rows) {
+    const double rel = (r.estimate - r.truth) / r.truth;
+    std::printf("  %-22s %14.6g %14.6g %9.3f%% %9.1f%%\n", r.name.c_str(), r.truth, r.estimate, 100.0 * rel,
+                100.0 * r.tolerance);
+    ::testing::Test::RecordProperty(r.name + "_rel_err_ppm", int(std::lround(1e6 * rel)));
+    EXPECT_LT(std::abs(rel), r.tolerance) << r.name << ": true " << r.truth << ", estimated " << r.estimate;
+  }
+}
+
+TEST(FrfFit, ValveRecovered) {
+  const auto truth = testing::table2_truth();
+  const auto fit = frequency::fit_valve(measured().valve, band());
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  // Tolerances: the x/u lines have coherence > 0.99 up to 200 Hz, sigma ~ 0.2 % per line over ~400
+  // lines, so the statistical error of each refined parameter is ~0.02 %; 0.5 % covers the Hann
+  // window's leakage bias (smooth V(s): < 0.1 %) with margin. The scan answer (equation error,
+  // before refinement) is held to 2-3 %.
+  report({{"valve_wnv_scan", truth.valve.natural_frequency, fit.scan.natural_frequency, 0.02},
+          {"valve_zeta_scan", truth.valve.damping_ratio, fit.scan.damping_ratio, 0.03},
+          {"valve_delay_scan", truth.valve.delay, fit.scan.delay, 0.03},
+          {"valve_wnv", truth.valve.natural_frequency, fit.refined.natural_frequency, 0.005},
+          {"valve_zeta", truth.valve.damping_ratio, fit.refined.damping_ratio, 0.005},
+          {"valve_delay", truth.valve.delay, fit.refined.delay, 0.005}},
+         "valve V(s), eq. (17)");
+  EXPECT_LE(fit.refined_cost, fit.scan_cost * (1.0 + 1e-12));
+  std::printf("  model vs measured: rms %.4f dB (max %.4f), rms %.4f deg (max %.4f) over %zu lines\n",
+              fit.refined_error.rms_magnitude_db, fit.refined_error.max_magnitude_db, fit.refined_error.rms_phase_deg,
+              fit.refined_error.max_phase_deg, fit.refined_error.lines);
+  EXPECT_LT(fit.refined_error.rms_magnitude_db, 0.1);
+  EXPECT_LT(fit.refined_error.rms_phase_deg, 0.5);
+}
+
+TEST(FrfFit, MechanicalRecovered) {
+  const auto m = testing::table2_truth().mechanics;
+  const auto k = linear::mechanical_coefficients(m);
+  const auto fit = frequency::fit_mechanical(measured().mechanics, m.table_mass, band());
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  // Tolerances: the weighted LS's own 1σ is 0.06 % (a), 0.22 % (b), 0.025 % (c), asserted below
+  // to explain the errors; the table allows ~10σ for the stiffnesses (1 %) and the damping (3 %),
+  // whose resonance peaks also carry the Hann window's leakage bias (0.5 Hz lines against a
+  // 94 Hz anti-resonance of ~9 Hz half-power width). Cm_linear follows from b/c and Km via (A12),
+  // which the truth satisfies: 5 %. The refinement fits Cm freely, and Cm is weakly identifiable
+  // (paper, after A12: "the dynamic behavior is not very sensitive to Cm"): only its order of
+  // magnitude is asserted (100 %).
+  report({{"a", k.a, fit.coefficients.a, 0.01},
+          {"b", k.b, fit.coefficients.b, 0.03},
+          {"c", k.c, fit.coefficients.c, 0.01},
+          {"Km_linear", m.mount_stiffness, fit.linear.mount_stiffness, 0.01},
+          {"Kp_linear", m.pushrod_stiffness, fit.linear.pushrod_stiffness, 0.01},
+          {"Cp_linear", m.pushrod_damping, fit.linear.pushrod_damping, 0.03},
+          {"Cm_linear", m.mount_damping, fit.linear.mount_damping, 0.05},
+          {"Km", m.mount_stiffness, fit.refined.mount_stiffness, 0.01},
+          {"Kp", m.pushrod_stiffness, fit.refined.pushrod_stiffness, 0.01},
+          {"Cp", m.pushrod_damping, fit.refined.pushrod_damping, 0.03},
+          // Cm weakly identifiable (paper, after A12): only the order of magnitude is asserted.
+          {"Cm", m.mount_damping, fit.refined.mount_damping, 1.0}},
+         "mechanics, eqs. (A11)-(A15)");
+  EXPECT_LE(fit.refined_cost, fit.linear_cost * (1.0 + 1e-12));
+  std::printf("  model vs measured: rms %.4f dB (max %.4f), rms %.4f deg (max %.4f) over %zu lines\n",
+              fit.refined_error.rms_magnitude_db, fit.refined_error.max_magnitude_db, fit.refined_error.rms_phase_deg,
+              fit.refined_error.max_phase_deg, fit.refined_error.lines);
+  std::printf("  LS 1-sigma: a %.3g%%, b %.3g%%, c %.3g%%\n", 100 * fit.coefficient_sigma.a / k.a,
+              100 * fit.coefficient_sigma.b / k.b, 100 * fit.coefficient_sigma.c / k.c);
+  // The weighted LS's own 1σ must explain the errors (|error| < 5σ), i.e. the coherence weighting
+  // is a calibrated noise model and not just a heuristic.
+  EXPECT_LT(std::abs(fit.coefficients.a - k.a), 5.0 * fit.coefficient_sigma.a);
+  EXPECT_LT(std::abs(fit.coefficients.b - k.b), 5.0 * fit.coefficient_sigma.b);
+  EXPECT_LT(std::abs(fit.coefficients.c - k.c), 5.0 * fit.coefficient_sigma.c);
+}
+
+TEST(FrfFit, HydraulicRecovered) {
+  const auto t = testing::table2_truth();
+  const auto& h = t.hydraulics;
+  // The chain of the paper: V(s) and the mechanics come from their own fits, not from the truth.
+  const auto valve = frequency::fit_valve(measured().valve, band());
+  const auto mech = frequency::fit_mechanical(measured().mechanics, t.mechanics.table_mass, band());
+  ASSERT_TRUE(valve.ok && mech.ok) << valve.reason << mech.reason;
+  const auto fit = frequency::fit_hydraulic(measured().actuator, valve.refined, mech.refined, h, band());
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  // Tolerances: LS 1σ is 0.03 % (g), 0.06 % (d, e); V(s) and F(s) come from fits with errors of
+  // 0.01-0.3 %. 0.5 % for g/Kv and 1 % for d, e and what follows from them (Kh, B, Ch) is ~10σ.
+  // Cb = 2 sqrt(dP) (A^2/Ch - Cl) amplifies the Ch error by 1/(1 - Cl Ch/A^2) = 1.25: 2 %.
+  const auto k = linear::actuator_coefficients(h);
+  report({{"g", k.g, fit.coefficients.g, 0.005},
+          {"d", k.d, fit.coefficients.d, 0.01},
+          {"e", k.e, fit.coefficients.e, 0.01},
+          {"Kv_linear", h.flow_coefficient, fit.linear.flow_coefficient, 0.005},
+          {"Kh_linear", 1.0 / k.d, fit.linear.stiffness, 0.01},
+          {"Ch_linear", 1.0 / k.e, fit.linear.damping, 0.01},
+          {"B_linear", h.bulk_modulus, fit.linear.bulk_modulus, 0.01},
+          {"Cb_linear", h.bleed, fit.linear.bleed, 0.02},
+          {"Kv", h.flow_coefficient, fit.refined.flow_coefficient, 0.005},
+          {"Kh", 1.0 / k.d, fit.refined.stiffness, 0.01},
+          {"Ch", 1.0 / k.e, fit.refined.damping, 0.01},
+          {"B", h.bulk_modulus, fit.refined.bulk_modulus, 0.01},
+          {"Cb", h.bleed, fit.refined.bleed, 0.02}},
+         "hydraulics, eqs. (A23)-(A38)");
+  EXPECT_LE(fit.refined_cost, fit.linear_cost * (1.0 + 1e-12));
+  std::printf("  model vs measured: rms %.4f dB (max %.4f), rms %.4f deg (max %.4f) over %zu lines\n",
+              fit.refined_error.rms_magnitude_db, fit.refined_error.max_magnitude_db, fit.refined_error.rms_phase_deg,
+              fit.refined_error.max_phase_deg, fit.refined_error.lines);
+  std::printf("  LS 1-sigma: g %.3g%%, d %.3g%%, e %.3g%%\n", 100 * fit.coefficient_sigma.g / k.g,
+              100 * fit.coefficient_sigma.d / k.d, 100 * fit.coefficient_sigma.e / k.e);
+  // V(s) and F(s) are themselves estimates, so their errors add to the LS's own σ: 8σ.
+  EXPECT_LT(std::abs(fit.coefficients.g - k.g), 8.0 * fit.coefficient_sigma.g);
+  EXPECT_LT(std::abs(fit.coefficients.d - k.d), 8.0 * fit.coefficient_sigma.d);
+  EXPECT_LT(std::abs(fit.coefficients.e - k.e), 8.0 * fit.coefficient_sigma.e);
+}
+
+}  // namespace
+}  // namespace hydroid
