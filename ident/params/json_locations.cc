@@ -1,5 +1,6 @@
 #include "ident/params/json_locations.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
@@ -179,6 +180,33 @@ JsonLocations scan_json_locations(const std::string& text) {
     // Partial result: positions found before the malformed part.
   }
   return out;
+}
+
+std::size_t json_token_start(const std::string& text, std::size_t offset) {
+  std::size_t pos = 0;
+  auto is_word = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '-' || c == '+' || c == '.';
+  };
+  while (pos < text.size() && pos <= offset) {
+    const char c = text[pos];
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
+      ++pos;
+      continue;
+    }
+    const std::size_t start = pos;
+    if (c == '"') {
+      for (++pos; pos < text.size() && text[pos] != '"'; ++pos) {
+        if (text[pos] == '\\') ++pos;
+      }
+      ++pos;  // closing quote
+    } else if (is_word(c)) {
+      while (pos < text.size() && is_word(text[pos])) ++pos;
+    } else {
+      ++pos;  // punctuation
+    }
+    if (offset < pos) return start;
+  }
+  return offset;
 }
 
 SourceLocation location_of_offset(const std::string& text, std::size_t offset, const std::string& file) {

@@ -34,6 +34,12 @@ struct JsonLocations {
 /// malformed input it stops at the first error and returns what it found so far.
 JsonLocations scan_json_locations(const std::string& text);
 
+/// Start of the JSON token that contains byte `offset` (a string, number or literal; `offset`
+/// itself for punctuation, whitespace or when the text before cannot be tokenised). nlohmann's
+/// parse errors point at the last character read, which for "unexpected string literal" is the
+/// closing quote; a message is clearer at the token's start.
+std::size_t json_token_start(const std::string& text, std::size_t offset);
+
 /// 1-based line and column of byte `offset` in `text` (columns count UTF-8 characters, a tab is one;
 /// offset == text.size() is the position after the last character).
 SourceLocation location_of_offset(const std::string& text, std::size_t offset, const std::string& file);

@@ -435,8 +435,12 @@ ParameterSet parameter_set_from_text(const std::string& text, const std::string&
   try {
     j = ojson::parse(text);
   } catch (const ojson::parse_error& e) {
-    // e.byte is the 1-based index of the last character read, i.e. the offending one.
-    const std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
+    // e.byte is the 1-based index of the last character read. A lexer error ("invalid string:
+    // ...; last read: ...") is at that character; an unexpected token is reported at its end, so
+    // point at its start instead.
+    std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
+    const std::string what = e.what();
+    if (what.find("last read:") == std::string::npos) offset = json_token_start(text, offset);
     throw InputError(location_of_offset(text, offset, source_path), "not valid JSON: " + strip_nlohmann_prefix(e.what()));
   } catch (const ojson::out_of_range&) {
     // nlohmann rejects a number literal beyond the range of a double without a position.

@@ -297,6 +297,12 @@ const BadFile kBadFiles[] = {
     {"truncated", "{\n  \"hydroid_parameter_file\": 1,\n  \"model\": \"boom\"\n", "bad.json:4:1",
      "not valid JSON: syntax error while parsing object - unexpected end of input"},
     {"empty_file", "", "bad.json:1:1", "not valid JSON"},
+    {"missing_comma",  // reported at the start of the unexpected token, not at its closing quote
+     "{\n  \"hydroid_parameter_file\": 1,\n  \"model\": \"boom\" \"parameters\": {}\n}", "bad.json:3:19",
+     "not valid JSON: syntax error while parsing object - unexpected string literal; expected '}'"},
+    {"control_character_in_string",  // a lexer error: at the offending character
+     "{\n  \"hydroid_parameter_file\": 1,\n  \"model\": \"bo\tom\"\n}", "bad.json:3:15",
+     "not valid JSON: syntax error while parsing value - invalid string: control character U+0009 (HT) must be escaped"},
     {"number_overflow",
      "{\n  \"hydroid_parameter_file\": 1,\n  \"model\": \"boom\",\n  \"parameters\": {\n"
      "    \"x\": {\"value\": 1e999, \"unit\": \"-\"}}}",
