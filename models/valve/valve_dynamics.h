@@ -55,7 +55,7 @@ namespace hydroid {
 /// Valve spool dynamics parameters (SI).
 template <typename T>
 struct ValveDynamicsParams {
-  T natural_frequency;  ///< wnv [rad/s], > 0; paper eq. (17) (value assumed: ~100 Hz three-stage valve)
+  T natural_frequency;  ///< wnv [rad/s], > 0; paper eq. (17) (value assumed: 150 Hz three-stage valve)
   T damping_ratio;      ///< zeta_v [-], > 0; paper eq. (17) (value assumed)
   T delay;              ///< D [s], >= 0; paper eq. (17) (value assumed); applied by the caller
   T slew_rate_limit;    ///< Sr [1/s] (normalised spool stroke per second), > 0; paper Table 2, Fig. 7
@@ -76,8 +76,8 @@ struct ValveDynamicsSmoothing {
 
 /// Parameter table, paper servovalve (actuator 5). Order matches kValveDynamicsFields.
 inline constexpr ParameterInfo kValveDynamicsParameters[] = {
-    {"valve_natural_frequency", "wnv", "rad/s", 628.3, 50.0, 5000.0, 628.3,
-     "paper eq. (17); value assumed (100 Hz, typical three-stage servovalve; paper value unreadable)",
+    {"valve_natural_frequency", "wnv", "rad/s", 942.5, 50.0, 5000.0, 942.5,
+     "paper eq. (17); value assumed (150 Hz three-stage servovalve for a 120 Hz table; paper value unreadable)",
      "natural frequency of the spool position response x/u"},
     {"valve_damping_ratio", "zeta_v", "-", 0.7, 0.05, 3.0, 0.7,
      "paper eq. (17); value assumed (paper value unreadable)", "damping ratio of the spool response"},

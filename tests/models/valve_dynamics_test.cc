@@ -39,7 +39,7 @@ Trace simulate(const std::function<double(double)>& u_delayed, const ValveDynami
 
 TEST(ValveDynamics, DefaultsComeFromTheTable) {
   const auto p = valve_dynamics_defaults<double>();
-  EXPECT_DOUBLE_EQ(p.natural_frequency, 628.3);
+  EXPECT_DOUBLE_EQ(p.natural_frequency, 942.5);
   EXPECT_DOUBLE_EQ(p.slew_rate_limit, 700.0);  // paper Table 2
   const auto r = valve_dynamics_defaults<double>(kReportValveDynamicsParameters);
   EXPECT_DOUBLE_EQ(r.natural_frequency, 40.5);
@@ -47,7 +47,7 @@ TEST(ValveDynamics, DefaultsComeFromTheTable) {
   EXPECT_DOUBLE_EQ(r.delay, 0.03);
 }
 
-// Small step (0.1): peak spool velocity ~ 0.1 wnv exp(-.) ~ 30 1/s << Sr, away from the stops, so the
+// Small step (0.1): peak spool velocity ~ 0.1 wnv 0.46 ~ 45 1/s << Sr, away from the stops, so the
 // response is the linear second-order one: overshoot exp(-zeta pi / sqrt(1 - zeta^2)) at
 // t_p = pi / (wnv sqrt(1 - zeta^2)). With the constraints switched on they must not change it.
 TEST(ValveDynamics, SmallStepMatchesSecondOrderOvershootAndPeakTime) {
@@ -80,9 +80,8 @@ TEST(ValveDynamics, DelayedInputShiftsTheResponse) {
   for (std::size_t i = shift + 10; i < tr.x.size(); i += 97) EXPECT_NEAR(tr.x[i], ref.x[i - shift], 2e-5);
 }
 
-// Large step -0.9 -> +0.9: the linear response would peak at 1.8 wnv e^{-1}... ~ 600 1/s; with a faster
-// valve (wnv = 3000 rad/s) it would reach ~ 2.7e3 1/s, so the slew limit Sr = 700 1/s caps it and the
-// travel is a ramp of slope Sr.
+// Large step -0.9 -> +0.9: with wnv = 3000 rad/s the linear response would reach a spool velocity of
+// 1.8 wnv 0.46 ~ 2.5e3 1/s, so the slew limit Sr = 700 1/s caps it and the travel is a ramp of slope Sr.
 TEST(ValveDynamics, SlewLimitCapsSpoolVelocity) {
   auto p = valve_dynamics_defaults<double>();
   p.natural_frequency = 3000.0;
