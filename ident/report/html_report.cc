@@ -288,7 +288,7 @@ tr.fixed td{color:#666}tr.recommended td{background:#eaf6ea}
 figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #e3e6ea}
 figcaption{font-size:.88em;color:#444;margin-top:.25em}
 .grid{display:flex;flex-wrap:wrap;gap:0 1em}.grid figure{flex:1 1 470px;min-width:0}
-.noplot{background:#f6f6f6;border:1px dashed #bbb;padding:.5em 1em;font-size:.9em;color:#555}
+.noplot{background:#f6f6f6;border:1px dashed #bbb;padding:.5em 1em;font-size:.9em;color:#555}.grid .noplot{flex:1 1 100%}
 pre{background:#f6f7f9;border:1px solid #e1e4e8;padding:.8em;overflow:auto;font-size:.82em;max-height:32em}
 footer{margin-top:3em;font-size:.8em;color:#777;border-top:1px solid #ddd;padding-top:.5em}
 )CSS";
@@ -785,8 +785,12 @@ class ReportBuilder {
        << "set xzeroaxis lt 1 lc rgb \"#777777\" dt 2\nset yzeroaxis lt 1 lc rgb \"#777777\" dt 2\n"
        << "plot ";
     std::vector<std::string> parts;
+    // Dense scatters are drawn small and translucent so their density shows; sparse ones solid.
+    const char* style = d.connect              ? "with linespoints lw 1.5 pt 7 ps 0.5 lc rgb \"#1f4e9c\""
+                        : kept.size() > 2000 ? "with points pt 7 ps 0.3 lc rgb \"#a0506070\""
+                                             : "with points pt 7 ps 0.6 lc rgb \"#40506070\"";
     if (any_finite(d.y)) {
-      parts.push_back(file + " index 0 using 1:2 with points pt 7 ps 0.3 lc rgb \"#a0506070\" title " +
+      parts.push_back(file + " index 0 using 1:2 " + style + " title " +
                       gp_string(kept.size() < d.y.size()
                                     ? "samples (" + std::to_string(kept.size()) + " of " + std::to_string(d.y.size()) + ")"
                                     : "samples"));

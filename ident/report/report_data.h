@@ -75,6 +75,8 @@ struct Diagnostic {
   std::string y_unit;                 ///< SI unit of y
   std::vector<double> x, y;           ///< scatter points (any length; thinned for plotting)
   std::vector<double> binned_x, binned_y;  ///< binned mean curve (may be empty)
+  bool connect = false;               ///< draw x/y as a line through the points (e.g. a correlation
+                                      ///< function of lag) instead of a scatter
 };
 
 /// A candidate model extension found by a diagnosis, with its effect on validation data.

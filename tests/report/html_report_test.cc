@@ -207,6 +207,7 @@ ReportData synthetic_diagnosis() {
   delay.x_unit = "s";
   delay.y_label = "cross-correlation";
   delay.y_unit = "1";
+  delay.connect = true;
   for (int k = -20; k <= 20; ++k) {
     delay.x.push_back(k * 1e-3);
     delay.y.push_back(0.01 * std::sin(k));
