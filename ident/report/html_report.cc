@@ -971,6 +971,9 @@ std::string find_program(const std::string& name) {
 // status (-1 if it could not be started or was killed).
 int run_gnuplot(const std::string& program, const std::string& directory, const std::string& script,
                 const std::string& log) {
+  // Everything the child needs is prepared before fork(): between fork() and exec() a child of a
+  // multi-threaded process (Ceres, OpenMP) may only make async-signal-safe calls (no allocation).
+  std::vector<char*> argv{const_cast<char*>(program.c_str()), const_cast<char*>(script.c_str()), nullptr};
   const pid_t child = ::fork();
   if (child < 0) return -1;
   if (child == 0) {
@@ -986,7 +989,6 @@ int run_gnuplot(const std::string& program, const std::string& directory, const 
       ::dup2(null_fd, STDIN_FILENO);
       ::close(null_fd);
     }
-    std::vector<char*> argv{const_cast<char*>(program.c_str()), const_cast<char*>(script.c_str()), nullptr};
     ::execv(program.c_str(), argv.data());
     ::_exit(127);
   }

@@ -550,6 +550,51 @@ TEST_F(HtmlReport, ExistingDirectoryIsRefusedWithoutForceAndReplacedWithIt) {
   EXPECT_THROW(write_report(data, (work_ / "x").string(), options), InputError);
 }
 
+// Degenerate numbers a real fit can produce must still give a complete report: every plot that has
+// something to show is drawn (gnuplot aborts a script on e.g. an all-undefined data set, so those are
+// not handed to it), and what cannot be shown is said in the page.
+TEST_F(HtmlReport, DegenerateDataStillGivesACompleteReport) {
+  if (::access("/usr/bin/gnuplot", X_OK) != 0) GTEST_SKIP() << "gnuplot not installed at /usr/bin/gnuplot";
+  const double nan = std::nan("");
+  ReportData data;
+  data.title = "degenerate";
+  std::vector<double> t{0.0, 0.1, 0.2, 0.3};
+  data.time_series.push_back({"flat.csv", ExperimentRole::kEstimation, "pA", "Pa", t, {1e5, 1e5, 1e5, 1e5}, {1e5, 1e5, 1e5, 1e5}});
+  data.time_series.push_back({"gaps.csv", ExperimentRole::kValidation, "y", "m", t, {nan, 0.1, nan, 0.2}, {0.0, nan, 0.1, 0.2}});
+  data.time_series.push_back({"empty.csv", ExperimentRole::kValidation, "y", "m", t, {nan, nan, nan, nan}, {nan, nan, nan, nan}});
+  data.time_series.push_back({"short.csv", ExperimentRole::kValidation, "y", "m", t, {0.1}, {0.1}});
+  add_residual_correlations(data, "flat.csv", "pA", {0.0, 0.0, 0.0, 0.0}, {{"u", {1.0, 1.0, 1.0, 1.0}}}, 0.1);
+  data.parameters = {parameter("a", 0.0, "1", true, std::nullopt, 0.0, 0.0)};
+  data.correlation_names = {"a", "b"};
+  data.correlation_matrix = {{1.0, nan}, {nan, 1.0}};
+  FrfComparison frf;
+  frf.name = "zero";
+  frf.frequency = {0.0, 1.0, 2.0};
+  frf.measured = {0.0, 0.0, {1.0, 1.0}};
+  frf.coherence = {nan, 0.5, 0.9};
+  data.frequency_responses.push_back(frf);
+  Diagnostic d;
+  d.name = "one point";
+  d.x = {0.0};
+  d.y = {1.0};
+  data.diagnostics.push_back(d);
+  std::ostringstream warnings;
+  ReportOptions options;
+  options.gnuplot = "/usr/bin/gnuplot";
+  options.warnings = &warnings;
+  const fs::path dir = work_ / "degenerate";
+  const ReportResult result = write_report(data, dir.string(), options);
+  // Drawn: flat, gaps, 2 correlations, heat map, Bode, diagnostic; not: empty (nothing finite), short.
+  EXPECT_EQ(result.images, 7u) << warnings.str();
+  EXPECT_TRUE(result.plots_drawn) << warnings.str();
+  ASSERT_EQ(result.warnings.size(), 1u) << warnings.str();
+  EXPECT_THAT(result.warnings[0], HasSubstr("short.csv: y (validation)': t, measured and simulated differ in length"));
+  const std::string html = read_text(dir / "index.html");
+  EXPECT_THAT(html, HasSubstr("empty.csv: y (validation): no finite samples to plot."));
+  EXPECT_THAT(html, HasSubstr("<td class=\"num\">&ndash;</td>"));  // NaN correlation shown as a dash
+  for (const fs::directory_entry& e : fs::directory_iterator(dir / "img")) EXPECT_GT(fs::file_size(e.path()), 1000u);
+}
+
 TEST(HtmlEscape, EscapesMarkupCharacters) {
   EXPECT_EQ(html_escape("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&#39;");
 }
