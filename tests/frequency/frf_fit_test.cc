@@ -12,6 +12,7 @@
 #include <string>
 
 #include "ident/frequency/frf.h"
+#include "ident/frequency/frf_io.h"
 #include "ident/frequency/frf_fit.h"
 #include "tests/frequency/actuator_simulation.h"
 
@@ -183,6 +184,57 @@ TEST(FrfFit, HydraulicRecovered) {
   EXPECT_LT(std::abs(fit.coefficients.g - k.g), 8.0 * fit.coefficient_sigma.g);
   EXPECT_LT(std::abs(fit.coefficients.d - k.d), 8.0 * fit.coefficient_sigma.d);
   EXPECT_LT(std::abs(fit.coefficients.e - k.e), 8.0 * fit.coefficient_sigma.e);
+}
+
+TEST(FrfFit, AnalyserStyleFrfFromCsvWithCoherenceOnly) {
+  // Measured FRFs often come from an analyser: magnitude/phase and coherence, no error column and
+  // no number of averages. The weights then follow from the coherence alone (relative scale only);
+  // the valve parameters must come out as before (within the same 0.5 %).
+  const auto truth = testing::table2_truth();
+  frequency::Frf f = measured().valve;
+  f.relative_sigma.clear();
+  f.averages = 0.0;
+  const std::string text = frequency::format_frf_csv(f, "analyser");
+  const frequency::Frf back = frequency::parse_frf_csv(text, "analyser.csv");
+  EXPECT_TRUE(back.relative_sigma.empty());
+  const auto fit = frequency::fit_valve(back, band());
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  EXPECT_NEAR(fit.refined.natural_frequency / truth.valve.natural_frequency, 1.0, 0.005);
+  EXPECT_NEAR(fit.refined.damping_ratio / truth.valve.damping_ratio, 1.0, 0.005);
+  EXPECT_NEAR(fit.refined.delay / truth.valve.delay, 1.0, 0.005);
+}
+
+TEST(FrfFit, NumericalProblemsAreStatuses) {
+  FitOptions o = band();
+  o.minimum_frequency = 1000.0;
+  o.maximum_frequency = 2000.0;  // input band ends at 400 Hz: no coherent lines up here
+  o.minimum_coherence = 0.99;
+  const auto v = frequency::fit_valve(measured().valve, o);
+  EXPECT_FALSE(v.ok);
+  EXPECT_THAT(v.reason, ::testing::HasSubstr("FRF lines in the band"));
+  const auto m = frequency::fit_mechanical(measured().mechanics, -1.0, band());
+  EXPECT_FALSE(m.ok);
+  EXPECT_THAT(m.reason, ::testing::HasSubstr("table mass"));
+  FitOptions bad;
+  bad.maximum_frequency = -1.0;
+  EXPECT_THAT(bad.Validate(), ::testing::HasSubstr("frequency band"));
+  auto known = testing::table2_truth().hydraulics;
+  known.supply_pressure = 0.0;
+  const auto h = frequency::fit_hydraulic(measured().actuator, testing::table2_truth().valve,
+                                          testing::table2_truth().mechanics, known, band());
+  EXPECT_FALSE(h.ok);
+  EXPECT_THAT(h.reason, ::testing::HasSubstr("Ps > Pr"));
+  // Fitting yc/u with the wrong sign convention of the extracted (A32) is what the corrected rows
+  // prevent: with F(s) negated (equivalent to "+ (d + e/s) F yc") the LS gives non-physical
+  // coefficients or a much worse fit.
+  auto wrong_mech = testing::table2_truth().mechanics;
+  const auto good = frequency::fit_hydraulic(measured().actuator, testing::table2_truth().valve, wrong_mech,
+                                             testing::table2_truth().hydraulics, band());
+  wrong_mech.table_mass = -wrong_mech.table_mass;  // F -> approximately -F below the resonances
+  const auto flipped = frequency::fit_hydraulic(measured().actuator, testing::table2_truth().valve, wrong_mech,
+                                                testing::table2_truth().hydraulics, band());
+  ASSERT_TRUE(good.ok) << good.reason;
+  EXPECT_TRUE(!flipped.ok || flipped.linear_cost > 10.0 * good.linear_cost);
 }
 
 }  // namespace
