@@ -86,7 +86,9 @@ std::vector<double> theta_of(const FitJob& job, const Built& b) {
 double cost_of(Built& b) {
   double cost = 0.0;
   if (b.problem->NumResidualBlocks() == 0) return 0.0;
-  b.problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
+  // A model that cannot be evaluated (e.g. a diverged simulation) has no finite cost.
+  if (!b.problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr))
+    return std::numeric_limits<double>::infinity();
   return cost;
 }
 
@@ -508,8 +510,34 @@ FitResult run_fit(const FitJob& job, const RunOptions& options) {
     const double centre = best[static_cast<std::size_t>(profiled)];
     if (job.profile.refine_points > 0)
       scan(std::max(p.lower, centre - step), std::min(p.upper, centre + step), job.profile.refine_points);
-    std::sort(r.profile.begin(), r.profile.end(),
-              [](const ProfilePoint& a, const ProfilePoint& b) { return a.value < b.value; });
+    // Sorted, one point per value (the fine grid repeats coarse points): the lower cost is kept.
+    auto tidy = [&] {
+      std::sort(r.profile.begin(), r.profile.end(), [](const ProfilePoint& a, const ProfilePoint& b) {
+        return a.value < b.value || (a.value == b.value && a.cost < b.cost);
+      });
+      const double tolerance = 1e-9 * (p.upper - p.lower);
+      std::vector<ProfilePoint> unique;
+      for (const auto& pt : r.profile)
+        if (unique.empty() || pt.value - unique.back().value > tolerance) unique.push_back(pt);
+      r.profile = unique;
+    };
+    tidy();
+    // Vertex of the parabola through the best point and its neighbours (sub-grid resolution).
+    std::size_t m = 0;
+    for (std::size_t q = 0; q < r.profile.size(); ++q)
+      if (r.profile[q].cost < r.profile[m].cost) m = q;
+    if (m > 0 && m + 1 < r.profile.size()) {
+      const double x0 = r.profile[m - 1].value, x1 = r.profile[m].value, x2 = r.profile[m + 1].value;
+      const double y0 = r.profile[m - 1].cost, y1 = r.profile[m].cost, y2 = r.profile[m + 1].cost;
+      r.profile_curvature = ((y2 - y1) / (x2 - x1) - (y1 - y0) / (x1 - x0)) / (x2 - x0);
+      const double denominator = (x1 - x0) * (y1 - y2) - (x1 - x2) * (y1 - y0);
+      if (denominator != 0.0) {
+        const double vertex =
+            x1 - 0.5 * ((x1 - x0) * (x1 - x0) * (y1 - y2) - (x1 - x2) * (x1 - x2) * (y1 - y0)) / denominator;
+        if (vertex > x0 && vertex < x2) scan(vertex, vertex, 1);
+      }
+      tidy();
+    }
     theta = best;
   }
   auto [cost, summary] = local(theta, options.progress);
@@ -577,17 +605,10 @@ FitResult run_fit(const FitJob& job, const RunOptions& options) {
   for (Eigen::Index a = 0; a < nf; ++a) {
     const int i = free_index[static_cast<std::size_t>(a)];
     if (i == profiled) {
-      // Parabola through the best profile point and its neighbours: cost ~ c0 + k (p - p0)^2; one
-      // sigma where the cost rises by s^2/2 (chi-square rises by 1 at the residual variance).
-      std::size_t m = 0;
-      for (std::size_t q = 0; q < r.profile.size(); ++q)
-        if (r.profile[q].cost < r.profile[m].cost) m = q;
-      if (m > 0 && m + 1 < r.profile.size()) {
-        const double x0 = r.profile[m - 1].value, x1 = r.profile[m].value, x2 = r.profile[m + 1].value;
-        const double y0 = r.profile[m - 1].cost, y1 = r.profile[m].cost, y2 = r.profile[m + 1].cost;
-        const double k = ((y2 - y1) / (x2 - x1) - (y1 - y0) / (x1 - x0)) / (x2 - x0);
-        if (k > 0.0) r.standard_error[static_cast<std::size_t>(a)] = std::sqrt(0.5 * r.residual_variance / k);
-      }
+      // cost ~ c0 + k (p - p0)^2 near the optimum (k from the fine grid); one sigma where the cost
+      // rises by s^2/2 (the chi-square rises by 1 at the residual variance).
+      if (r.profile_curvature > 0.0)
+        r.standard_error[static_cast<std::size_t>(a)] = std::sqrt(0.5 * r.residual_variance / r.profile_curvature);
       continue;
     }
     if (covariance_ok && r.covariance(a, a) >= 0.0) r.standard_error[static_cast<std::size_t>(a)] = std::sqrt(r.covariance(a, a));
@@ -710,6 +731,7 @@ ParameterSet to_parameter_set(const FitJob& job, const FitResult& result) {
 
 std::string format_fit_summary(const FitJob& job, const FitResult& r) {
   std::string out;
+  if (!r.success) return "model " + job.model->name() + ": fit failed: " + r.message + "\n";
   out += fmt::format("model {}  ({} experiment(s), {} residuals, {} free parameters)\n", job.model->name(),
                      job.estimation.size(), r.residuals, r.free_count);
   for (const auto& note : job.notes) out += "note: " + note + "\n";

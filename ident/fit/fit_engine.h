@@ -100,6 +100,7 @@ struct FitResult {
   int global_evaluations = 0;
   std::string profiled_parameter;
   std::vector<ProfilePoint> profile;
+  double profile_curvature = 0.0;  ///< k of cost ~ c0 + k (p - p0)^2 around the fine-grid optimum
   std::vector<std::string> warnings;
   std::vector<quality::SignalQuality> estimation_quality;
   std::vector<quality::SignalQuality> validation_quality;
