@@ -1,0 +1,116 @@
+// hydroid simulate PARAMS.json --input IN.csv -o OUT.csv [--integrator rk4|rosenbrock] [--step H]
+//                  [--mode MODE] [--defaults] [--map COL=NAME] [--unit COL=UNIT] [--force]
+// Runs the system named by the parameter file's "model" (ident/simulation/system_registry.h), with
+// the file's effects and parameters, on the input signals of IN (by standard name, SI), and writes
+// t plus every declared output of the system to OUT.csv (contract CSV, SI, ident/data/csv_writer.h).
+// Bad input exits 2; a simulation that diverges exits 3 naming the time and the state.
+
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/command_registry.h"
+#include "ident/core/run_failure.h"
+#include "ident/data/csv_writer.h"
+#include "ident/data/experiment.h"
+#include "ident/io/output_file.h"
+#include "ident/params/parameter_set.h"
+#include "ident/simulation/simulate_experiment.h"
+#include "ident/simulation/system_registry.h"
+
+namespace hydroid {
+namespace {
+
+struct SimulateArgs {
+  std::string params;
+  std::string input;
+  std::string output;
+  std::string integrator = "rk4";
+  double step = 0.0;
+  std::string mode;
+  bool defaults = false;
+  std::vector<std::string> maps;
+  std::vector<std::string> units;
+  bool force = false;
+};
+
+std::string systems_help() {
+  std::string text = "Systems:\n";
+  const auto systems = registered_systems();
+  if (systems.empty()) text += "  (none registered in this build)\n";
+  for (const SystemEntry* entry : systems) {
+    const SystemDeclaration& d = entry->declaration();
+    text += "  " + entry->name + ": " + entry->summary + "\n    modes: " + d.mode_names() +
+            "\n    inputs: " + d.input_names() + "\n    outputs: " + d.output_names() +
+            "\n    effects: " + d.effect_names() + "\n";
+  }
+  return text;
+}
+
+std::function<int()> setup(CLI::App& app) {
+  auto args = std::make_shared<SimulateArgs>();
+  app.add_option("PARAMS", args->params, "parameter file (.json): \"model\" names the system, plus effects and values")
+      ->required();
+  app.add_option("--input,-i", args->input, "data file with the input signals (.csv with optional sidecar, or .mat)")
+      ->required();
+  app.add_option("-o,--output", args->output, "output CSV: t and every output of the system, SI")->required();
+  app.add_option("--integrator", args->integrator,
+                 "rk4 (fixed step, what fits use; default) or rosenbrock (adaptive stiff reference, "
+                 "tolerances 1e-8 on state/scale)")
+      ->check(CLI::IsMember({"rk4", "rosenbrock"}));
+  app.add_option("--step", args->step,
+                 "rk4 step [s], rounded down to a divisor of each sample interval. Default (0): automatic, "
+                 "h = 2 / |lambda|max from the eigenvalues of the system's Jacobian at its initial state "
+                 "(RK4 is stable for |lambda| h <= 2.6), rounded down to a divisor of the sample period")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--mode", args->mode, "operating mode of the system (default: its first mode; see list below)");
+  app.add_flag("--defaults", args->defaults,
+               "take the parameter table's default for parameters the file does not give (else an error)");
+  app.add_option("--map", args->maps, "map an input file column to a signal name, COLUMN=NAME (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--unit", args->units, "unit of an input file column, COLUMN=UNIT (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_flag("--force", args->force, "replace OUT if it exists");
+  app.footer([] { return systems_help(); });
+
+  return [args]() {
+    check_may_write(args->output, args->force);
+    const ParameterSet set = read_parameter_set(args->params);
+    const std::unique_ptr<SimulatedSystem> system = system_for(set, args->mode);
+    const std::vector<double> params = flat_parameters(system->declaration(), set, args->defaults);
+
+    LoadOptions load;
+    for (const auto& m : args->maps) parse_assignment("--map", m, load.column_map);
+    for (const auto& u : args->units) parse_assignment("--unit", u, load.units);
+    const Experiment input = load_experiment(args->input, load);
+
+    SimulationOptions options;
+    options.integrator = integrator_from_name(args->integrator);
+    options.step = args->step;
+    const SimulationResult result = simulate_experiment(*system, params, input, options);
+    if (!result.report.status.ok) throw RunFailure(result.report.status.message);
+
+    CsvWriteOptions csv;
+    csv.force = args->force;
+    csv.comments = {result.experiment.description,
+                    "parameters: " + args->params + " (model " + set.model + ", mode " + system->mode().name +
+                        ", effects: " + [&] {
+                          std::string on;
+                          for (const auto& e : system->effects().names()) on += (on.empty() ? "" : " ") + e;
+                          return on.empty() ? std::string("none") : on;
+                        }() + ")"};
+    write_csv(args->output, result.experiment, csv);
+    std::cout << "simulated " << set.model << " on " << input.size() << " samples of " << args->input << " ("
+              << describe(result.report) << "); wrote " << args->output << "\n";
+    return 0;
+  };
+}
+
+const bool registered =
+    register_command({"simulate", "Simulate a registered system from a parameter file on recorded inputs", setup});
+
+}  // namespace
+}  // namespace hydroid
