@@ -84,6 +84,16 @@
 //   Trajectory<double> out;
 //   SimulationStatus status = simulate_rk4(sys, params.data(), InputSource<double>(table), time, {}, &out);
 //
+// In a fit (output error over a whole record), a Ceres functor holds the system, the InputTable
+// (input_table_from in ident/simulation/simulate_experiment.h builds it from an Experiment) and a
+// FIXED max_step, and calls simulate_rk4 with T = Jet:
+//   - choose the step once, before the fit, with choose_rk4_step at the start values (and perhaps
+//     at the bounds' corners); a step that changed with the parameters would make the cost jump;
+//   - when the status is not ok (parameters the solver tried make the system unstable or too
+//     stiff for the step) return false from the functor: Ceres rejects the step and shrinks its
+//     trust region, no NaN enters the solver;
+//   - the InputSource is a view: the InputTable must outlive every simulation that reads it.
+//
 // The reference integrator (Rosenbrock, Jacobian by Jet through the same derivatives()) and the
 // automatic step choice are in ident/simulation/; the name registry for the command line is
 // ident/simulation/system_registry.h.
