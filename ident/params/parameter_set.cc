@@ -408,9 +408,11 @@ nlohmann::ordered_json to_json(const ParameterSet& set) {
     e["value"] = p.value;
     e["unit"] = p.unit;
     e["free"] = p.free;
-    if (p.standard_error) e["standard_error"] = *p.standard_error;
-    if (p.lower) e["lower"] = *p.lower;
-    if (p.upper) e["upper"] = *p.upper;
+    // A non-finite standard error means "not available" and an infinite bound "no bound": both are
+    // written as absent (JSON has no inf or NaN; nlohmann would write null, which reads back as an error).
+    if (p.standard_error && std::isfinite(*p.standard_error)) e["standard_error"] = *p.standard_error;
+    if (p.lower && std::isfinite(*p.lower)) e["lower"] = *p.lower;
+    if (p.upper && std::isfinite(*p.upper)) e["upper"] = *p.upper;
     if (!p.description.empty()) e["description"] = p.description;
     j["parameters"][p.name] = std::move(e);
   }
@@ -513,8 +515,8 @@ ParameterSet make_parameter_set(const std::string& model, const ParameterInfo* r
     p.name = row.name;
     p.value = row.default_value;
     p.unit = row.unit != nullptr ? row.unit : "";
-    p.lower = row.lower;
-    p.upper = row.upper;
+    if (std::isfinite(row.lower)) p.lower = row.lower;  // an infinite end of the domain: no bound
+    if (std::isfinite(row.upper)) p.upper = row.upper;
     p.description = row.description != nullptr ? row.description : "";
     set.parameters.push_back(std::move(p));
   }

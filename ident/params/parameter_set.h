@@ -81,7 +81,9 @@ struct ParameterSet {
 };
 
 /// The file's JSON, members in file order (hence ordered_json; it converts to nlohmann::json, but
-/// nlohmann::json sorts object keys, so keep ordered_json to keep the parameter order).
+/// nlohmann::json sorts object keys, so keep ordered_json to keep the parameter order). A
+/// non-finite standard_error ("not available") and infinite bounds ("unbounded") are left out; a
+/// non-finite value is kept, and rejected by the reader.
 nlohmann::ordered_json to_json(const ParameterSet& set);
 
 /// Throws InputError naming `source_path` and the JSON pointer of what is wrong.
@@ -108,7 +110,7 @@ std::string parameter_set_text(const ParameterSet& set);
 std::string iso8601_utc_now();
 
 /// A set holding the defaults of a parameter table: every row in table order, value =
-/// default_value, unit, bounds [lower, upper] and description from the row, free = false;
+/// default_value, unit, bounds [lower, upper] (finite ends only) and description from the row, free = false;
 /// hydroid_version and created filled in. A table with a repeated name is a bug (std::logic_error).
 ParameterSet make_parameter_set(const std::string& model, const ParameterInfo* rows, std::size_t n);
 

@@ -226,6 +226,24 @@ TEST(ParameterSetFile, NeverWritesAFileItCouldNotReadBack) {
   EXPECT_FALSE(fs::exists(path));
 }
 
+TEST(ParameterSetFile, UnavailableStandardErrorAndInfiniteBoundsAreWrittenAsAbsent) {
+  ParameterSet set = example_set();
+  set.parameters[0].standard_error = std::nan("");  // covariance not available
+  set.parameters[0].lower = -std::numeric_limits<double>::infinity();
+  set.parameters[1].upper = std::numeric_limits<double>::infinity();
+  TempDir dir;
+  write_parameter_set(set, dir.file("p.json"), false);
+  const ParameterSet back = read_parameter_set(dir.file("p.json"));
+  EXPECT_FALSE(back.parameters[0].standard_error.has_value());
+  EXPECT_FALSE(back.parameters[0].lower.has_value());
+  EXPECT_EQ(back.parameters[0].upper, 300.0);
+  EXPECT_FALSE(back.parameters[1].upper.has_value());
+
+  set.parameters[2].value = std::nan("");  // a value is never optional
+  EXPECT_THROW(write_parameter_set(set, dir.file("q.json"), false), InputError);
+  EXPECT_FALSE(fs::exists(dir.file("q.json")));
+}
+
 TEST(ParameterSetFile, MinimalHandWrittenFileReadsWithDefaults) {
   const ParameterSet set = parameter_set_from_text(
       R"({"hydroid_parameter_file": 1, "model": "friction",
