@@ -1,7 +1,7 @@
 # cmake -P script run by the install_consumer test (see CMakeLists.txt for the variables).
 # Every failing step prints "install test failed: <step>" with the step's output.
 
-foreach(var HYDROID_BUILD_DIR PREFIX CONSUMER_SOURCE CONSUMER_BUILD CXX_COMPILER GENERATOR)
+foreach(var HYDROID_BUILD_DIR PREFIX CONSUMER_SOURCE CONSUMER_BUILD CXX_COMPILER GENERATOR ALL_HEADERS)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "install test failed: ${var} not given")
   endif()
@@ -27,7 +27,7 @@ endif()
 # Only the scratch prefix: the user package registry and the system would otherwise be searched too.
 run_step("configure consumer" ${CMAKE_COMMAND} -S "${CONSUMER_SOURCE}" -B "${CONSUMER_BUILD}" -G "${GENERATOR}"
   "-DCMAKE_PREFIX_PATH=${PREFIX}" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}"
-  -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+  -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF "-DHYDROID_CONSUMER_ALL_HEADERS=${ALL_HEADERS}")
 
 # The package found must be the one just installed, not a build tree or another installation.
 file(STRINGS "${CONSUMER_BUILD}/CMakeCache.txt" found_dir REGEX "^hydroid_DIR:")
@@ -39,6 +39,11 @@ if(NOT at EQUAL 0)
   message(FATAL_ERROR "install test failed: consumer found hydroid in '${found_dir}', not under '${real_prefix}'")
 endif()
 
-run_step("build consumer" ${CMAKE_COMMAND} --build "${CONSUMER_BUILD}")
-run_step("run consumer" "${CONSUMER_BUILD}/hydroid_consumer" "${CONSUMER_BUILD}/consumer_parameters.json")
-message("${step_output}")
+if(ALL_HEADERS)
+  run_step("compile every installed header" ${CMAKE_COMMAND} --build "${CONSUMER_BUILD}" --target hydroid_all_headers)
+  message("installed headers compiled against the installed package")
+else()
+  run_step("build consumer" ${CMAKE_COMMAND} --build "${CONSUMER_BUILD}" --target hydroid_consumer)
+  run_step("run consumer" "${CONSUMER_BUILD}/hydroid_consumer" "${CONSUMER_BUILD}/consumer_parameters.json")
+  message("${step_output}")
+endif()

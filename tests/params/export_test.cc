@@ -217,7 +217,7 @@ bool octave_available() { return std::system("command -v octave-cli > /dev/null 
 std::string run_octave(const std::string& code, const TempDir& dir) {
   const std::string code_file = dir.file("check.m");
   write_text(code_file, code);
-  const std::string command = "octave-cli --no-gui --quiet --norc " + code_file + " 2>&1";
+  const std::string command = "octave-cli --quiet --norc --no-window-system " + code_file + " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return "";
   std::string out;
