@@ -289,7 +289,7 @@ figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #e3e6
 figcaption{font-size:.88em;color:#444;margin-top:.25em}
 .grid{display:flex;flex-wrap:wrap;gap:0 1em}.grid figure{flex:1 1 470px;min-width:0}
 .noplot{background:#f6f6f6;border:1px dashed #bbb;padding:.5em 1em;font-size:.9em;color:#555}.grid .noplot{flex:1 1 100%}
-pre{background:#f6f7f9;border:1px solid #e1e4e8;padding:.8em;overflow:auto;font-size:.82em;max-height:32em}
+pre.summary{max-height:none;font-size:.8em}pre{background:#f6f7f9;border:1px solid #e1e4e8;padding:.8em;overflow:auto;font-size:.82em;max-height:32em}
 footer{margin-top:3em;font-size:.8em;color:#777;border-top:1px solid #ddd;padding-top:.5em}
 )CSS";
 }
@@ -953,7 +953,8 @@ void write_text(const fs::path& path, const std::string& contents, const std::st
 // The program `name` resolves to (a path with '/', else searched in PATH), or "" if not executable.
 std::string find_program(const std::string& name) {
   if (name.empty()) return "";
-  if (name.find('/') != std::string::npos) return ::access(name.c_str(), X_OK) == 0 ? name : "";
+  // Absolute, because gnuplot is started after changing into the report directory.
+  if (name.find('/') != std::string::npos) return ::access(name.c_str(), X_OK) == 0 ? fs::absolute(name).string() : "";
   const char* path = std::getenv("PATH");
   std::stringstream dirs(path ? path : "/usr/local/bin:/usr/bin:/bin");
   std::string dir;
@@ -961,7 +962,7 @@ std::string find_program(const std::string& name) {
     const std::string candidate = (dir.empty() ? std::string(".") : dir) + "/" + name;
     struct stat info {};
     if (::stat(candidate.c_str(), &info) == 0 && S_ISREG(info.st_mode) && ::access(candidate.c_str(), X_OK) == 0) {
-      return candidate;
+      return fs::absolute(candidate).string();
     }
   }
   return "";
@@ -973,25 +974,24 @@ int run_gnuplot(const std::string& program, const std::string& directory, const 
                 const std::string& log) {
   // Everything the child needs is prepared before fork(): between fork() and exec() a child of a
   // multi-threaded process (Ceres, OpenMP) may only make async-signal-safe calls (no allocation).
+  // The log is opened here, before the child changes directory (`log` may be relative).
   std::vector<char*> argv{const_cast<char*>(program.c_str()), const_cast<char*>(script.c_str()), nullptr};
+  const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   const pid_t child = ::fork();
-  if (child < 0) return -1;
   if (child == 0) {
     if (::chdir(directory.c_str()) != 0) ::_exit(126);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (fd >= 0) {
-      ::dup2(fd, STDOUT_FILENO);
-      ::dup2(fd, STDERR_FILENO);
-      ::close(fd);
+    if (log_fd >= 0) {
+      ::dup2(log_fd, STDOUT_FILENO);  // dup2 clears close-on-exec on the copies
+      ::dup2(log_fd, STDERR_FILENO);
     }
-    const int null_fd = ::open("/dev/null", O_RDONLY);
-    if (null_fd >= 0) {
-      ::dup2(null_fd, STDIN_FILENO);
-      ::close(null_fd);
-    }
+    if (null_fd >= 0) ::dup2(null_fd, STDIN_FILENO);
     ::execv(program.c_str(), argv.data());
     ::_exit(127);
   }
+  if (log_fd >= 0) ::close(log_fd);
+  if (null_fd >= 0) ::close(null_fd);
+  if (child < 0) return -1;
   int status = 0;
   while (::waitpid(child, &status, 0) < 0) {
     if (errno != EINTR) return -1;
@@ -1144,7 +1144,12 @@ ReportResult write_report(const ReportData& data, const std::string& dir_argumen
       for (const std::string& w : builder.warnings()) html << "<li>" << html_escape(w) << "</li>\n";
       html << "</ul></div>\n";
     }
-    if (!data.summary.empty()) html << "<p class=\"summary\">" << html_escape(data.summary) << "</p>\n";
+    // A multi-line summary is a command's fixed-width text (tables of numbers): kept as typed.
+    if (data.summary.find('\n') != std::string::npos) {
+      html << "<pre class=\"summary\">" << html_escape(data.summary) << "</pre>\n";
+    } else if (!data.summary.empty()) {
+      html << "<p class=\"summary\">" << html_escape(data.summary) << "</p>\n";
+    }
     html << page_body << "<footer>Written by hydroid " << HYDROID_VERSION
          << ". Plots drawn by gnuplot from the files in data/ (redraw: <code>gnuplot data/plots.gp</code> in this "
             "directory).</footer>\n</body>\n</html>\n";

@@ -114,7 +114,8 @@ struct Provenance {
 struct ReportData {
   std::string title;
   ReportKind kind = ReportKind::kFit;
-  std::string summary;                     ///< optional paragraph under the title (plain text)
+  std::string summary;                     ///< optional text under the title: one line = a paragraph;
+                                           ///< several lines = fixed-width text shown as typed
 
   std::vector<TimeSeriesComparison> time_series;
   std::vector<CorrelationPlot> correlations;

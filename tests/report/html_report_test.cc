@@ -595,6 +595,27 @@ TEST_F(HtmlReport, DegenerateDataStillGivesACompleteReport) {
   for (const fs::directory_entry& e : fs::directory_iterator(dir / "img")) EXPECT_GT(fs::file_size(e.path()), 1000u);
 }
 
+// A relative report path (as typed on the command line): gnuplot runs inside the report directory,
+// its messages go to data/gnuplot.log, not to the terminal.
+TEST_F(HtmlReport, RelativeReportDirectoryAndGnuplotFoundInPath) {
+  if (::access("/usr/bin/gnuplot", X_OK) != 0) GTEST_SKIP() << "gnuplot not installed at /usr/bin/gnuplot";
+  ReportData data;
+  data.time_series.push_back({"flat.csv", ExperimentRole::kEstimation, "pA", "Pa", {0.0, 1.0}, {1e5, 1e5}, {1e5, 1e5}});
+  const fs::path previous = fs::current_path();
+  fs::current_path(work_);
+  ReportOptions options;
+  options.gnuplot = "gnuplot";  // looked up in PATH
+  options.warnings = nullptr;
+  ReportResult result;
+  EXPECT_NO_THROW(result = write_report(data, "relative", options));
+  fs::current_path(previous);
+  EXPECT_TRUE(result.plots_drawn);
+  EXPECT_EQ(result.images, 1u);
+  EXPECT_TRUE(fs::exists(work_ / "relative" / "img" / "ts_001.png"));
+  // flat data: gnuplot warns about the empty y range, into the log
+  EXPECT_THAT(read_text(work_ / "relative" / "data" / "gnuplot.log"), HasSubstr("empty y range"));
+}
+
 TEST(HtmlEscape, EscapesMarkupCharacters) {
   EXPECT_EQ(html_escape("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&#39;");
 }
