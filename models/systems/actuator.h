@@ -127,7 +127,10 @@ class ActuatorSystem {
   template <typename T>
   Evaluation<T> evaluate(T t, const T* state, const T* params, const InputSource<T>& inputs) const;
 
- private:
+  // Building blocks shared with the seven-actuator `table` system (models/systems/table.h).
+
+  /// The component parameter structs from the flat parameter array (effects applied: friction terms
+  /// of switched-off effects are 0).
   template <typename T>
   struct Components {
     ValveDynamicsParams<T> valve_dynamics;
@@ -140,9 +143,22 @@ class ActuatorSystem {
   template <typename T>
   Components<T> components(const T* p) const;
 
+  /// Steady motion of one actuator at spool position x (steady, = clamp(u, -1, 1)) carrying the
+  /// constant load force `load` [N] (pushrod compression) with supply pa = Ps: pressures p1, p2
+  /// (states) and velocity w solving q1 = q2 = A w + q_l, fh - friction(w) = load. Newton on doubles,
+  /// then one Newton step in T (the result carries its parameter derivatives).
+  template <typename T>
+  std::array<T, 3> steady_motion(const T* params, const T& x, const T& load) const;
+
+  const ValveDynamicsEffects& valve_dynamics_effects() const { return valve_dynamics_effects_; }
+  const ServovalveEffects& valve_effects() const { return valve_effects_; }
+  const SymmetricCylinderEffects& cylinder_effects() const { return cylinder_effects_; }
+  const ActuatorComplianceEffects& mechanics_effects() const { return mechanics_effects_; }
+
+ private:
   /// Steady-motion residual r(z), z = [p1, p2, w] (scaled), for the initial state.
   template <typename T>
-  void steady_residual(const Components<T>& c, const T& x, const T* z, T* r) const;
+  void steady_residual(const Components<T>& c, const T& x, const T& load, const T* z, T* r) const;
 
   EffectSet effects_;
   ValveDynamicsEffects valve_dynamics_effects_;
@@ -349,7 +365,7 @@ void ActuatorSystem::outputs(T t, const T* s, const T* p, const InputSource<T>& 
 }
 
 template <typename T>
-void ActuatorSystem::steady_residual(const Components<T>& c, const T& x, const T* z, T* r) const {
+void ActuatorSystem::steady_residual(const Components<T>& c, const T& x, const T& load, const T* z, T* r) const {
   // z = [p1 / 1e7, p2 / 1e7, w / 0.1]; residuals scaled by the flow A * 0.1 m/s and the force 1e7 Pa * A.
   const T p1 = T(1e7) * z[0], p2 = T(1e7) * z[1], w = T(0.1) * z[2];
   const T pa = c.supply.supply_pressure;
@@ -361,37 +377,31 @@ void ActuatorSystem::steady_residual(const Components<T>& c, const T& x, const T
   const T friction = c.coulomb_force * smooth_sign(w, kFrictionVelocityWidth) + c.viscous_coefficient * w;
   r[0] = (f.q1 - c.cylinder.piston_area * w - q_l) / q_ref;
   r[1] = (f.q2 - c.cylinder.piston_area * w - q_l) / q_ref;
-  r[2] = (hydraulic_force(p1, p2, c.cylinder, cylinder_effects_) - friction) / (T(1e7) * c.cylinder.piston_area);
+  r[2] = (hydraulic_force(p1, p2, c.cylinder, cylinder_effects_) - friction - load) /
+         (T(1e7) * c.cylinder.piston_area);
 }
 
 template <typename T>
-void ActuatorSystem::initial_state(T t0, const T* p, const InputSource<T>& in, T* s) const {
+std::array<T, 3> ActuatorSystem::steady_motion(const T* p, const T& x0, const T& load) const {
   const Components<T> c = components(p);
-  // Spool steady state for u(t0) (the input is held before the grid, so u(t0 - D) = u(t0)).
-  const T u0 = in(kInU, t0);
-  T x0 = u0, v0 = T(0.0);
-  if (u0 > T(1.0)) x0 = T(1.0);
-  if (u0 < T(-1.0)) x0 = T(-1.0);
-  // Beyond the stop the lag settles at v = wnv (u - x) / (2 zeta) with the gate holding x at the stop.
-  v0 = c.valve_dynamics.natural_frequency * (u0 - x0) / (T(2.0) * c.valve_dynamics.damping_ratio);
-
-  // Newton on doubles for z = [p1, p2, w] (scaled).
   std::vector<double> pd(kParameters);
   for (int i = 0; i < kParameters; ++i) pd[i] = scalar_value(p[i]);
   const Components<double> cd = components(pd.data());
-  const double xd = scalar_value(x0);
+  const double xd = scalar_value(x0), load_d = scalar_value(load);
   const double p_mid = 0.5 * (pd[kPs] + pd[kPr]);
-  Eigen::Vector3d z(p_mid / 1e7, p_mid / 1e7, 0.0);
-  // Start velocity from the unloaded valve flow, so Newton begins near the steady motion.
+  const double dp_load = load_d / pd[kArea];
+  Eigen::Vector3d z((p_mid + 0.5 * dp_load) / 1e7, (p_mid - 0.5 * dp_load) / 1e7, 0.0);
+  // Start velocity from the valve flow at the load pressures, so Newton begins near the solution.
   {
-    const ServovalveFlows<double> f0 = servovalve_flows(xd, pd[kPs], p_mid, p_mid, cd.valve, valve_effects_);
+    const ServovalveFlows<double> f0 =
+        servovalve_flows(xd, pd[kPs], 1e7 * z(0), 1e7 * z(1), cd.valve, valve_effects_);
     z(2) = 0.5 * (f0.q1 + f0.q2) / pd[kArea] / 0.1;
   }
   // Jacobian by central differences in the scaled z (step 1e-7: relative error ~1e-8, enough for
   // Newton and for the implicit-function correction below).
   auto residual = [&](const Eigen::Vector3d& zz) {
     double r[3];
-    steady_residual(cd, xd, zz.data(), r);
+    steady_residual(cd, xd, load_d, zz.data(), r);
     return Eigen::Vector3d(r[0], r[1], r[2]);
   };
   auto jacobian = [&](const Eigen::Vector3d& zz) {
@@ -419,22 +429,34 @@ void ActuatorSystem::initial_state(T t0, const T* p, const InputSource<T>& in, T
   // One Newton correction in T: z_T = z - J^-1 r_T(z) carries d z / d params (implicit functions).
   const T zt0[3] = {T(z(0)), T(z(1)), T(z(2))};
   T rt[3];
-  steady_residual(c, x0, zt0, rt);
+  steady_residual(c, x0, load, zt0, rt);
   const Eigen::Matrix3d Jinv = J.inverse();
   T zt[3];
   for (int i = 0; i < 3; ++i) zt[i] = zt0[i] - (T(Jinv(i, 0)) * rt[0] + T(Jinv(i, 1)) * rt[1] + T(Jinv(i, 2)) * rt[2]);
+  return {T(1e7) * zt[0], T(1e7) * zt[1], T(0.1) * zt[2]};
+}
 
-  const T w = T(0.1) * zt[2];
+template <typename T>
+void ActuatorSystem::initial_state(T t0, const T* p, const InputSource<T>& in, T* s) const {
+  const Components<T> c = components(p);
+  // Spool steady state for u(t0) (the input is held before the grid, so u(t0 - D) = u(t0)).
+  const T u0 = in(kInU, t0);
+  T x0 = u0;
+  if (u0 > T(1.0)) x0 = T(1.0);
+  if (u0 < T(-1.0)) x0 = T(-1.0);
+  // Beyond the stop the lag settles at v = wnv (u - x) / (2 zeta) with the gate holding x at the stop.
+  const T v0 = c.valve_dynamics.natural_frequency * (u0 - x0) / (T(2.0) * c.valve_dynamics.damping_ratio);
+  const std::array<T, 3> z = steady_motion(p, x0, T(0.0));
   s[kX] = x0;
   s[kLag] = v0;
-  s[kP1] = T(1e7) * zt[0];
-  s[kP2] = T(1e7) * zt[1];
+  s[kP1] = z[0];
+  s[kP2] = z[1];
   s[kYm] = T(0.0);
   s[kYmDot] = T(0.0);
   s[kYa] = T(0.0);
-  s[kYaDot] = w;
+  s[kYaDot] = z[2];
   s[kYt] = T(0.0);
-  s[kYtDot] = w;
+  s[kYtDot] = z[2];
   s[kVa] = full_gas_volume(c.supply);
 }
 
