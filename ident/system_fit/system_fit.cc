@@ -1,0 +1,342 @@
+#include "ident/system_fit/system_fit.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace hydroid::system_fit {
+namespace {
+
+std::map<std::string, SystemFitEntry>& registry() {
+  static std::map<std::string, SystemFitEntry> entries;
+  return entries;
+}
+
+InputError located(const fit::JsonLocator& locator, const std::string& pointer, const std::string& message) {
+  if (locator.file().empty()) return InputError(message);
+  return locator.error(pointer, message);
+}
+
+}  // namespace
+
+// Defined in builtin_systems.cc: registers the toolkit's systems (referencing it here keeps that
+// file in every executable that looks systems up, despite the static library).
+void register_builtin_system_fits();
+
+const char* method_name(Method method) {
+  switch (method) {
+    case Method::kAutomatic: return "auto";
+    case Method::kSingleShooting: return "single_shooting";
+    case Method::kMultipleShooting: return "multiple_shooting";
+  }
+  return "?";
+}
+
+std::string SystemFitOptions::Validate() const {
+  if (!(segment_duration >= 0.0)) return "segment_duration must be >= 0 (0 = automatic)";
+  if (!(continuity_tolerance > 0.0)) return "continuity_tolerance must be > 0";
+  if (!(step >= 0.0) || !std::isfinite(step)) return "step must be a finite number >= 0 (0 = automatic)";
+  if (!(stability_limit > 0.0 && stability_limit <= 2.6)) return "stability_limit must be in (0, 2.6]";
+  if (!(divergence_factor > 1.0)) return "divergence_factor must be > 1";
+  if (!(divergence_residual > 0.0) || !std::isfinite(divergence_residual)) return "divergence_residual must be finite and > 0";
+  if (!(auto_time_constants > 0.0)) return "auto_time_constants must be > 0";
+  if (!(lightly_damped_ratio > 0.0 && lightly_damped_ratio < 1.0)) return "lightly_damped_ratio must be in (0, 1)";
+  if (!(offset_bound_sigmas > 0.0)) return "offset_bound_sigmas must be > 0";
+  if (max_corner_checks < 1) return "max_corner_checks must be >= 1";
+  for (const auto& [name, value] : constant_inputs)
+    if (!std::isfinite(value)) return "constant input " + name + " must be finite";
+  return "";
+}
+
+bool register_system_fit(SystemFitEntry entry) {
+  auto& entries = registry();
+  if (entries.count(entry.name) > 0) throw std::logic_error("system fit '" + entry.name + "' registered twice");
+  const std::string name = entry.name;
+  entries.emplace(name, std::move(entry));
+  return true;
+}
+
+const SystemFitEntry* find_system_fit(const std::string& name) {
+  register_builtin_system_fits();
+  const auto it = registry().find(name);
+  return it == registry().end() ? nullptr : &it->second;
+}
+
+std::string registered_system_fit_names() {
+  register_builtin_system_fits();
+  std::string out;
+  for (const auto& [name, entry] : registry()) out += (out.empty() ? "" : ", ") + name;
+  return out.empty() ? "(none)" : out;
+}
+
+SystemFitOptions parse_system_fit_options(const nlohmann::json& j, const fit::JsonLocator& loc, const std::string& pointer) {
+  SystemFitOptions o;
+  if (!j.is_object()) throw located(loc, pointer, "expected an object of system-fit options");
+  const std::vector<std::string> keys{"system", "mode", "effects", "inputs", "offsets", "offset_bound_sigmas", "method",
+                                      "segment_duration", "continuity_tolerance", "measured_initial_states", "step",
+                                      "stability_limit", "max_corner_checks", "divergence_factor", "divergence_residual",
+                                      "reject_divergence", "auto_time_constants", "lightly_damped_ratio"};
+  for (const auto& [key, value] : j.items()) {
+    (void)value;
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+      const std::string near = fit::nearest_name(key, keys);
+      std::string list;
+      for (const auto& k : keys) list += " " + k;
+      throw located(loc, fit::json_pointer(pointer, key), "unknown system-fit option \"" + key + "\"" +
+                                                              (near.empty() ? "" : " (did you mean \"" + near + "\"?)") +
+                                                              "; known:" + list);
+    }
+  }
+  auto at = [&](const char* key) { return fit::json_pointer(pointer, key); };
+  auto number = [&](const char* key, double& into) {
+    if (!j.contains(key)) return;
+    if (!j[key].is_number()) throw located(loc, at(key), std::string("expected a number for \"") + key + "\"");
+    into = j[key].get<double>();
+  };
+  auto boolean = [&](const char* key, bool& into) {
+    if (!j.contains(key)) return;
+    if (!j[key].is_boolean()) throw located(loc, at(key), std::string("expected true or false for \"") + key + "\"");
+    into = j[key].get<bool>();
+  };
+  auto string = [&](const char* key, std::string& into) {
+    if (!j.contains(key)) return;
+    if (!j[key].is_string()) throw located(loc, at(key), std::string("expected a string for \"") + key + "\"");
+    into = j[key].get<std::string>();
+  };
+  if (!j.contains("system")) throw located(loc, pointer, "a system fit needs \"system\" (the system's name, e.g. \"boom\")");
+  string("system", o.system);
+  string("mode", o.mode);
+  if (j.contains("effects")) {
+    const auto& e = j["effects"];
+    auto add = [&](const std::string& name, bool on, const std::string& p) {
+      const auto effect = effect_from_name(name);
+      if (!effect) throw located(loc, p, "unknown effect \"" + name + "\"; effects: " + all_effect_names());
+      o.effects.set(*effect, on);
+    };
+    if (e.is_array()) {
+      for (std::size_t k = 0; k < e.size(); ++k) {
+        if (!e[k].is_string()) throw located(loc, fit::json_pointer(at("effects"), k), "expected an effect name");
+        add(e[k].get<std::string>(), true, fit::json_pointer(at("effects"), k));
+      }
+    } else if (e.is_object()) {
+      for (const auto& [name, on] : e.items()) {
+        if (!on.is_boolean()) throw located(loc, fit::json_pointer(at("effects"), name), "expected true or false");
+        add(name, on.get<bool>(), fit::json_pointer(at("effects"), name));
+      }
+    } else {
+      throw located(loc, at("effects"), "expected an array of effect names or an object of booleans");
+    }
+  }
+  if (j.contains("inputs")) {
+    if (!j["inputs"].is_object()) throw located(loc, at("inputs"), "expected an object: input name -> constant SI value");
+    for (const auto& [name, value] : j["inputs"].items()) {
+      if (!value.is_number()) throw located(loc, fit::json_pointer(at("inputs"), name), "expected a number (SI)");
+      o.constant_inputs[name] = value.get<double>();
+    }
+  }
+  if (j.contains("offsets")) {
+    if (!j["offsets"].is_array()) throw located(loc, at("offsets"), "expected an array of output names");
+    for (std::size_t k = 0; k < j["offsets"].size(); ++k) {
+      if (!j["offsets"][k].is_string()) throw located(loc, fit::json_pointer(at("offsets"), k), "expected an output name");
+      o.offsets.push_back(j["offsets"][k].get<std::string>());
+    }
+  }
+  if (j.contains("method")) {
+    std::string m;
+    string("method", m);
+    if (m == "auto")
+      o.method = Method::kAutomatic;
+    else if (m == "single_shooting")
+      o.method = Method::kSingleShooting;
+    else if (m == "multiple_shooting")
+      o.method = Method::kMultipleShooting;
+    else
+      throw located(loc, at("method"), "unknown method \"" + m + "\"; expected auto, single_shooting or multiple_shooting");
+  }
+  number("offset_bound_sigmas", o.offset_bound_sigmas);
+  number("segment_duration", o.segment_duration);
+  number("continuity_tolerance", o.continuity_tolerance);
+  boolean("measured_initial_states", o.measured_initial_states);
+  number("step", o.step);
+  number("stability_limit", o.stability_limit);
+  double corners = o.max_corner_checks;
+  number("max_corner_checks", corners);
+  o.max_corner_checks = static_cast<int>(corners);
+  number("divergence_factor", o.divergence_factor);
+  number("divergence_residual", o.divergence_residual);
+  boolean("reject_divergence", o.reject_divergence);
+  number("auto_time_constants", o.auto_time_constants);
+  number("lightly_damped_ratio", o.lightly_damped_ratio);
+  if (const std::string bad = o.Validate(); !bad.empty()) throw located(loc, pointer, bad);
+  return o;
+}
+
+SystemFitSetup setup_from_config(const fit::FitConfig& config) {
+  SystemFitSetup s;
+  if (config.model != "system")
+    throw config.locator.error("/model", "a whole-system fit needs \"model\": \"system\" (found \"" + config.model + "\")");
+  s.options = parse_system_fit_options(config.options, config.locator, "/options");
+  s.parameters = config.parameters;
+  s.signals = config.signals;
+  s.loss = config.loss;
+  s.solver = config.solver;
+  s.config_path = config.path;
+  s.locator = config.locator;
+  s.configuration = fit::to_json(config);
+  for (const auto& e : config.experiments) s.estimation.push_back(load_experiment(e.path, e.options));
+  for (const auto& e : config.validation) s.validation.push_back(load_experiment(e.path, e.options));
+  if (!config.start_file.empty()) s.start = read_parameter_set(config.start_file);
+  return s;
+}
+
+SystemFitOutcome run_system_fit(const SystemFitSetup& setup) {
+  const SystemFitEntry* entry = find_system_fit(setup.options.system);
+  if (entry == nullptr)
+    throw located(setup.locator, "/options/system", "unknown system \"" + setup.options.system +
+                                                        "\" for a system fit; registered: " + registered_system_fit_names());
+  return entry->fit(setup);
+}
+
+std::string format_system_fit_summary(const SystemFitOutcome& o) {
+  const SystemFitReport& r = o.report;
+  std::string out;
+  out += fmt::format("system fit: {} ({}), record {:.4g} s\n", method_name(r.method), r.method_reason, r.record_duration);
+  out += fmt::format("  RK4 step {:.4g} s, {} per sample; {}\n", r.step, r.substeps, r.step_reason);
+  if (r.method == Method::kMultipleShooting)
+    out += fmt::format("  {} segments of {:.4g} s, linear solver {}, largest continuity defect {:.3g} state scales\n",
+                       r.segments, r.segment_duration, r.linear_solver, r.max_continuity_defect);
+  else
+    out += fmt::format("  linear solver {}\n", r.linear_solver);
+  out += fmt::format("  {} iterations, {} residual-only and {} Jacobian block evaluations (Jet<double, {}>, {} pass(es)); "
+                     "Jacobian = {:.2f} x one double simulation; {:.0f} bytes/sample; {:.2f} s wall\n",
+                     r.iterations, r.double_simulations, r.jet_simulations, r.jet_width, r.jacobian_passes,
+                     r.jacobian_cost_ratio, r.bytes_per_sample, r.wall_seconds);
+  for (const auto& n : r.notes) out += "  note: " + n + "\n";
+  return out + fit::format_fit_summary(o.job, o.result);
+}
+
+ParameterSet to_parameter_set(const SystemFitOutcome& o) {
+  ParameterSet set = fit::to_parameter_set(o.job, o.result);
+  const SystemFitReport& r = o.report;
+  nlohmann::json j = {{"method", method_name(r.method)},
+                      {"method_reason", r.method_reason},
+                      {"step", r.step},
+                      {"substeps", r.substeps},
+                      {"step_reason", r.step_reason},
+                      {"segments", r.segments},
+                      {"segment_duration", r.segment_duration},
+                      {"linear_solver", r.linear_solver},
+                      {"max_continuity_defect", r.max_continuity_defect},
+                      {"jet_width", r.jet_width},
+                      {"jacobian_cost_ratio", r.jacobian_cost_ratio},
+                      {"iterations", r.iterations},
+                      {"wall_seconds", r.wall_seconds}};
+  if (!set.fit_quality.is_object()) set.fit_quality = nlohmann::json::object();
+  set.fit_quality["system_fit"] = j;
+  return set;
+}
+
+PreparedExperiment prepare_experiment(const SystemDeclaration& d, const ModeInfo& mode, const Experiment& e,
+                                      const SystemFitOptions& options, const std::vector<fit::SignalSpec>& signals,
+                                      const std::map<std::string, int>& offset_index, const fit::JsonLocator& locator,
+                                      const std::string& pointer) {
+  PreparedExperiment p;
+  p.path = e.path;
+  if (e.time.size() < 3)
+    throw located(locator, pointer, fmt::format("experiment {} has {} samples; a system fit needs at least 3", e.path, e.time.size()));
+  p.time = e.time;
+  p.inputs.time = e.time;
+  for (const auto& in : d.inputs) {
+    p.inputs.names.push_back(in.name);
+    std::vector<double> column;
+    const bool read = std::find(mode.inputs.begin(), mode.inputs.end(), in.name) != mode.inputs.end();
+    if (read) {
+      if (const Signal* s = e.find(in.name)) {
+        column = s->values;
+      } else if (const auto c = options.constant_inputs.find(in.name); c != options.constant_inputs.end()) {
+        column = {c->second};
+      } else {
+        std::string have;
+        for (const auto& s : e.signals) have += " " + s.name;
+        throw located(locator, pointer, "experiment " + e.path + " lacks input " + in.name + " [" + in.unit +
+                                            "] that system " + d.name + " (mode " + mode.name +
+                                            ") reads; record it or give a constant in \"options\": {\"inputs\": {\"" +
+                                            in.name + "\": VALUE}}; it has:" + have);
+      }
+    }
+    p.inputs.values.push_back(std::move(column));
+  }
+  if (const std::string bad = p.inputs.Finalize(); !bad.empty()) throw located(locator, pointer, e.path + ": " + bad);
+  for (const auto& s : signals) {
+    Channel c;
+    c.name = s.name;
+    c.output = d.output_index(s.name);
+    c.factor = s.weight / s.sigma;
+    const auto it = offset_index.find(s.name);
+    c.offset_parameter = it == offset_index.end() ? -1 : it->second;
+    const Signal* m = e.find(s.name);
+    if (m == nullptr) {
+      std::string have;
+      for (const auto& x : e.signals) have += " " + x.name;
+      throw located(locator, pointer, "experiment " + e.path + " lacks the fitted signal " + s.name + "; it has:" + have);
+    }
+    c.measured = m->values;
+    p.channels.push_back(std::move(c));
+  }
+  return p;
+}
+
+ModeSummary summarise_modes(const std::vector<std::complex<double>>& eigenvalues, double lightly_damped_ratio) {
+  ModeSummary m;
+  for (const auto& lambda : eigenvalues) {
+    const double modulus = std::abs(lambda);
+    if (!(modulus > 0.0) || !std::isfinite(modulus)) continue;
+    m.fastest_growth = std::max(m.fastest_growth, lambda.real());
+    if (lambda.imag() == 0.0 || lambda.real() >= 0.0) continue;
+    const double zeta = -lambda.real() / modulus;
+    if (zeta < lightly_damped_ratio) m.slowest_lightly_damped = std::max(m.slowest_lightly_damped, -1.0 / lambda.real());
+  }
+  return m;
+}
+
+Method choose_method(const SystemFitOptions& options, const ModeSummary& modes, double record, bool start_diverged,
+                     std::string* reason) {
+  if (options.method != Method::kAutomatic) {
+    *reason = "as configured";
+    return options.method;
+  }
+  if (start_diverged) {
+    *reason = "automatic: the simulation at the start parameters diverges";
+    return Method::kMultipleShooting;
+  }
+  if (modes.fastest_growth * record > 1.0) {
+    *reason = fmt::format("automatic: an unstable mode (Re lambda = {:.3g} 1/s) grows by e^{:.1f} over the {:.3g} s record",
+                          modes.fastest_growth, modes.fastest_growth * record, record);
+    return Method::kMultipleShooting;
+  }
+  if (modes.slowest_lightly_damped > 0.0 && record > options.auto_time_constants * modes.slowest_lightly_damped) {
+    *reason = fmt::format("automatic: the {:.3g} s record spans {:.0f} > {:.0f} time constants of the slowest lightly-damped "
+                          "mode (tau = {:.3g} s)",
+                          record, record / modes.slowest_lightly_damped, options.auto_time_constants,
+                          modes.slowest_lightly_damped);
+    return Method::kMultipleShooting;
+  }
+  if (modes.slowest_lightly_damped > 0.0)
+    *reason = fmt::format("automatic: the {:.3g} s record spans {:.1f} <= {:.0f} time constants of the slowest lightly-damped "
+                          "mode (tau = {:.3g} s)",
+                          record, record / modes.slowest_lightly_damped, options.auto_time_constants,
+                          modes.slowest_lightly_damped);
+  else
+    *reason = "automatic: no lightly-damped or unstable mode at the start";
+  return Method::kSingleShooting;
+}
+
+double automatic_segment_duration(const ModeSummary& modes, double record, double sample_period) {
+  double duration = modes.slowest_lightly_damped > 0.0 ? 10.0 * modes.slowest_lightly_damped : record / 8.0;
+  duration = std::max(duration, 20.0 * sample_period);
+  return std::min(duration, 0.5 * record);
+}
+
+}  // namespace hydroid::system_fit

@@ -1,0 +1,97 @@
+#pragma once
+// Synthetic experiments for the system-fit tests, made by a DIFFERENT path than the fit uses: the
+// adaptive Rosenbrock reference integrator (ident/simulation/rosenbrock.h, tolerances 1e-9 on the
+// scaled states) at the true parameters, then seeded Gaussian sensor noise and constant sensor
+// offsets on the outputs, and noise on measured inputs (the fit is driven by the noisy inputs).
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ident/data/experiment.h"
+#include "ident/simulation/rosenbrock.h"
+#include "models/system/declaration.h"
+
+namespace hydroid::testing {
+
+struct SyntheticSpec {
+  std::string label;                                  ///< Experiment::path
+  std::vector<double> time;                           ///< [s]
+  std::map<std::string, std::vector<double>> inputs;  ///< declared input -> clean samples (or 1 value)
+  std::vector<std::string> outputs;                   ///< recorded outputs
+  std::map<std::string, double> noise;                ///< signal (input or output) -> noise std [SI]
+  std::map<std::string, double> offsets;              ///< output -> constant sensor offset [SI]
+  unsigned seed = 1;
+  double tolerance = 1e-9;
+};
+
+/// Multisine sum_k a sin(2 pi f_k t + phi_k) with phases from `seed`; zero at t = 0 when
+/// `zero_start` (phases 0 then, a sum of sines).
+inline std::vector<double> multisine(const std::vector<double>& t, const std::vector<double>& frequencies, double amplitude,
+                                     unsigned seed, bool zero_start = true) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> phase(0.0, 2.0 * M_PI);
+  std::vector<double> phi;
+  for (std::size_t k = 0; k < frequencies.size(); ++k) phi.push_back(zero_start ? 0.0 : phase(rng));
+  std::vector<double> u(t.size(), 0.0);
+  for (std::size_t i = 0; i < t.size(); ++i)
+    for (std::size_t k = 0; k < frequencies.size(); ++k) u[i] += amplitude * std::sin(2.0 * M_PI * frequencies[k] * t[i] + phi[k]);
+  return u;
+}
+
+inline std::vector<double> uniform_time(double duration, double rate) {
+  std::vector<double> t;
+  const auto n = static_cast<std::size_t>(std::llround(duration * rate));
+  for (std::size_t k = 0; k <= n; ++k) t.push_back(static_cast<double>(k) / rate);
+  return t;
+}
+
+template <typename S>
+Experiment make_synthetic(const S& system, const std::vector<double>& truth, const SyntheticSpec& spec) {
+  const SystemDeclaration& d = S::declaration();
+  InputTable table;
+  table.time = spec.time;
+  for (const auto& in : d.inputs) {
+    table.names.push_back(in.name);
+    const auto it = spec.inputs.find(in.name);
+    table.values.push_back(it == spec.inputs.end() ? std::vector<double>{} : it->second);
+  }
+  if (const std::string bad = table.Finalize(); !bad.empty()) throw std::logic_error(bad);
+  RosenbrockOptions options;
+  options.abs_tolerance = spec.tolerance;
+  options.rel_tolerance = spec.tolerance;
+  Trajectory<double> out;
+  const SimulationStatus status = simulate_rosenbrock(system, truth.data(), table, spec.time, options, &out);
+  if (!status.ok) throw std::logic_error("synthetic data: " + status.message);
+
+  std::mt19937 rng(spec.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Experiment e;
+  e.path = spec.label;
+  e.time = spec.time;
+  e.uniform_sampling = true;
+  e.sample_period = (spec.time.back() - spec.time.front()) / static_cast<double>(spec.time.size() - 1);
+  auto add = [&](const std::string& name, std::vector<double> values, const std::string& unit) {
+    const double sigma = spec.noise.count(name) ? spec.noise.at(name) : 0.0;
+    const double offset = spec.offsets.count(name) ? spec.offsets.at(name) : 0.0;
+    for (double& v : values) v += offset + sigma * normal(rng);
+    Signal s;
+    s.name = name;
+    s.source_column = name;
+    s.values = std::move(values);
+    s.si_unit = unit;
+    s.noise_std = sigma;
+    e.signals.push_back(std::move(s));
+  };
+  for (const auto& [name, values] : spec.inputs) {
+    if (values.size() != spec.time.size()) continue;  // constant inputs are not recorded
+    add(name, values, d.inputs[d.input_index(name)].unit);
+  }
+  for (const auto& name : spec.outputs) add(name, out.output_signal(d.output_index(name)), d.outputs[d.output_index(name)].unit);
+  return e;
+}
+
+}  // namespace hydroid::testing
