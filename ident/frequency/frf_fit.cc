@@ -117,6 +117,22 @@ ceres::Solver::Options solver_options(const FitOptions& o) {
   return options;
 }
 
+/// Diagonal of the covariance of one parameter block at the solution: (J^T J)^-1, the residuals
+/// being already divided by their 1σ. Bounds are ignored (none is active at an interior optimum).
+/// Empty if the Jacobian is rank deficient.
+std::vector<double> covariance_diagonal(ceres::Problem& problem, double* block, int size) {
+  ceres::Covariance::Options options;
+  options.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance covariance(options);
+  std::vector<std::pair<const double*, const double*>> blocks{{block, block}};
+  if (!covariance.Compute(blocks, &problem)) return {};
+  std::vector<double> c(static_cast<std::size_t>(size * size));
+  if (!covariance.GetCovarianceBlock(block, block, c.data())) return {};
+  std::vector<double> d(static_cast<std::size_t>(size));
+  for (int i = 0; i < size; ++i) d[std::size_t(i)] = std::sqrt(std::max(0.0, c[std::size_t(i * size + i)]));
+  return d;
+}
+
 // ----------------------------------------------------------------------------------------- valve
 
 struct ValveResidual {
@@ -300,6 +316,8 @@ ValveFit fit_valve(const Frf& x_over_u, const FitOptions& options) {
     return fit;
   }
   fit.refined = {p[0], p[1], p[2]};
+  const std::vector<double> sd = covariance_diagonal(problem, p, 3);
+  if (!sd.empty()) fit.refined_sigma = {sd[0], sd[1], sd[2]};
   fit.refined_cost = weighted_cost(lines, valve_model(lines, fit.refined));
   fit.refined_error = compare_response(valve_model(lines, fit.refined), measured_of(lines));
   fit.ok = true;
@@ -369,6 +387,11 @@ MechanicalFit fit_mechanical(const Frf& accel_over_yc, double table_mass, const 
   }
   fit.refined = {table_mass, start[0] * std::exp(theta[0]), start[1] * std::exp(theta[1]),
                  start[2] * std::exp(theta[2]), start[3] * std::exp(theta[3])};
+  // theta are log-parameters: sigma_p = p sigma_theta to first order.
+  const std::vector<double> sd = covariance_diagonal(problem, theta, 4);
+  if (!sd.empty())
+    fit.refined_sigma = {0.0, fit.refined.mount_stiffness * sd[0], fit.refined.mount_damping * sd[1],
+                         fit.refined.pushrod_stiffness * sd[2], fit.refined.pushrod_damping * sd[3]};
   fit.refined_cost = weighted_cost(lines, mechanical_model(lines, fit.refined));
   fit.refined_error = compare_response(mechanical_model(lines, fit.refined), measured_of(lines));
   fit.ok = true;
@@ -461,6 +484,17 @@ HydraulicFit fit_hydraulic(const Frf& yc_over_u, const linear::ValveDynamicsPara
   const linear::ActuatorCoefficients<double> k = linear::actuator_coefficients(refined);
   fit.refined = values_from(k, known);
   fit.refined.bleed = refined.bleed;  // exact, not round-tripped through Ch
+  const std::vector<double> sd = covariance_diagonal(problem, theta, 3);
+  if (!sd.empty()) {
+    // Log-parameters: sigma_p = p sigma_theta. Kh is proportional to B (A23); Ch = A^2/(Cl + Cb')
+    // (A24) gives dCh/Ch = -Cb'/(Cl + Cb') dCb/Cb.
+    const double bleed_share = linear::linearised_bleed(refined) / (refined.leakage + linear::linearised_bleed(refined));
+    fit.refined_sigma.flow_coefficient = fit.refined.flow_coefficient * sd[0];
+    fit.refined_sigma.bulk_modulus = fit.refined.bulk_modulus * sd[1];
+    fit.refined_sigma.stiffness = fit.refined.stiffness * sd[1];
+    fit.refined_sigma.bleed = fit.refined.bleed * sd[2];
+    fit.refined_sigma.damping = fit.refined.damping * bleed_share * sd[2];
+  }
   fit.refined_cost = weighted_cost(lines, model_of(k));
   fit.refined_error = compare_response(model_of(k), measured_of(lines));
   fit.ok = true;

@@ -61,6 +61,9 @@ struct ValveFit {
   std::string reason;
   linear::ValveDynamicsParams<double> scan{0.0, 0.0, 0.0};     ///< delay scan + linear LS answer
   linear::ValveDynamicsParams<double> refined{0.0, 0.0, 0.0};  ///< Ceres refinement
+  /// 1σ of the refined values from the chi-square's curvature (ceres::Covariance); 0 if the
+  /// covariance could not be computed (rank-deficient Jacobian).
+  linear::ValveDynamicsParams<double> refined_sigma{0.0, 0.0, 0.0};
   double scan_cost = 0.0, refined_cost = 0.0;  ///< 0.5 sum |r_k|^2
   ResponseError scan_error, refined_error;
   std::size_t lines = 0;
@@ -73,6 +76,9 @@ struct MechanicalFit {
   linear::MechanicalCoefficients<double> coefficient_sigma{0.0, 0.0, 0.0};  ///< 1σ from the weighted LS
   linear::MechanicalParams<double> linear{0.0, 0.0, 0.0, 0.0, 0.0};   ///< from a, b, c and Mt with (A12)
   linear::MechanicalParams<double> refined{0.0, 0.0, 0.0, 0.0, 0.0};  ///< Ceres, Km Cm Kp Cp free
+  /// 1σ of the refined Km, Cm, Kp, Cp (table_mass field: 0, it is known); a large value for Cm is
+  /// the weak identifiability the paper mentions. 0 if the covariance could not be computed.
+  linear::MechanicalParams<double> refined_sigma{0.0, 0.0, 0.0, 0.0, 0.0};
   double linear_cost = 0.0, refined_cost = 0.0;
   ResponseError linear_error, refined_error;
   std::size_t lines = 0;
@@ -94,6 +100,7 @@ struct HydraulicFit {
   linear::ActuatorCoefficients<double> coefficient_sigma{0.0, 0.0, 0.0};  ///< 1σ from the weighted LS
   HydraulicValues linear;   ///< from g, d, e
   HydraulicValues refined;  ///< Ceres on Kv, B, Cb (A, V, Cl, dP, Ps, Pr known)
+  HydraulicValues refined_sigma;  ///< 1σ of `refined` (Kh, Ch propagated from B, Cb); 0 if unavailable
   double linear_cost = 0.0, refined_cost = 0.0;
   ResponseError linear_error, refined_error;
   std::size_t lines = 0;

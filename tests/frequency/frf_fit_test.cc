@@ -107,6 +107,15 @@ TEST(FrfFit, ValveRecovered) {
               fit.refined_error.max_phase_deg, fit.refined_error.lines);
   EXPECT_LT(fit.refined_error.rms_magnitude_db, 0.1);
   EXPECT_LT(fit.refined_error.rms_phase_deg, 0.5);
+  // The refined values' own 1σ (ceres::Covariance of the chi-square) explains their errors.
+  std::printf("  refined 1-sigma: wnv %.3g%%, zeta %.3g%%, D %.3g%%\n",
+              100 * fit.refined_sigma.natural_frequency / truth.valve.natural_frequency,
+              100 * fit.refined_sigma.damping_ratio / truth.valve.damping_ratio,
+              100 * fit.refined_sigma.delay / truth.valve.delay);
+  ASSERT_GT(fit.refined_sigma.natural_frequency, 0.0);
+  EXPECT_LT(std::abs(fit.refined.natural_frequency - truth.valve.natural_frequency), 5.0 * fit.refined_sigma.natural_frequency);
+  EXPECT_LT(std::abs(fit.refined.damping_ratio - truth.valve.damping_ratio), 5.0 * fit.refined_sigma.damping_ratio);
+  EXPECT_LT(std::abs(fit.refined.delay - truth.valve.delay), 5.0 * fit.refined_sigma.delay);
 }
 
 TEST(FrfFit, MechanicalRecovered) {
@@ -145,6 +154,22 @@ TEST(FrfFit, MechanicalRecovered) {
   EXPECT_LT(std::abs(fit.coefficients.a - k.a), 5.0 * fit.coefficient_sigma.a);
   EXPECT_LT(std::abs(fit.coefficients.b - k.b), 5.0 * fit.coefficient_sigma.b);
   EXPECT_LT(std::abs(fit.coefficients.c - k.c), 5.0 * fit.coefficient_sigma.c);
+  // Weak identifiability of Cm, quantified: its relative 1σ from the refinement's covariance is
+  // the largest of the four: > 10x that of the stiffnesses and > 2x that of Cp (observed with
+  // this noise: Cm 0.68 %, Cp 0.25 %, Km 0.05 %, Kp 0.03 %).
+  const auto& sd = fit.refined_sigma;
+  std::printf("  refined 1-sigma: Km %.3g%%, Cm %.3g%%, Kp %.3g%%, Cp %.3g%%\n", 100 * sd.mount_stiffness / m.mount_stiffness,
+              100 * sd.mount_damping / m.mount_damping, 100 * sd.pushrod_stiffness / m.pushrod_stiffness,
+              100 * sd.pushrod_damping / m.pushrod_damping);
+  ASSERT_GT(sd.mount_damping, 0.0);
+  const double cm_rel = sd.mount_damping / fit.refined.mount_damping;
+  EXPECT_GT(cm_rel, 10.0 * sd.mount_stiffness / fit.refined.mount_stiffness);
+  EXPECT_GT(cm_rel, 10.0 * sd.pushrod_stiffness / fit.refined.pushrod_stiffness);
+  EXPECT_GT(cm_rel, 2.0 * sd.pushrod_damping / fit.refined.pushrod_damping);
+  RecordProperty("Cm_relative_sigma_ppm", int(std::lround(1e6 * cm_rel)));
+  EXPECT_LT(std::abs(fit.refined.mount_stiffness - m.mount_stiffness), 5.0 * sd.mount_stiffness);
+  EXPECT_LT(std::abs(fit.refined.pushrod_stiffness - m.pushrod_stiffness), 5.0 * sd.pushrod_stiffness);
+  EXPECT_LT(std::abs(fit.refined.mount_damping - m.mount_damping), 5.0 * sd.mount_damping);
 }
 
 TEST(FrfFit, HydraulicRecovered) {
@@ -184,6 +209,13 @@ TEST(FrfFit, HydraulicRecovered) {
   EXPECT_LT(std::abs(fit.coefficients.g - k.g), 8.0 * fit.coefficient_sigma.g);
   EXPECT_LT(std::abs(fit.coefficients.d - k.d), 8.0 * fit.coefficient_sigma.d);
   EXPECT_LT(std::abs(fit.coefficients.e - k.e), 8.0 * fit.coefficient_sigma.e);
+  const auto& sd = fit.refined_sigma;
+  std::printf("  refined 1-sigma: Kv %.3g%%, B %.3g%%, Cb %.3g%%\n", 100 * sd.flow_coefficient / h.flow_coefficient,
+              100 * sd.bulk_modulus / h.bulk_modulus, 100 * sd.bleed / h.bleed);
+  ASSERT_GT(sd.bulk_modulus, 0.0);
+  EXPECT_LT(std::abs(fit.refined.flow_coefficient - h.flow_coefficient), 8.0 * sd.flow_coefficient);
+  EXPECT_LT(std::abs(fit.refined.bulk_modulus - h.bulk_modulus), 8.0 * sd.bulk_modulus);
+  EXPECT_LT(std::abs(fit.refined.bleed - h.bleed), 8.0 * sd.bleed);
 }
 
 TEST(FrfFit, AnalyserStyleFrfFromCsvWithCoherenceOnly) {
