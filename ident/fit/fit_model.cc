@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "ident/fit/chamber_pressure_fit.h"
 #include "ident/fit/friction_fit.h"
 #include "ident/fit/valve_dynamics_fit.h"
 #include "ident/fit/valve_flow_fit.h"
@@ -19,6 +20,7 @@ std::vector<std::pair<std::string, std::string>> fit_model_names() {
       {"friction_force_balance", "Stribeck friction (symmetric/asymmetric) from F_h - m a - F_load against v"},
       {"nominal_flow", "nominal flows Qn of the 4/3 valve paths from port flows qA, qB against pressures"},
       {"valve_dynamics", "spool natural frequency, damping, delay (profiled), slew limit from x against u"},
+      {"chamber_pressure", "bulk modulus, leakage Cl, bleed Cb, valve null leakage from chamber-pressure time data"},
       {"opening_table", "monotone relative-opening table of one valve path from flow against spool position"},
   };
 }
@@ -29,6 +31,7 @@ std::unique_ptr<FitModel> make_fit_model(const std::string& name, const nlohmann
   if (name == "friction_force_balance") return make_friction_force_balance(options, locator, options_pointer);
   if (name == "nominal_flow") return make_nominal_flow_model(options, locator, options_pointer);
   if (name == "valve_dynamics") return make_valve_dynamics_model(options, locator, options_pointer);
+  if (name == "chamber_pressure") return make_chamber_pressure_model(options, locator, options_pointer);
   if (name == "opening_table") return make_opening_table_model(options, locator, options_pointer);
   std::vector<std::string> names;
   std::string list;
