@@ -1030,6 +1030,19 @@ std::string html_escape(const std::string& text) {
   return out;
 }
 
+void check_report_directory(const std::string& dir_argument, bool force) {
+  const std::string dir = strip_trailing_slashes(dir_argument);
+  if (dir.empty()) throw InputError("report directory: empty path");
+  const fs::path target(dir);
+  if (!force && fs::exists(fs::symlink_status(target))) {
+    throw InputError({dir, 0, 0}, "report directory exists; not overwritten (use --force to replace it)");
+  }
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent)) {
+    throw InputError({dir, 0, 0}, "cannot write report: directory '" + parent.string() + "' does not exist");
+  }
+}
+
 std::string ReportOptions::Validate() const {
   if (plot_buckets == 0) return "plot_buckets must be > 0";
   if (max_scatter_points == 0) return "max_scatter_points must be > 0";
@@ -1043,13 +1056,7 @@ ReportResult write_report(const ReportData& data, const std::string& dir_argumen
   const std::string dir = strip_trailing_slashes(dir_argument);
   if (dir.empty()) throw InputError("report directory: empty path");
   const fs::path target(dir);
-  if (!options.force && fs::exists(fs::symlink_status(target))) {
-    throw InputError({dir, 0, 0}, "report directory exists; not overwritten (use --force to replace it)");
-  }
-  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!fs::is_directory(parent)) {
-    throw InputError({dir, 0, 0}, "cannot write report: directory '" + parent.string() + "' does not exist");
-  }
+  check_report_directory(dir, options.force);
 
   ReportBuilder builder(data, options);
   const std::string body = builder.body();

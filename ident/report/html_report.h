@@ -55,6 +55,10 @@ struct ReportResult {
 /// path). A missing or failing gnuplot is not an error: it gives a warning and a tables-only page.
 ReportResult write_report(const ReportData& data, const std::string& dir, const ReportOptions& options = {});
 
+/// Throws InputError naming `dir` if it exists and !force, or if its parent directory does not exist.
+/// Commands call this before any work (like check_may_write for files); write_report calls it too.
+void check_report_directory(const std::string& dir, bool force);
+
 /// Escapes &, <, >, " and ' for HTML text and attribute values.
 std::string html_escape(const std::string& text);
 

@@ -347,12 +347,17 @@ void expect_relative_local_links(const std::string& html) {
   EXPECT_THAT(html, Not(HasSubstr("<link")));
 }
 
-// Loads the report and its check copy; asserts no console errors and no blank or missing image.
-// Returns the dumped DOM of the report.
-std::string check_in_browser(const fs::path& report_dir, std::size_t expected_images, const fs::path& work) {
-  const BrowserRun page = run_chromium(report_dir / "index.html", "--dump-dom", work);
+// Loads the report (taking a screenshot when `screenshot` is not empty, else dumping its DOM) and
+// its check copy; asserts no console errors and no blank or missing image. Returns the check copy's
+// dumped DOM (the report's DOM plus the check result).
+std::string check_in_browser(const fs::path& report_dir, std::size_t expected_images, const fs::path& work,
+                             const fs::path& screenshot = {}) {
+  const BrowserRun page = run_chromium(report_dir / "index.html",
+                                       screenshot.empty() ? "--dump-dom" : "--screenshot=" + screenshot.string(), work);
   EXPECT_EQ(page.status, 0) << page.log;
-  EXPECT_THAT(page.output, HasSubstr("</html>"));
+  if (screenshot.empty()) {
+    EXPECT_THAT(page.output, HasSubstr("</html>"));
+  }
   for (const std::string& line : console_lines(page.log)) ADD_FAILURE() << "console: " << line;
   const BrowserRun check = run_chromium(write_check_page(report_dir), "--dump-dom", work);
   EXPECT_EQ(check.status, 0) << check.log;
@@ -360,7 +365,7 @@ std::string check_in_browser(const fs::path& report_dir, std::size_t expected_im
   const nlohmann::json result = image_check(check.output);
   EXPECT_FALSE(result.is_null()) << "check script did not run; DOM tail: "
                                  << check.output.substr(check.output.size() > 400 ? check.output.size() - 400 : 0);
-  if (result.is_null()) return page.output;
+  if (result.is_null()) return check.output;
   EXPECT_EQ(result["images"].size(), expected_images);
   for (const nlohmann::json& image : result["images"]) {
     const std::string src = image["src"];
@@ -371,7 +376,7 @@ std::string check_in_browser(const fs::path& report_dir, std::size_t expected_im
     EXPECT_GT(image["nonBackground"].get<int>(), pixels / 100) << src << " looks blank";
   }
   fs::remove(report_dir / "check.html");
-  return page.output;
+  return check.output;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -435,7 +440,10 @@ TEST_F(HtmlReport, FitReportRendersOfflineWithEveryPlotAndTheFittedValues) {
   EXPECT_TRUE(fs::exists(dir / "data" / "plots.gp"));
 
   if (!chromium_available()) GTEST_SKIP() << "chromium not installed at " << kChromium << "; browser checks skipped";
-  const std::string dom = check_in_browser(dir, result.images, work_);
+  // The screenshot (for the README; kept with HYDROID_KEEP_TEST_OUTPUT) is taken on the report itself.
+  const fs::path shot = work_ / "fit_report.png";
+  const std::string dom = check_in_browser(dir, result.images, work_, shot);
+  EXPECT_GT(fs::exists(shot) ? fs::file_size(shot) : 0u, 20000u);
   const auto rows = parameter_rows(dom);
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows.at("K").second, kGainFit);  // data-value round-trips exactly
@@ -445,11 +453,6 @@ TEST_F(HtmlReport, FitReportRendersOfflineWithEveryPlotAndTheFittedValues) {
   EXPECT_EQ(rows.at("bulk_modulus").first, "1.4e+09");
   EXPECT_NEAR(std::stod(rows.at("leakage").first), 1e-13, 1e-19);
 
-  // Screenshot for the README (kept in the test's temporary directory).
-  const fs::path shot = work_ / "fit_report.png";
-  const BrowserRun screenshot = run_chromium(dir / "index.html", "--screenshot=" + shot.string(), work_);
-  EXPECT_EQ(screenshot.status, 0) << screenshot.log;
-  EXPECT_GT(fs::exists(shot) ? fs::file_size(shot) : 0u, 20000u);
 }
 
 TEST_F(HtmlReport, DiagnosisReportShowsRankedCandidatesAndDiagnosticPlots) {
@@ -546,6 +549,9 @@ TEST_F(HtmlReport, ExistingDirectoryIsRefusedWithoutForceAndReplacedWithIt) {
     EXPECT_EQ(e.path().filename(), "existing") << "left behind: " << e.path();
   }
   EXPECT_THROW(write_report(data, (work_ / "missing" / "report").string(), options), InputError);
+  EXPECT_THROW(check_report_directory(dir.string(), false), InputError);
+  EXPECT_NO_THROW(check_report_directory(dir.string(), true));
+  EXPECT_NO_THROW(check_report_directory((work_ / "new").string(), false));
   options.plot_buckets = 0;
   EXPECT_THROW(write_report(data, (work_ / "x").string(), options), InputError);
 }
