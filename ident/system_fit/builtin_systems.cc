@@ -1,13 +1,15 @@
 // The toolkit's systems in the system-fit registry. Registration happens on first lookup
 // (find_system_fit calls register_builtin_system_fits), so nothing depends on static
-// initialisation order or on the linker keeping an unreferenced object file.
-
-#include "ident/system_fit/system_fitter.h"
+// initialisation order, and calling the per-system functions keeps their object files linked
+// although the library is static.
 
 namespace hydroid::system_fit {
 
+bool register_boom_fit();
+bool register_actuator_fit();
+
 void register_builtin_system_fits() {
-  static const bool done = [] { return true; }();
+  static const bool done = register_boom_fit() && register_actuator_fit();
   (void)done;
 }
 

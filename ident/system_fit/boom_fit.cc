@@ -1,0 +1,14 @@
+// The `boom` system (models/systems/boom.h) in the system-fit registry: instantiates the
+// whole-system fit for it (double and Jet<double, N> RK4, N in kJetWidths).
+
+#include "ident/system_fit/system_fitter.h"
+#include "models/systems/boom.h"
+
+namespace hydroid::system_fit {
+
+bool register_boom_fit() {
+  static const bool registered = register_system_fit<BoomSystem>();
+  return registered;
+}
+
+}  // namespace hydroid::system_fit
