@@ -1,0 +1,680 @@
+// The candidate loop of `hydroid diagnose` (diagnose.h).
+
+#include "ident/diagnosis/diagnose.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/special_functions/gamma.hpp>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "ident/core/input_error.h"
+#include "ident/core/run_failure.h"
+#include "ident/system_fit/system_fitter.h"
+#include "models/systems/actuator.h"
+#include "models/systems/boom.h"
+
+namespace hydroid::diagnosis {
+
+std::string DiagnoseOptions::Validate() const {
+  if (threads < 1) return "threads must be >= 1";
+  if (max_accepted < 0) return "max_accepted must be >= 0";
+  if (!(bic_threshold >= 0.0)) return "bic_threshold must be >= 0";
+  if (!(min_gain >= 0.0) || !(min_gap_closed >= 0.0)) return "min_gain and min_gap_closed must be >= 0";
+  return "";
+}
+
+double ModelEvaluation::value(const std::string& name) const {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return estimate[i];
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+std::optional<double> ModelEvaluation::error(const std::string& name) const {
+  for (std::size_t i = 0; i < free.size(); ++i)
+    if (free[i] == name && i < standard_error.size()) return standard_error[i];
+  return std::nullopt;
+}
+
+namespace {
+template <typename F>
+double mean_over(const std::vector<SignalMetrics>& v, F f) {
+  if (v.empty()) return 0.0;
+  double s = 0.0;
+  for (const auto& m : v) s += f(m);
+  return s / static_cast<double>(v.size());
+}
+}  // namespace
+
+double ModelEvaluation::mean_fit_percent() const {
+  return mean_over(validation, [](const SignalMetrics& m) { return m.fit_percent; });
+}
+double ModelEvaluation::mean_nrmse() const {
+  return mean_over(validation, [](const SignalMetrics& m) { return m.nrmse; });
+}
+double ModelEvaluation::mean_noise_nrmse() const {
+  return mean_over(validation, [](const SignalMetrics& m) { return m.noise_nrmse; });
+}
+
+std::string separating_experiment(Effect a, Effect b) {
+  auto is = [&](Effect x, Effect y) { return (a == x && b == y) || (a == y && b == x); };
+  using E = Effect;
+  if (is(E::coulomb_friction, E::stribeck_friction))
+    return "a slow ramp through v = 0 (speeds from 0.1 to 10 x the Stribeck velocity) separates coulomb_friction from "
+           "stribeck_friction";
+  if (is(E::coulomb_friction, E::viscous_friction) || is(E::stribeck_friction, E::viscous_friction))
+    return "runs at several constant speeds (the friction-velocity curve) separate a constant from a velocity-"
+           "proportional friction";
+  if (is(E::internal_leakage, E::valve_null_leakage))
+    return "hold phases with the valve at null at several load pressures: piston leakage moves the piston, null "
+           "leakage drives both chambers towards the supply/return mean";
+  if (is(E::internal_leakage, E::cross_port_bleed))
+    return "holds at several load-pressure levels: laminar leakage grows linearly with pA - pB, a turbulent bleed "
+           "with its square root";
+  if (is(E::transport_delay, E::slew_rate_limit))
+    return "small steps (a delay stays, a slew limit vanishes) against large fast steps";
+  if (is(E::valve_overlap, E::valve_null_leakage))
+    return "a slow command ramp through null at constant load: overlap gives a dead band, null leakage a smooth "
+           "pressure crossover";
+  if (is(E::hose_compliance, E::mount_compliance))
+    return "an FRF up to the oil-column resonance with the load cell and the piston accelerometer";
+  if (is(E::pressure_losses, E::supply_pressure_drop))
+    return "measuring the supply pressure at the valve during high-flow motion";
+  return std::string("a longer experiment exciting the regimes of ") + effect_name(a) + " and " + effect_name(b) +
+         " separately";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Residuals and metrics of a fitted system model on experiments (templated on the system type).
+template <typename S>
+struct Evaluator {
+  const system_fit::SystemFitSetup& setup;
+
+  ModelEvaluation evaluate(const system_fit::SystemFitOutcome& out, const EffectSet& effects,
+                           std::vector<DiagnosticData>* diagnostics) const {
+    ModelEvaluation m;
+    m.effects = effects;
+    m.success = out.result.success;
+    m.message = out.result.message;
+    m.free = out.result.free_names;
+    m.estimate = out.result.estimate;
+    for (const auto& p : out.job.parameters) m.names.push_back(p.info.name);
+    m.standard_error = out.result.standard_error;
+    m.chi2 = 2.0 * out.result.cost;
+    m.residuals = out.result.residuals;
+    m.parameters = out.result.free_count;
+    m.bic = m.chi2 + m.parameters * std::log(std::max(1, m.residuals));
+    m.warnings = out.result.warnings;
+    m.seconds = out.report.wall_seconds;
+    try {
+      m.parameter_set = system_fit::to_parameter_set(out);
+    } catch (const std::exception&) {
+      m.parameter_set.reset();
+    }
+    const auto* model = dynamic_cast<const system_fit::SystemFitModel<S>*>(out.job.model.get());
+    if (model == nullptr) return m;
+    const SystemDeclaration& d = S::declaration();
+    const std::map<std::string, int> offsets = model->offset_index();
+    auto run = [&](const Experiment& e, bool validation, DiagnosticData* diag) {
+      const system_fit::PreparedExperiment p = system_fit::prepare_experiment(
+          d, model->mode(), e, model->options(), out.job.signals, offsets, fit::JsonLocator(), "");
+      Trajectory<double> traj;
+      system_fit::detail::simulate_prepared(model->system(), p, m.estimate, model->step(), 1e6, &traj);
+      const std::size_t n = p.time.size();
+      double total = 0.0;
+      std::size_t count = 0;
+      for (const auto& ch : p.channels) {
+        double sigma = 1.0;
+        for (const auto& s : out.job.signals)
+          if (s.name == ch.name) sigma = s.sigma;
+        const double off = ch.offset_parameter >= 0 ? m.estimate[static_cast<std::size_t>(ch.offset_parameter)] : 0.0;
+        std::vector<double> pred(n, std::numeric_limits<double>::quiet_NaN()), res(n);
+        for (std::size_t k = 0; k < n && k < traj.samples(); ++k) pred[k] = traj.output(k, ch.output) + off;
+        double ymin = ch.measured.empty() ? 0.0 : ch.measured[0], ymax = ymin, ybar = 0.0;
+        for (double y : ch.measured) {
+          ymin = std::min(ymin, y);
+          ymax = std::max(ymax, y);
+          ybar += y;
+        }
+        ybar /= std::max<std::size_t>(1, n);
+        double se = 0.0, sy = 0.0, ms = 0.0;
+        for (std::size_t k = 0; k < n; ++k) {
+          double r = ch.measured[k] - pred[k];
+          if (!std::isfinite(r)) r = 1e3 * sigma;  // the divergence residual of the fit, in SI
+          res[k] = r;
+          se += r * r;
+          sy += (ch.measured[k] - ybar) * (ch.measured[k] - ybar);
+          ms += r * r / (sigma * sigma);
+        }
+        const double range = ymax > ymin ? ymax - ymin : 1.0;
+        if (validation) {
+          SignalMetrics q;
+          q.experiment = e.path;
+          q.signal = ch.name;
+          q.unit = d.outputs[ch.output].unit;
+          q.nrmse = std::sqrt(se / n) / range;
+          q.fit_percent = sy > 0 ? 100.0 * (1.0 - std::sqrt(se / sy)) : 0.0;
+          q.noise_nrmse = sigma / range;
+          q.mean_square = ms / n;
+          m.validation.push_back(q);
+          m.predictions.push_back({e.path, ch.name, q.unit, p.time, ch.measured, pred});
+          total += ms;
+          count += n;
+        }
+        if (diag) {
+          diag->residual[ch.name] = res;
+          diag->sigma[ch.name] = sigma;
+          diag->units[ch.name] = d.outputs[ch.output].unit;
+        }
+      }
+      if (diag) {
+        diag->experiment = e.path;
+        diag->time = p.time;
+        for (std::size_t j = 0; j < d.outputs.size(); ++j) {
+          std::vector<double> s(n, 0.0);
+          for (std::size_t k = 0; k < n && k < traj.samples(); ++k) s[k] = traj.output(k, j);
+          diag->simulated[d.outputs[j].name] = s;
+        }
+        if (const auto iu = d.find_input("u"); iu && *iu < p.inputs.values.size() && p.inputs.values[*iu].size() == n)
+          diag->command = p.inputs.values[*iu];
+      }
+      return std::make_pair(total, count);
+    };
+    double total = 0.0;
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < setup.validation.size(); ++k) {
+      DiagnosticData dd;
+      const auto [t, c] = run(setup.validation[k], true, diagnostics && k == 0 ? &dd : nullptr);
+      total += t;
+      count += c;
+      if (diagnostics && k == 0) diagnostics->push_back(std::move(dd));
+    }
+    if (diagnostics && !setup.estimation.empty()) {
+      DiagnosticData dd;
+      run(setup.estimation.front(), false, &dd);
+      diagnostics->push_back(std::move(dd));
+    }
+    m.validation_mean_square = count > 0 ? total / static_cast<double>(count) : 0.0;
+    return m;
+  }
+};
+
+/// Search range of an effect parameter without configured bounds: [nominal / k, nominal x k].
+constexpr double kEffectRange = 10.0;
+
+/// The setup of a model with `effects` on, the free parameters started at `current`'s estimate, the
+/// new effect's parameters free (started at `starts` or their current/table value).
+system_fit::SystemFitSetup extended_setup(const SystemDeclaration& d, const system_fit::SystemFitSetup& base,
+                                          const ModelEvaluation& current, std::optional<Effect> added,
+                                          const std::map<std::string, double>& starts) {
+  system_fit::SystemFitSetup s = base;
+  s.options.effects = current.effects;
+  auto bounds_of = [&](const fit::ParameterSpec& spec, double* lo, double* hi) {
+    const auto i = d.find_parameter(spec.name);
+    *lo = spec.lower ? *spec.lower : (i ? d.parameters[*i].lower : -1e300);
+    *hi = spec.upper ? *spec.upper : (i ? d.parameters[*i].upper : 1e300);
+  };
+  auto clamp_start = [&](fit::ParameterSpec& spec, double v) {
+    double lo, hi;
+    bounds_of(spec, &lo, &hi);
+    if (!std::isfinite(v)) return;
+    // Keep a start strictly inside the bounds (a start on a bound can stall the solver there).
+    const double margin = 1e-3 * (hi - lo);
+    spec.start = std::min(std::max(v, lo + margin), hi - margin);
+  };
+  for (auto& spec : s.parameters)
+    if (spec.free) clamp_start(spec, current.value(spec.name));
+  if (added) {
+    s.options.effects.set(*added);
+    const EffectInfo* info = d.effect_info(*added);
+    for (const auto& name : info->parameters) {
+      auto it = std::find_if(s.parameters.begin(), s.parameters.end(),
+                             [&](const fit::ParameterSpec& p) { return p.name == name; });
+      if (it == s.parameters.end()) {
+        fit::ParameterSpec spec;
+        spec.name = name;
+        spec.pointer = "/free";
+        s.parameters.push_back(spec);
+        it = s.parameters.end() - 1;
+      }
+      // Bounds: the table's, narrowed to a factor kEffectRange around the nominal value unless the
+      // configuration gives them (the table bounds of e.g. a mount stiffness span four decades, and
+      // the step rule at their corners would make every refit crawl).
+      if (!it->lower || !it->upper) {
+        const ParameterInfo& row = d.parameters[d.parameter_index(name)];
+        const double nominal = row.default_value > 0.0 ? row.default_value : row.scale;
+        if (!it->lower) it->lower = std::max(row.lower, nominal / kEffectRange);
+        if (!it->upper) it->upper = std::min(row.upper, nominal * kEffectRange);
+      }
+      const bool was_free = std::find(current.free.begin(), current.free.end(), name) != current.free.end();
+      const double given = was_free || !it->start ? current.value(name) : *it->start;
+      it->free = true;
+      double v = starts.count(name) ? starts.at(name) : given;
+      if (!std::isfinite(v)) v = d.parameters[d.parameter_index(name)].default_value;
+      clamp_start(*it, v);
+    }
+  }
+  return s;
+}
+
+void fill_statistics(const ModelEvaluation& cur, CandidateResult* c, const DiagnoseOptions& o) {
+  const ModelEvaluation& m = c->model;
+  c->delta_bic = m.bic - cur.bic;
+  c->added_parameters = m.parameters - cur.parameters;
+  const double lr = cur.chi2 - m.chi2;
+  c->lr_statistic = lr;
+  if (c->added_parameters > 0 && lr > 0) {
+    c->lr_p_value = boost::math::gamma_q(0.5 * c->added_parameters, 0.5 * lr);
+    const int dof = m.residuals - m.parameters;
+    if (dof > 0 && m.chi2 > 0) {
+      c->f_statistic = (lr / c->added_parameters) / (m.chi2 / dof);
+      const boost::math::fisher_f dist(c->added_parameters, dof);
+      c->f_p_value = boost::math::cdf(boost::math::complement(dist, c->f_statistic));
+    }
+  }
+  c->validation_gain = cur.validation_mean_square - m.validation_mean_square;
+  const double excess = std::max(cur.validation_mean_square - 1.0, o.min_gain);
+  c->gap_closed = c->validation_gain / excess;
+  if (!m.success) {
+    c->significant = false;
+    c->reason = "the refit failed: " + m.message;
+  } else if (!(c->delta_bic < -o.bic_threshold)) {
+    c->reason = fmt::format("dBIC = {:+.1f} does not beat the threshold -{:.0f}", c->delta_bic, o.bic_threshold);
+  } else if (!(c->validation_gain > o.min_gain)) {
+    c->reason = fmt::format("validation gain {:.3g} sigma^2 is within the noise ({:.3g})", c->validation_gain, o.min_gain);
+  } else if (!(c->gap_closed > o.min_gap_closed)) {
+    c->reason = fmt::format("closes only {:.0f} % of the validation gap", 100 * c->gap_closed);
+  } else {
+    c->significant = true;
+    c->reason = fmt::format("dBIC = {:+.1f}, validation gain {:.3g} sigma^2 ({:.0f} % of the gap)", c->delta_bic,
+                            c->validation_gain, 100 * c->gap_closed);
+  }
+}
+
+template <typename S>
+DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const DiagnoseOptions& options) {
+  const auto t0 = Clock::now();
+  const SystemDeclaration& d = S::declaration();
+  const Evaluator<S> evaluator{setup};
+  DiagnosisResult result;
+  result.system = d.name;
+  auto log = [&](const std::string& line) {
+    if (options.progress) *options.progress << line << std::endl;
+  };
+
+  // Baseline.
+  std::vector<DiagnosticData> diag;
+  const system_fit::SystemFitOutcome base = system_fit::fit_system<S>(setup);
+  if (!base.result.success) throw RunFailure("baseline fit failed: " + base.result.message);
+  ModelEvaluation current = evaluator.evaluate(base, setup.options.effects, &diag);
+  system_fit::SystemFitSetup current_setup = setup;
+  log(fmt::format("baseline fitted in {:.1f} s: validation fit {:.1f} %, mean square {:.3g} sigma^2", current.seconds,
+                  current.mean_fit_percent(), current.validation_mean_square));
+
+  std::vector<Effect> library = options.candidates;
+  if (library.empty())
+    for (const auto& e : d.effects) library.push_back(e.effect);
+
+  for (int round = 0; round <= options.max_accepted; ++round) {
+    Round r;
+    r.current = current;
+    for (const auto& dd : diag) {
+      std::vector<Finding> f = run_diagnostics(dd);
+      for (auto& x : f) {
+        x.name = x.name + " [" + dd.experiment + "]";
+        r.findings.push_back(std::move(x));
+      }
+    }
+    std::stable_sort(r.findings.begin(), r.findings.end(),
+                     [](const Finding& a, const Finding& b) { return a.score > b.score; });
+    r.effect_scores = effect_scores(r.findings);
+    std::map<std::string, double> starts;
+    for (const auto& f : r.findings)
+      for (const auto& [name, v] : f.starts)
+        if (!starts.count(name)) starts[name] = v;
+
+    std::vector<Effect> todo;
+    for (Effect e : library)
+      if (d.supports(e) && !current.effects.has(e)) todo.push_back(e);
+    if (todo.empty()) {
+      result.rounds.push_back(std::move(r));
+      break;
+    }
+    // Diagnostics order the work (strongest evidence first); every candidate runs.
+    std::stable_sort(todo.begin(), todo.end(), [&](Effect a, Effect b) {
+      return (r.effect_scores.count(a) ? r.effect_scores.at(a) : 0.0) > (r.effect_scores.count(b) ? r.effect_scores.at(b) : 0.0);
+    });
+    std::vector<CandidateResult> cands(todo.size());
+    std::vector<std::vector<DiagnosticData>> cand_diag(todo.size());
+    std::atomic<std::size_t> next{0};
+    std::mutex log_mutex;
+    auto worker = [&] {
+      for (;;) {
+        const std::size_t i = next++;
+        if (i >= todo.size()) return;
+        CandidateResult& c = cands[i];
+        c.effect = todo[i];
+        c.diagnostic_score = r.effect_scores.count(c.effect) ? r.effect_scores.at(c.effect) : 0.0;
+        const auto tc = Clock::now();
+        try {
+          const system_fit::SystemFitSetup cs = extended_setup(d, current_setup, current, c.effect, starts);
+          const system_fit::SystemFitOutcome out = system_fit::fit_system<S>(cs);
+          EffectSet on = current.effects;
+          on.set(c.effect);
+          c.model = evaluator.evaluate(out, on, &cand_diag[i]);
+          for (const auto& name : d.effect_info(c.effect)->parameters) {
+            EffectParameter p;
+            p.name = name;
+            p.unit = d.parameters[d.parameter_index(name)].unit;
+            for (const auto& spec : cs.parameters)
+              if (spec.name == name && spec.start) p.start = *spec.start;
+            p.value = c.model.value(name);
+            p.standard_error = c.model.error(name);
+            c.parameters.push_back(p);
+          }
+        } catch (const std::exception& ex) {
+          c.model.success = false;
+          c.model.message = ex.what();
+        }
+        fill_statistics(current, &c, options);
+        std::lock_guard<std::mutex> lock(log_mutex);
+        log(fmt::format("  round {}: {} ({:.1f} s): dBIC {:+.1f}, validation MS {:.3g} -> {:.3g}{}", round + 1,
+                        effect_name(c.effect), seconds_since(tc), c.delta_bic, current.validation_mean_square,
+                        c.model.validation_mean_square, c.significant ? " significant" : ""));
+      }
+    };
+    std::vector<std::thread> pool;
+    const int n = std::min<int>(options.threads, static_cast<int>(todo.size()));
+    for (int k = 0; k < n; ++k) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+
+    std::vector<std::size_t> order(cands.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      if (cands[a].significant != cands[b].significant) return cands[a].significant;
+      if (cands[a].model.success != cands[b].model.success) return cands[a].model.success;
+      return cands[a].delta_bic < cands[b].delta_bic;
+    });
+    for (std::size_t i : order) r.candidates.push_back(cands[i]);
+    const CandidateResult* top = r.candidates.empty() ? nullptr : &r.candidates.front();
+    if (top && top->significant) {
+      for (std::size_t k = 1; k < r.candidates.size(); ++k) {
+        const CandidateResult& c = r.candidates[k];
+        if (!c.significant) continue;
+        const bool bic_close = std::abs(c.delta_bic - top->delta_bic) < options.indistinguishable_bic;
+        const bool gain_close = std::abs(c.validation_gain - top->validation_gain) <
+                                options.indistinguishable_gain * std::abs(top->validation_gain);
+        if (bic_close || gain_close)
+          r.ambiguities.push_back(fmt::format("{} and {} cannot be told apart by these data ({}); {}",
+                                              effect_name(top->effect), effect_name(c.effect),
+                                              bic_close ? fmt::format("dBIC differ by {:.1f}", std::abs(c.delta_bic - top->delta_bic))
+                                                        : "nearly equal validation gain",
+                                              separating_experiment(top->effect, c.effect)));
+      }
+      r.accepted = top->effect;
+      result.accepted.push_back(top->effect);
+      // The accepted model becomes the current one.
+      const std::size_t idx = order.front();
+      current = cands[idx].model;
+      diag = std::move(cand_diag[idx]);
+      std::map<std::string, double> none;
+      ModelEvaluation for_setup = current;
+      for_setup.effects.set(top->effect, false);  // extended_setup adds it back with its parameters free
+      current_setup = extended_setup(d, current_setup, for_setup, top->effect, none);
+      log(fmt::format("round {}: accepted {}", round + 1, effect_name(top->effect)));
+      result.rounds.push_back(std::move(r));
+      if (static_cast<int>(result.accepted.size()) >= options.max_accepted) break;
+    } else {
+      result.rounds.push_back(std::move(r));
+      break;
+    }
+  }
+  result.final_model = current;
+  if (result.accepted.empty()) {
+    result.verdict = "no significant discrepancy";
+  } else {
+    result.verdict = "missing:";
+    for (std::size_t k = 0; k < result.accepted.size(); ++k)
+      result.verdict += std::string(k ? ", " : " ") + effect_name(result.accepted[k]);
+  }
+  result.wall_seconds = seconds_since(t0);
+  return result;
+}
+
+std::string fmt_value(double v, const std::string& unit) { return fmt::format("{:.4g} {}", v, unit); }
+
+std::string candidate_line(const CandidateResult& c) {
+  std::string params;
+  for (const auto& p : c.parameters) {
+    if (!params.empty()) params += ", ";
+    params += p.name + " = " + fmt_value(p.value, p.unit);
+    if (p.standard_error) params += fmt::format(" ± {:.2g}", *p.standard_error);
+  }
+  return params;
+}
+
+}  // namespace
+
+DiagnosisResult diagnose(const system_fit::SystemFitSetup& setup, const DiagnoseOptions& options) {
+  if (const std::string bad = options.Validate(); !bad.empty()) throw InputError("diagnose options: " + bad);
+  if (setup.validation.empty())
+    throw setup.locator.file().empty()
+        ? InputError("hydroid diagnose needs at least one validation experiment")
+        : setup.locator.error("", "hydroid diagnose needs at least one validation experiment (\"validation\": [...])");
+  if (setup.options.system == "boom") return diagnose_system<BoomSystem>(setup, options);
+  if (setup.options.system == "actuator") return diagnose_system<ActuatorSystem>(setup, options);
+  const std::string msg = "hydroid diagnose supports the systems boom and actuator, not '" + setup.options.system + "'";
+  if (setup.locator.file().empty()) throw InputError(msg);
+  throw setup.locator.error("/options/system", msg);
+}
+
+std::string format_summary(const DiagnosisResult& r) {
+  std::ostringstream s;
+  const ModelEvaluation& base = r.rounds.empty() ? r.final_model : r.rounds.front().current;
+  s << fmt::format("hydroid diagnose ({}): baseline effects [{}]\n", r.system,
+                   [&] {
+                     std::string out;
+                     for (const auto& n : base.effects.names()) out += (out.empty() ? "" : ", ") + n;
+                     return out.empty() ? std::string("none") : out;
+                   }());
+  s << "baseline validation:";
+  for (const auto& m : base.validation)
+    s << fmt::format(" {} fit {:.1f} % (NRMSE {:.3g}, noise floor {:.3g})", m.signal, m.fit_percent, m.nrmse, m.noise_nrmse);
+  s << "\n";
+  for (std::size_t k = 0; k < r.rounds.size(); ++k) {
+    const Round& round = r.rounds[k];
+    if (round.accepted) {
+      const CandidateResult& c = round.candidates.front();
+      // The finding that points most to the accepted effect.
+      const Finding* why = nullptr;
+      double best = -1;
+      for (const auto& f : round.findings) {
+        auto it = f.points_to.find(c.effect);
+        if (it != f.points_to.end() && it->second > best) {
+          best = it->second;
+          why = &f;
+        }
+      }
+      s << fmt::format("round {}: {}{} -> {}: {}; validation fit {:.1f} % -> {:.1f} %; dBIC = {:+.0f} (LR p = {:.2g})\n", k + 1,
+                       why ? why->text : "", why ? "" : "(no diagnostic pointed to it)", effect_name(c.effect),
+                       candidate_line(c), round.current.mean_fit_percent(), c.model.mean_fit_percent(), c.delta_bic,
+                       c.lr_p_value);
+      for (const auto& a : round.ambiguities) s << "  note: " << a << "\n";
+    } else {
+      s << fmt::format("round {}: no candidate beats the noise", k + 1);
+      if (!round.candidates.empty()) {
+        const CandidateResult& c = round.candidates.front();
+        s << fmt::format(" (best {}: {})", effect_name(c.effect), c.reason);
+      }
+      s << "\n";
+    }
+    s << "  ranked:";
+    for (std::size_t q = 0; q < round.candidates.size() && q < 4; ++q)
+      s << fmt::format(" {}{} dBIC {:+.0f};", effect_name(round.candidates[q].effect),
+                       round.candidates[q].significant ? "*" : "", round.candidates[q].delta_bic);
+    s << "\n";
+  }
+  s << "verdict: " << r.verdict;
+  if (!r.accepted.empty())
+    s << fmt::format("; extended model validation fit {:.1f} % (NRMSE {:.3g} -> {:.3g}, noise floor {:.3g})",
+                     r.final_model.mean_fit_percent(), base.mean_nrmse(), r.final_model.mean_nrmse(),
+                     r.final_model.mean_noise_nrmse());
+  s << fmt::format(" [{:.1f} s]\n", r.wall_seconds);
+  return s.str();
+}
+
+namespace {
+nlohmann::ordered_json metrics_json(const ModelEvaluation& m) {
+  nlohmann::ordered_json j;
+  nlohmann::ordered_json eff = nlohmann::ordered_json::array();
+  for (const auto& n : m.effects.names()) eff.push_back(n);
+  j["effects"] = eff;
+  j["success"] = m.success;
+  j["chi2"] = m.chi2;
+  j["residuals"] = m.residuals;
+  j["free_parameters"] = m.parameters;
+  j["bic"] = m.bic;
+  j["validation_mean_square"] = m.validation_mean_square;
+  j["validation_fit_percent"] = m.mean_fit_percent();
+  nlohmann::ordered_json sig = nlohmann::ordered_json::array();
+  for (const auto& q : m.validation)
+    sig.push_back({{"experiment", q.experiment}, {"signal", q.signal}, {"nrmse", q.nrmse}, {"fit_percent", q.fit_percent},
+                   {"noise_nrmse", q.noise_nrmse}, {"mean_square", q.mean_square}});
+  j["validation"] = sig;
+  nlohmann::ordered_json par = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < m.free.size(); ++i) {
+    nlohmann::ordered_json p;
+    p["value"] = m.value(m.free[i]);
+    if (i < m.standard_error.size() && m.standard_error[i]) p["standard_error"] = *m.standard_error[i];
+    par[m.free[i]] = p;
+  }
+  j["free"] = par;
+  return j;
+}
+}  // namespace
+
+nlohmann::ordered_json to_json(const DiagnosisResult& r) {
+  nlohmann::ordered_json j;
+  j["system"] = r.system;
+  j["verdict"] = r.verdict;
+  nlohmann::ordered_json acc = nlohmann::ordered_json::array();
+  for (Effect e : r.accepted) acc.push_back(effect_name(e));
+  j["accepted"] = acc;
+  j["baseline"] = metrics_json(r.rounds.empty() ? r.final_model : r.rounds.front().current);
+  j["final"] = metrics_json(r.final_model);
+  nlohmann::ordered_json rounds = nlohmann::ordered_json::array();
+  for (const auto& round : r.rounds) {
+    nlohmann::ordered_json jr;
+    nlohmann::ordered_json f = nlohmann::ordered_json::array();
+    for (const auto& x : round.findings) f.push_back(to_json(x));
+    jr["diagnostics"] = f;
+    nlohmann::ordered_json c = nlohmann::ordered_json::array();
+    for (std::size_t k = 0; k < round.candidates.size(); ++k) {
+      const CandidateResult& x = round.candidates[k];
+      nlohmann::ordered_json jc;
+      jc["rank"] = k + 1;
+      jc["effect"] = effect_name(x.effect);
+      jc["diagnostic_score"] = x.diagnostic_score;
+      jc["significant"] = x.significant;
+      jc["reason"] = x.reason;
+      nlohmann::ordered_json ps = nlohmann::ordered_json::array();
+      for (const auto& p : x.parameters) {
+        nlohmann::ordered_json jp{{"name", p.name}, {"unit", p.unit}, {"start", p.start}, {"value", p.value}};
+        if (p.standard_error) jp["standard_error"] = *p.standard_error;
+        ps.push_back(jp);
+      }
+      jc["parameters"] = ps;
+      jc["delta_bic"] = x.delta_bic;
+      jc["added_parameters"] = x.added_parameters;
+      jc["likelihood_ratio"] = {{"statistic", x.lr_statistic}, {"p_value", x.lr_p_value}};
+      jc["f_test"] = {{"statistic", x.f_statistic}, {"p_value", x.f_p_value}};
+      jc["validation_gain"] = x.validation_gain;
+      jc["gap_closed"] = x.gap_closed;
+      jc["fit_seconds"] = x.model.seconds;
+      jc["model"] = metrics_json(x.model);
+      if (!x.model.success) jc["message"] = x.model.message;
+      c.push_back(jc);
+    }
+    jr["candidates"] = c;
+    jr["ambiguities"] = round.ambiguities;
+    jr["accepted"] = round.accepted ? nlohmann::ordered_json(effect_name(*round.accepted)) : nlohmann::ordered_json();
+    rounds.push_back(jr);
+  }
+  j["rounds"] = rounds;
+  j["wall_seconds"] = r.wall_seconds;
+  return j;
+}
+
+ReportData to_report(const DiagnosisResult& r, const std::string& title) {
+  ReportData rep;
+  rep.title = title;
+  rep.kind = ReportKind::kDiagnosis;
+  rep.summary = format_summary(r);
+  if (!r.rounds.empty()) {
+    const Round& first = r.rounds.front();
+    for (std::size_t k = 0; k < first.findings.size() && rep.diagnostics.size() < 8; ++k) {
+      const Finding& f = first.findings[k];
+      if (f.x.empty()) continue;
+      Diagnostic d;
+      d.name = f.name;
+      d.score = f.score;
+      d.score_name = f.score_name;
+      d.finding = f.text;
+      d.x_label = f.x_label;
+      d.x_unit = f.x_unit;
+      d.y_label = f.connect ? "error amplitude spectrum of " + f.signal : "error of " + f.signal;
+      d.y_unit = f.y_unit;
+      d.x = f.x;
+      d.y = f.y;
+      d.binned_x = f.binned_x;
+      d.binned_y = f.binned_y;
+      d.connect = f.connect;
+      rep.diagnostics.push_back(std::move(d));
+    }
+  }
+  for (const auto& round : r.rounds)
+    for (const auto& c : round.candidates) {
+      Candidate rc;
+      rc.effect = effect_name(c.effect);
+      rc.parameters = candidate_line(c);
+      rc.validation_before = round.current.mean_fit_percent();
+      rc.validation_after = c.model.mean_fit_percent();
+      rc.statistic = c.delta_bic;
+      rc.statistic_name = "ΔBIC";
+      rc.recommended = round.accepted && *round.accepted == c.effect;
+      rep.candidates.push_back(rc);
+    }
+  if (!r.rounds.empty()) {
+    const auto& before = r.rounds.front().current.predictions;
+    const auto& after = r.final_model.predictions;
+    for (std::size_t k = 0; k < before.size() && k < after.size(); ++k) {
+      BeforeAfterComparison b;
+      b.experiment = before[k].experiment;
+      b.signal = before[k].signal;
+      b.unit = before[k].unit;
+      b.t = before[k].t;
+      b.measured = before[k].measured;
+      b.before = before[k].predicted;
+      b.after = after[k].predicted;
+      b.before_label = "baseline";
+      b.after_label = r.accepted.empty() ? "baseline (nothing added)" : "extended";
+      rep.before_after.push_back(std::move(b));
+    }
+  }
+  return rep;
+}
+
+}  // namespace hydroid::diagnosis

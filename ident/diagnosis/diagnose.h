@@ -1,0 +1,161 @@
+#pragma once
+// `hydroid diagnose`: what the simulation gets wrong, which physical effect is missing, and what
+// adding it gains -- measured on validation data.
+//
+//   1. fit the baseline (a whole-system fit configuration, ident/system_fit/system_fit.h); residuals
+//      e = measured - simulated per signal on estimation and validation data;
+//   2. residual diagnostics (diagnostics.h) score the effects each residual signature points to;
+//   3. every candidate effect the system supports and the current model lacks is switched on and
+//      refitted (its own parameters free, plus the baseline's free ones started at their estimate;
+//      starts suggested by the diagnostics where they can), on a pool of `threads` workers. The
+//      diagnostics only order the work; no candidate is skipped;
+//   4. each candidate is measured against the current model:
+//        BIC = chi^2 + k ln m            chi^2 = sum of squared noise-normalised estimation residuals
+//                                        (Gaussian likelihood with the stated sensor sigmas), k free
+//                                        parameters, m residuals; dBIC = BIC_candidate - BIC_current;
+//        LR  = chi^2_current - chi^2_candidate ~ chi^2(dk)  (nested models, known sigma) and the
+//              F test F = (dchi^2 / dk) / (chi^2_candidate / (m - k)) (sigma unknown);
+//        validation mean square MS = mean of squared normalised validation residuals (noise floor =
+//              1), gain = MS_current - MS_candidate, gap closed = gain / (MS_current - 1); per signal
+//              NRMSE and fit % before/after, and the noise-floor NRMSE sigma / range(y);
+//      a candidate is SIGNIFICANT when dBIC < -bic_threshold, gain > min_gain (sigma^2 units) and
+//      gap closed > min_gap_closed. Candidates are ranked by dBIC (significant first);
+//      two candidates whose dBIC differ by less than indistinguishable_bic, or whose validation
+//      gains are within indistinguishable_gain of each other, are reported as not separable by these
+//      data, with the experiment that would separate them;
+//   5. the best significant candidate is accepted and the search repeats from the extended model
+//      until no candidate is significant ("no significant discrepancy" when none was accepted at
+//      all) or max_accepted effects were added.
+//
+// Supported systems: boom and actuator (models/systems/).
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "ident/diagnosis/diagnostics.h"
+#include "ident/params/parameter_set.h"
+#include "ident/report/report_data.h"
+#include "ident/system_fit/system_fit.h"
+
+namespace hydroid::diagnosis {
+
+struct DiagnoseOptions {
+  int threads = 2;                        ///< candidate refits in parallel (>= 1)
+  int max_accepted = 3;                   ///< effects added at most
+  double bic_threshold = 10.0;            ///< significant: dBIC < -bic_threshold
+  double min_gain = 0.05;                 ///< significant: validation MS gain > this [sigma^2]
+  double min_gap_closed = 0.1;            ///< significant: gain > this share of (MS_current - 1)
+  double indistinguishable_bic = 10.0;    ///< |dBIC_a - dBIC_b| below: not separable
+  double indistinguishable_gain = 0.05;   ///< relative difference of validation gains below: not separable
+  /// Effects to try; empty = every effect the system supports.
+  std::vector<Effect> candidates;
+  /// Progress lines ("round 1: coulomb_friction done (12 s)"); null = silent.
+  std::ostream* progress = nullptr;
+
+  std::string Validate() const;
+};
+
+/// Validation metrics of one signal.
+struct SignalMetrics {
+  std::string experiment;
+  std::string signal;
+  std::string unit;
+  double nrmse = 0.0;        ///< RMSE / range(y)
+  double fit_percent = 0.0;  ///< 100 (1 - ||e|| / ||y - ybar||)
+  double noise_nrmse = 0.0;  ///< sigma / range(y): what a perfect model reaches
+  double mean_square = 0.0;  ///< mean (e / sigma)^2 (noise floor 1)
+};
+
+/// One validation signal's time series under a model.
+struct Prediction {
+  std::string experiment, signal, unit;
+  std::vector<double> t, measured, predicted;
+};
+
+/// A fitted model (baseline or candidate) and how it does.
+struct ModelEvaluation {
+  EffectSet effects;
+  bool success = false;
+  std::string message;
+  std::vector<std::string> free;       ///< free parameter names
+  std::vector<double> estimate;        ///< every parameter (fit table order: declared + offsets)
+  std::vector<std::string> names;      ///< names of `estimate`
+  std::vector<std::optional<double>> standard_error;  ///< of `free`
+  double chi2 = 0.0;                   ///< 2 cost, estimation
+  int residuals = 0;                   ///< m
+  int parameters = 0;                  ///< k (free)
+  double bic = 0.0;                    ///< chi2 + k ln m
+  double validation_mean_square = 0.0; ///< over every validation signal and sample
+  std::vector<SignalMetrics> validation;
+  std::vector<Prediction> predictions; ///< validation
+  double seconds = 0.0;                ///< fit wall time
+  std::vector<std::string> warnings;
+  std::optional<ParameterSet> parameter_set;  ///< the fit's parameter file
+
+  double value(const std::string& name) const;  ///< NaN if absent
+  std::optional<double> error(const std::string& name) const;
+  double mean_fit_percent() const;
+  double mean_nrmse() const;
+  double mean_noise_nrmse() const;
+};
+
+struct EffectParameter {
+  std::string name;
+  std::string unit;
+  double start = 0.0;
+  double value = 0.0;
+  std::optional<double> standard_error;
+};
+
+struct CandidateResult {
+  Effect effect = Effect::transport_delay;
+  double diagnostic_score = 0.0;   ///< what the diagnostics said before the refit
+  ModelEvaluation model;
+  std::vector<EffectParameter> parameters;
+  double delta_bic = 0.0;
+  int added_parameters = 0;
+  double lr_statistic = 0.0, lr_p_value = 1.0;
+  double f_statistic = 0.0, f_p_value = 1.0;
+  double validation_gain = 0.0;    ///< MS_current - MS_candidate [sigma^2]
+  double gap_closed = 0.0;         ///< gain / (MS_current - 1)
+  bool significant = false;
+  std::string reason;              ///< why (not) significant
+};
+
+struct Round {
+  ModelEvaluation current;                 ///< the model this round starts from
+  std::vector<Finding> findings;           ///< diagnostics of its residuals (validation and estimation)
+  std::map<Effect, double> effect_scores;
+  std::vector<CandidateResult> candidates; ///< ranked
+  std::vector<std::string> ambiguities;    ///< "coulomb_friction and stribeck_friction ... a slow ramp ..."
+  std::optional<Effect> accepted;
+};
+
+struct DiagnosisResult {
+  std::string system;
+  std::vector<Round> rounds;
+  std::vector<Effect> accepted;
+  std::string verdict;              ///< "no significant discrepancy" or "missing: a, b"
+  ModelEvaluation final_model;
+  double wall_seconds = 0.0;
+};
+
+/// Runs the diagnosis. Throws InputError for configuration problems (as run_system_fit); a baseline
+/// fit that fails gives RunFailure.
+DiagnosisResult diagnose(const system_fit::SystemFitSetup& setup, const DiagnoseOptions& options = {});
+
+/// The experiment that separates two candidate effects (a sentence).
+std::string separating_experiment(Effect a, Effect b);
+
+/// Ten-second summary.
+std::string format_summary(const DiagnosisResult& result);
+
+nlohmann::ordered_json to_json(const DiagnosisResult& result);
+
+/// Report material (diagnostic plots of the first round, ranked candidates, before/after).
+ReportData to_report(const DiagnosisResult& result, const std::string& title);
+
+}  // namespace hydroid::diagnosis

@@ -1,0 +1,149 @@
+#pragma once
+// Synthetic diagnosis cases: an experiment of a system with hidden effect(s) on, made by the
+// Rosenbrock reference integrator on a grid 4x finer than the samples with the generator's sensor
+// model (ident/generate/sensor.h: seeded white noise), a validation experiment with a different
+// input, and a baseline setup without the hidden effect(s). Shared by tests/diagnosis and
+// tests/diagnosis_long and bench/diagnose.cc.
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "ident/data/experiment.h"
+#include "ident/diagnosis/diagnose.h"
+#include "ident/generate/sensor.h"
+#include "ident/simulation/rosenbrock.h"
+#include "ident/system_fit/system_fit.h"
+#include "models/systems/actuator.h"
+
+namespace hydroid::diagnosis::testing {
+
+struct Noise {
+  std::string signal;
+  double sigma;
+};
+
+/// Experiment of system S (single input u) from the reference integrator plus sensor noise.
+template <typename S>
+Experiment synthesize(const S& system, const std::vector<double>& params, const std::function<double(double)>& u,
+                      double duration, double rate, const std::vector<Noise>& noise, std::uint64_t seed,
+                      const std::string& label) {
+  const std::size_t oversampling = 4;
+  const std::size_t n = static_cast<std::size_t>(std::llround(duration * rate));
+  std::vector<double> fine_t, fine_u;
+  for (std::size_t k = 0; k <= n * oversampling; ++k) {
+    fine_t.push_back(static_cast<double>(k) / (rate * oversampling));
+    fine_u.push_back(u(fine_t.back()));
+  }
+  InputTable table({"u"}, fine_t, {fine_u});
+  if (!table.Finalize().empty()) throw std::logic_error("input table");
+  RosenbrockOptions ro;
+  ro.abs_tolerance = 1e-7;
+  ro.rel_tolerance = 1e-7;
+  ro.max_step = 1.0 / (rate * oversampling);
+  Trajectory<double> out;
+  const SimulationStatus st = simulate_rosenbrock(system, params.data(), table, fine_t, ro, &out);
+  if (!st.ok) throw std::runtime_error("reference simulation failed: " + st.message);
+  Experiment e;
+  e.path = label;
+  for (std::size_t k = 0; k <= n; ++k) e.time.push_back(fine_t[k * oversampling]);
+  e.sample_period = 1.0 / rate;
+  Signal su;
+  su.name = "u";
+  su.si_unit = "1";
+  for (std::size_t k = 0; k <= n; ++k) su.values.push_back(fine_u[k * oversampling]);
+  e.signals.push_back(su);
+  const SystemDeclaration& d = S::declaration();
+  for (std::size_t j = 0; j < noise.size(); ++j) {
+    const std::size_t o = d.output_index(noise[j].signal);
+    SensorSpec sensor;
+    sensor.noise = noise[j].sigma;
+    Signal s;
+    s.name = noise[j].signal;
+    s.si_unit = d.outputs[o].unit;
+    s.noise_std = noise[j].sigma;
+    s.values = apply_sensor(sensor, fine_t, out.output_signal(o), oversampling, seed * 131 + j);
+    e.signals.push_back(s);
+  }
+  return e;
+}
+
+/// Estimation input: multisine of four tones (peak ~0.08) -- crosses v = 0 often, moves a few mm.
+inline std::function<double(double)> estimation_input(double amplitude) {
+  return [amplitude](double t) {
+    return amplitude * (std::sin(2 * M_PI * 0.7 * t) + 0.8 * std::sin(2 * M_PI * 1.9 * t + 1.0) +
+                        0.6 * std::sin(2 * M_PI * 3.7 * t + 2.0) + 0.4 * std::sin(2 * M_PI * 7.3 * t + 0.5));
+  };
+}
+
+/// Validation input: other tones, and a hold at u = 0 in the middle.
+inline std::function<double(double)> validation_input(double amplitude, double duration) {
+  return [amplitude, duration](double t) {
+    const double a = 0.45 * duration, b = 0.55 * duration;
+    if (t > a && t < b) return 0.0;
+    return amplitude * (std::sin(2 * M_PI * 1.1 * t + 0.3) + 0.7 * std::sin(2 * M_PI * 2.9 * t + 2.2) +
+                        0.5 * std::sin(2 * M_PI * 5.3 * t + 1.4));
+  };
+}
+
+/// One case: system parameters with the hidden effects' parameters set, experiments and setup.
+struct Case {
+  std::string name;
+  std::vector<Effect> hidden;
+  std::map<std::string, double> truth;  ///< hidden effect parameters
+  system_fit::SystemFitSetup setup;
+};
+
+/// An actuator case: `hidden` effects on with parameters `truth` (others at the table defaults).
+/// Baseline: no effects; free valve.flow_coefficient and cylinder.bulk_modulus.
+inline Case actuator_case(const std::string& name, const std::vector<Effect>& hidden,
+                          const std::map<std::string, double>& truth, double duration, double rate, std::uint64_t seed) {
+  Case c;
+  c.name = name;
+  c.hidden = hidden;
+  c.truth = truth;
+  const SystemDeclaration& d = ActuatorSystem::declaration();
+  std::vector<double> p;
+  for (const auto& row : d.parameters) p.push_back(row.default_value);
+  // The truth differs from the baseline's start in the free parameters too.
+  p[d.parameter_index("valve.flow_coefficient")] = 4.3e-6;
+  p[d.parameter_index("cylinder.bulk_modulus")] = 1.25e9;
+  for (const auto& [k, v] : truth) p[d.parameter_index(k)] = v;
+  EffectSet on;
+  for (Effect e : hidden) on.set(e);
+  const ActuatorSystem truth_system(on);
+  const std::vector<Noise> noise{{"y", 1e-5}, {"pA", 2e4}, {"pB", 2e4}};
+  c.setup.options.system = "actuator";
+  c.setup.estimation.push_back(
+      synthesize(truth_system, p, estimation_input(0.025), duration, rate, noise, seed, name + "/estimation"));
+  c.setup.validation.push_back(
+      synthesize(truth_system, p, validation_input(0.03, duration), duration, rate, noise, seed + 1, name + "/validation"));
+  fit::ParameterSpec kv;
+  kv.name = "valve.flow_coefficient";
+  kv.free = true;
+  kv.start = 4.0e-6;
+  kv.lower = 2e-6;
+  kv.upper = 8e-6;
+  fit::ParameterSpec bulk;
+  bulk.name = "cylinder.bulk_modulus";
+  bulk.free = true;
+  bulk.start = 1.4e9;
+  bulk.lower = 0.7e9;
+  bulk.upper = 2.5e9;
+  c.setup.parameters = {kv, bulk};
+  c.setup.signals = {{"y", 1e-5, 1.0, ""}, {"pA", 2e4, 1.0, ""}, {"pB", 2e4, 1.0, ""}};
+  c.setup.solver.max_iterations = 40;
+  return c;
+}
+
+/// Uniform in [lo, hi] from a seeded engine (the "random but clear" magnitude of a hidden effect).
+inline double draw(std::uint64_t seed, double lo, double hi) {
+  std::mt19937_64 rng(seed);
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+}  // namespace hydroid::diagnosis::testing
