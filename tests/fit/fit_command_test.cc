@@ -95,8 +95,10 @@ TEST_F(FitCommand, WritesParameterFileWithProvenanceAndQuality) {
   const CommandRun again = run("fit " + (dir_ / "fit.json").string() + " -o " + out + " --quiet");
   EXPECT_EQ(again.code, 2) << again.output;
   EXPECT_THAT(again.output, HasSubstr(out));
-  const CommandRun forced = run("fit " + (dir_ / "fit.json").string() + " -o " + out + " --quiet --force");
+  const CommandRun forced = run("fit " + (dir_ / "fit.json").string() + " -o " + out + " --quiet --force --report " +
+                                (dir_ / "report").string());
   EXPECT_EQ(forced.code, 0) << forced.output;
+  EXPECT_TRUE(fs::exists(dir_ / "report" / "index.html")) << forced.output;
 }
 
 TEST_F(FitCommand, BadConfigurationExitsTwoNamingTheLocation) {
