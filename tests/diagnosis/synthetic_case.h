@@ -135,7 +135,12 @@ inline Case actuator_case(const std::string& name, const std::vector<Effect>& hi
   bulk.lower = 0.7e9;
   bulk.upper = 2.5e9;
   c.setup.parameters = {kv, bulk};
-  c.setup.signals = {{"y", 1e-5, 1.0, ""}, {"pA", 2e4, 1.0, ""}, {"pB", 2e4, 1.0, ""}};
+  for (const auto& n : noise) {
+    fit::SignalSpec s;
+    s.name = n.signal;
+    s.sigma = n.sigma;
+    c.setup.signals.push_back(s);
+  }
   c.setup.solver.max_iterations = 40;
   return c;
 }
