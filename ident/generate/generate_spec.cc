@@ -369,7 +369,7 @@ GenerateSpec parse_generate_spec(const std::string& text, const std::string& pat
     r.check_keys(s, "/simulation", {"integrator", "tolerance", "oversampling", "step"}, "generate spec simulation");
     spec.integrator = integrator_from_name(r.string(s, "/simulation", "integrator", "simulation", std::string("rosenbrock")),
                                            r.at("/simulation/integrator"));
-    spec.tolerance = r.number(s, "/simulation", "tolerance", "simulation", 1e-9);
+    spec.tolerance = r.number(s, "/simulation", "tolerance", "simulation", 1e-8);
     if (!(spec.tolerance > 0.0 && spec.tolerance < 1.0))
       r.fail("/simulation/tolerance", "simulation: tolerance must be in (0, 1)");
     const double oversampling = r.number(s, "/simulation", "oversampling", "simulation", 10.0);

@@ -17,7 +17,7 @@
 //    "sensors": {"y": {"noise": 1e-5, "offset": 0, "quantisation": 1e-6, "sample_rate": 0}},
 //                                          optional, per written channel (output or input), sensor.h
 //    "outputs": ["y", "pA", "pB"],         optional: outputs to write (default: all)
-//    "simulation": {"integrator": "rosenbrock", "tolerance": 1e-9, "oversampling": 10, "step": 0}}
+//    "simulation": {"integrator": "rosenbrock", "tolerance": 1e-8, "oversampling": 10, "step": 0}}
 //                                          optional: defaults shown ("step": rk4 only, 0 = automatic)
 //
 // Not an inverse crime: the inputs are evaluated and the system is integrated on a grid
@@ -70,7 +70,7 @@ struct GenerateSpec {
   std::vector<std::string> outputs;  ///< empty = all
   SourceLocation outputs_location;
   Integrator integrator = Integrator::rosenbrock;
-  double tolerance = 1e-9;
+  double tolerance = 1e-8;
   std::size_t oversampling = 10;
   double step = 0.0;
   nlohmann::ordered_json json;     ///< the spec as read, for the truth file

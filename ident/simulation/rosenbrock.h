@@ -1,13 +1,13 @@
 #pragma once
 // The reference integrator: adaptive, L-stable, for stiff hydraulics (oil columns with B/V ~ 1e12
 // next to slow mechanics). Boost.Odeint's rosenbrock4 (Shampine's 4th-order Rosenbrock method with
-// embedded 3rd-order error estimate) in its controlled, dense-output form; the Jacobian it needs
+// embedded 3rd-order error estimate) in its step-size controlled form, stepping onto every sample
+// time (where the piecewise-linear inputs have their kinks); the Jacobian it needs
 // comes from ceres::Jet through the system's own templated derivatives() (system_jacobian.h).
 //
 // It integrates scaled states z_i = x_i / scale_i (StateInfo::scale), so one absolute tolerance
 // means the same relative precision for a pressure of 1e7 Pa and a position of 1e-2 m. Step error
-// control: |err_i| <= abs_tolerance + rel_tolerance |z_i|. Dense output writes the outputs at the
-// sample times without forcing steps onto them.
+// control: |err_i| <= abs_tolerance + rel_tolerance |z_i|.
 //
 // double only (the reference for generated data and for checking RK4); fits use rk4.h with Jets.
 // Failures (divergence, too many steps, odeint's step-size underflow) come back as a status.
@@ -179,11 +179,14 @@ SimulationStatus simulate_rosenbrock(const S& system, const double* params, cons
     if (times.size() == 1) {
       observer(z, times.front());
     } else {
+      // Controlled stepping that lands on every sample time (not dense output): the inputs are
+      // linear between samples, so each kink of the right-hand side is a step boundary instead
+      // of an error-control event inside a step (30x fewer steps on a valve system).
       auto stepper = options.max_step > 0.0
-                         ? odeint::make_dense_output(options.abs_tolerance, options.rel_tolerance, options.max_step,
-                                                     odeint::rosenbrock4<double>())
-                         : odeint::make_dense_output(options.abs_tolerance, options.rel_tolerance,
-                                                     odeint::rosenbrock4<double>());
+                         ? odeint::make_controlled(options.abs_tolerance, options.rel_tolerance, options.max_step,
+                                                   odeint::rosenbrock4<double>())
+                         : odeint::make_controlled(options.abs_tolerance, options.rel_tolerance,
+                                                   odeint::rosenbrock4<double>());
       const double first = std::min(options.initial_step, times[1] - times[0]);
       status.steps = odeint::integrate_times(stepper, std::make_pair(rhs, jac), z, times.begin(), times.end(), first,
                                              observer);
