@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "ident/simulation/step_choice.h"
 #include "models/system/rk4.h"
 
 namespace hydroid {
@@ -253,6 +254,46 @@ TEST(ActuatorSystem, TrajectoryDerivativesMatchFiniteDifferences) {
       }
     }
   }
+}
+
+// The automatic RK4 step (fastest Jacobian eigenvalue at the initial state, what `hydroid simulate`
+// uses) integrates the paper's 1.7 Hz test and full-stroke reversals stably. It is a stability bound,
+// not an accuracy one (step_choice.h): measured at 3.3e-4 s against a 10x finer step, the LVDT error
+// is 1.3 % of the amplitude and pA 7 bar, in the reversal transients. A step of 5e-5 s is accurate:
+// measured 1.0e-4 of the amplitude in y and 0.085 bar in pA against 5e-6 s (only ~130x better, not
+// the h^4 2000x: the spool end-stop gate and the cavitation floor make the reversals stiff and only
+// C^1); asserted < 3e-4 and 0.3 bar.
+TEST(ActuatorSystem, AutomaticStepIsStableAndFixedStepConverges) {
+  const auto p = defaults();
+  const A sys(all_effects());
+  const SimRun run = make_run(0.6, 1e-3, [](double t) {
+    if (t < 0.4) return 0.6 * std::sin(2 * M_PI * 1.7 * t);
+    return std::fmod(t - 0.4, 0.1) < 0.05 ? 1.0 : -1.0;
+  });
+  const StepChoice choice = choose_rk4_step(sys, p.data(), run.table, 1e-3);
+  ASSERT_GT(choice.step, 0.0);
+  EXPECT_LT(choice.step, 1e-3);
+  auto compare = [&](double h_coarse, double h_fine, double* y_err, double* p_err, double* y_amp) {
+    const auto coarse = simulate(sys, p, run, h_coarse);
+    const auto fine = simulate(sys, p, run, h_fine);
+    ASSERT_EQ(coarse.samples(), fine.samples());
+    *y_amp = *y_err = *p_err = 0;
+    for (std::size_t k = 0; k < fine.samples(); ++k) {
+      *y_amp = std::max(*y_amp, std::abs(fine.output(k, A::kOutY)));
+      *y_err = std::max(*y_err, std::abs(coarse.output(k, A::kOutY) - fine.output(k, A::kOutY)));
+      *p_err = std::max(*p_err, std::abs(coarse.output(k, A::kOutPA) - fine.output(k, A::kOutPA)));
+    }
+  };
+  double y_err, p_err, y_amp;
+  compare(choice.step, choice.step / 10, &y_err, &p_err, &y_amp);  // simulate() asserts status ok
+  std::printf("automatic step %g s (fastest eigenvalue %g%+gi 1/s): y error %g of %g, pA error %g Pa\n", choice.step,
+              choice.fastest_eigenvalue.real(), choice.fastest_eigenvalue.imag(), y_err, y_amp, p_err);
+  EXPECT_LT(y_err, 0.03 * y_amp);
+  EXPECT_LT(p_err, 15 * kBar);
+  compare(5e-5, 5e-6, &y_err, &p_err, &y_amp);
+  std::printf("step 5e-5 s: y error %g of %g, pA error %g Pa\n", y_err, y_amp, p_err);
+  EXPECT_LT(y_err, 3e-4 * y_amp);
+  EXPECT_LT(p_err, 0.3 * kBar);
 }
 
 }  // namespace
