@@ -1,6 +1,6 @@
 #pragma once
 // An experiment: one recorded (or generated) run, every signal in SI units on a common time base.
-// The data contract (README "Data contract", docs-draft/data.md) is enforced by the loaders; this
+// The data contract (README "Data contract", docs/data.md) is enforced by the loaders; this
 // struct is what every fit, simulation and diagnosis reads. Signals are addressed by name, never by
 // column index.
 //

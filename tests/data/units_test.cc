@@ -52,7 +52,7 @@ TEST(Units, EveryStandardSignalHasAnSiUnitInTheTable) {
   EXPECT_EQ(find_standard_signal("pressure"), nullptr);
 }
 
-// The Markdown tables in docs-draft/data.md (and README.md once it carries the section) are
+// The Markdown tables in docs/data.md (and README.md once it carries the section) are
 // generated from the code tables, so docs cannot drift: regenerate with the text this test prints.
 std::string signals_markdown() {
   std::string out = "| name | SI unit | meaning |\n|---|---|---|\n";
@@ -78,7 +78,7 @@ std::string read(const std::string& path) {
 }
 
 TEST(Units, DocsTablesMatchTheCode) {
-  for (const std::string file : {"/docs-draft/data.md", "/README.md"}) {
+  for (const std::string file : {"/docs/data.md", "/README.md"}) {
     const std::string text = read(std::string(HYDROID_SOURCE_DIR) + file);
     if (file == "/README.md" && text.find("<!-- data-units-table -->") == std::string::npos) continue;
     EXPECT_THAT(text, ::testing::HasSubstr("<!-- data-signals-table -->\n" + signals_markdown())) << file << "\n"
