@@ -180,6 +180,17 @@ ParameterSet to_parameter_set(const SystemFitOutcome& outcome);
 // Pieces shared by the templated driver (system_fitter.h)
 // ---------------------------------------------------------------------------------------------
 
+/// A fit::SignalSpec set field by field (robust to fields the engine adds).
+inline fit::SignalSpec signal_spec(const std::string& name, double sigma, double weight = 1.0,
+                                   const std::string& pointer = "") {
+  fit::SignalSpec s;
+  s.name = name;
+  s.sigma = sigma;
+  s.weight = weight;
+  s.pointer = pointer;
+  return s;
+}
+
 /// One measured output of one experiment, in residual form.
 struct Channel {
   std::string name;              ///< output name

@@ -178,7 +178,7 @@ template <typename S>
 void SystemFitModel<S>::add_residuals(const Experiment& experiment, const std::string& signal,
                                       double weight_over_sigma, const fit::ScaledParameters& scaling,
                                       const fit::ResidualSink& sink) const {
-  fit::SignalSpec spec{signal, 1.0 / weight_over_sigma, 1.0, ""};
+  const fit::SignalSpec spec = signal_spec(signal, 1.0 / weight_over_sigma);
   prepared_.push_back(std::make_unique<PreparedExperiment>(prepare_experiment(
       S::declaration(), mode_, experiment, options_, {spec}, offset_index(), fit::JsonLocator(), "")));
   auto map = std::make_unique<BlockMap>();
@@ -204,7 +204,7 @@ fit::SignalComparison SystemFitModel<S>::compare(const Experiment& experiment, c
   fit::SignalComparison c;
   const SystemDeclaration& d = S::declaration();
   if (!d.find_output(signal) || experiment.find(signal) == nullptr) return c;
-  const PreparedExperiment data = prepare_experiment(d, mode_, experiment, options_, {{signal, 1.0, 1.0, ""}},
+  const PreparedExperiment data = prepare_experiment(d, mode_, experiment, options_, {signal_spec(signal, 1.0)},
                                                      offset_index(), fit::JsonLocator(), "");
   Trajectory<double> out;
   detail::simulate_prepared(system_, data, theta, step_, options_.divergence_factor, &out);
@@ -352,7 +352,7 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
         everywhere = everywhere && s != nullptr;
         if (s != nullptr) sigma = std::max(sigma, s->noise_std);
       }
-      if (everywhere) job.signals.push_back({o.name, sigma > 0.0 ? sigma : 1.0, 1.0, "/signals"});
+      if (everywhere) job.signals.push_back(signal_spec(o.name, sigma > 0.0 ? sigma : 1.0, 1.0, "/signals"));
     }
     job.notes.push_back("no \"signals\" given: matching every recorded output with its sidecar noise as sigma (1 SI unit if none)");
     if (job.signals.empty())

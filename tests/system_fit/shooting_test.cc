@@ -39,7 +39,7 @@ PreparedExperiment toy_data(double duration, unsigned seed) {
   const Experiment e = testing::make_synthetic(system, defaults(), spec);
   SystemFitOptions options;
   return prepare_experiment(ToyCylinder::declaration(), ToyCylinder::declaration().mode(""), e, options,
-                            {{"y", 2e-5, 1.0, ""}, {"pA", 5e4, 1.0, ""}, {"pB", 5e4, 1.0, ""}}, {}, fit::JsonLocator(), "");
+                            {signal_spec("y", 2e-5), signal_spec("pA", 5e4), signal_spec("pB", 5e4)}, {}, fit::JsonLocator(), "");
 }
 
 BlockMap map_of(const std::vector<std::string>& names) {
@@ -274,10 +274,14 @@ TEST(SystemFitSetup, UnknownNamesAndMissingInputsAreInputErrors) {
   SystemFitSetup s;
   s.options.system = "toy_cylinder";
   s.estimation = {e};
-  s.parameters = {{"load.mas", true, {}, {}, {}, {}, ""}};
-  s.signals = {{"y", 1e-5, 1.0, ""}};
+  fit::ParameterSpec mass;
+  mass.name = "load.mas";
+  mass.free = true;
+  s.parameters = {mass};
+  s.signals = {signal_spec("y", 1e-5)};
   EXPECT_THAT([&] { run_system_fit(s); }, ::testing::ThrowsMessage<InputError>(HasSubstr("did you mean \"load.mass\"")));
-  s.parameters = {{"load.mass", true, {}, {}, {}, {}, ""}};
+  mass.name = "load.mass";
+  s.parameters = {mass};
   EXPECT_THAT([&] { run_system_fit(s); }, ::testing::ThrowsMessage<InputError>(HasSubstr("lacks input pS")));
   s.options.system = "tyo";
   EXPECT_THAT([&] { run_system_fit(s); }, ::testing::ThrowsMessage<InputError>(HasSubstr("unknown system \"tyo\"")));

@@ -86,7 +86,7 @@ TEST(ActuatorSystemFit, NineParametersAndAnOffsetFromStartsOffByTwo) {
     p.lower = nominal / 3.0;
     p.upper = nominal * 3.0;
   }
-  s.signals = {{"y", 5e-6, 1.0, ""}, {"pA", 2e4, 1.0, ""}, {"pB", 2e4, 1.0, ""}, {"x", 2e-3, 1.0, ""}, {"F", 100.0, 1.0, ""}};
+  s.signals = {signal_spec("y", 5e-6), signal_spec("pA", 2e4), signal_spec("pB", 2e4), signal_spec("x", 2e-3), signal_spec("F", 100.0)};
   s.estimation = {actuator_experiment("actuator_estimation", 1.0, {1.7, 4.3, 9.1, 17.0, 33.0, 61.0, 97.0, 151.0}, 0.035, 3)};
   s.validation = {actuator_experiment("actuator_validation", 0.5, {2.3, 7.1, 23.0, 47.0, 83.0, 127.0}, 0.04, 5)};
   s.solver.max_iterations = 40;
@@ -148,7 +148,7 @@ TEST(BoomSystemFit, EightParametersOpenLoopWithMeasuredSupplyPressure) {
     p.lower = nominal / 3.0;
     p.upper = nominal * 3.0;
   }
-  s.signals = {{"theta", 1e-4, 1.0, ""}, {"pA", 5e4, 1.0, ""}, {"pB", 5e4, 1.0, ""}};
+  s.signals = {signal_spec("theta", 1e-4), signal_spec("pA", 5e4), signal_spec("pB", 5e4)};
   s.estimation = {boom_experiment("boom_estimation", 3.0, {0.4, 1.1, 2.3, 4.1, 7.3}, 0.08, 7)};
   s.validation = {boom_experiment("boom_validation", 2.0, {0.6, 1.7, 3.1, 5.9}, 0.09, 9)};
   s.solver.max_iterations = 40;

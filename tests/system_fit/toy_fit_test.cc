@@ -89,7 +89,7 @@ SystemFitSetup toy_setup(double duration) {
   free("friction.viscous_coefficient", 0.5, 0.0, 1e4);
   free("friction.coulomb_force", 2.0, 0.0, 300.0);
   free("cylinder.leakage_coefficient", 0.5);
-  s.signals = {{"y", 2e-5, 1.0, ""}, {"pA", 5e4, 1.0, ""}, {"pB", 5e4, 1.0, ""}};
+  s.signals = {signal_spec("y", 2e-5), signal_spec("pA", 5e4), signal_spec("pB", 5e4)};
   s.estimation = {experiment("estimation", duration, kEstimationFrequencies, 0.04, 11)};
   s.validation = {experiment("validation", 1.0, kValidationFrequencies, 0.045, 23)};
   s.solver.max_iterations = 60;
@@ -146,6 +146,31 @@ TEST(ToySystemFit, SingleShootingRecoversEightParametersAndValidates) {
   expect_validated(o);
   // Residual variance about 1: the sigmas match the noise, the model matches the data.
   EXPECT_LT(o.result.residual_variance, 1.2);
+}
+
+// The system as a fit-engine model: the engine's own run_fit (one parameter block with every
+// table entry, SubsetManifold for the fixed ones, single-shooting blocks from the adapter) reaches
+// the same estimate as the system-fit driver, within 1 % of a standard error.
+TEST(ToySystemFit, FitEngineRunsTheSystemThroughTheModelAdapter) {
+  ASSERT_TRUE(ensure_registered());
+  SystemFitSetup s = toy_setup(0.75);
+  s.options.method = Method::kSingleShooting;
+  const SystemFitOutcome o = run_system_fit(s);
+  ASSERT_TRUE(o.result.success) << o.result.message;
+  fit::FitJob job = o.job;
+  for (std::size_t i = 0; i < job.parameters.size(); ++i) job.parameters[i].value = o.result.start[i];
+  const fit::FitResult engine = fit::run_fit(job);
+  ASSERT_TRUE(engine.success) << engine.message;
+  ASSERT_EQ(engine.free_count, o.result.free_count);
+  std::size_t a = 0;
+  for (std::size_t i = 0; i < job.parameters.size(); ++i) {
+    if (!job.parameters[i].free) continue;
+    EXPECT_NEAR(engine.estimate[i], o.result.estimate[i], 1e-2 * *o.result.standard_error[a]) << job.parameters[i].info.name;
+    ASSERT_TRUE(engine.standard_error[a].has_value());
+    EXPECT_NEAR(*engine.standard_error[a], *o.result.standard_error[a], 1e-2 * *o.result.standard_error[a]);
+    ++a;
+  }
+  EXPECT_NEAR(engine.cost, o.result.cost, 1e-6 * o.result.cost);
 }
 
 TEST(ToySystemFit, MultipleShootingRecoversTheSameParameters) {
@@ -205,8 +230,11 @@ TEST(ToySystemFit, ClosedLoopWithTheControllerInsideTheSystem) {
     s.parameters.push_back(p);
   }
   // The leakage is held at its true value (the declared default is 1e-12, the truth 2e-12).
-  s.parameters.push_back({"cylinder.leakage_coefficient", false, t[ToyCylinder::kLeakage], {}, {}, {}, ""});
-  s.signals = {{"y", 2e-5, 1.0, ""}, {"pA", 5e4, 1.0, ""}, {"pB", 5e4, 1.0, ""}};
+  fit::ParameterSpec leakage;
+  leakage.name = "cylinder.leakage_coefficient";
+  leakage.start = t[ToyCylinder::kLeakage];
+  s.parameters.push_back(leakage);
+  s.signals = {signal_spec("y", 2e-5), signal_spec("pA", 5e4), signal_spec("pB", 5e4)};
   // Reference: a multisine position demand of 1 mm per component; the command K_p e stays below
   // saturation (at 4 mm per component the 1e-3-wide clamp corners are crossed faster than one RK4
   // step and the fixed-step integration error biases the fit).
