@@ -296,6 +296,9 @@ ModeSummary summarise_modes(const std::vector<std::complex<double>>& eigenvalues
     m.fastest_growth = std::max(m.fastest_growth, lambda.real());
     if (lambda.imag() == 0.0 || lambda.real() >= 0.0) continue;
     const double zeta = -lambda.real() / modulus;
+    // A pair with |Re| below 1e-9 |lambda| is numerically marginal (an integrator pair of the
+    // linearisation), not a decaying mode: its 1/|Re| is round-off, not a time constant.
+    if (zeta < 1e-9) continue;
     if (zeta < lightly_damped_ratio) m.slowest_lightly_damped = std::max(m.slowest_lightly_damped, -1.0 / lambda.real());
   }
   return m;
