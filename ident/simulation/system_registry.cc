@@ -14,6 +14,13 @@ namespace hydroid {
 // `extern const bool NAME;` in namespace hydroid::system_anchors and `&system_anchors::NAME` in
 // the list below.
 
+namespace system_anchors {
+extern const bool actuator;     // ident/systems/actuator.cc
+extern const bool boom;         // ident/systems/boom.cc
+extern const bool table;        // ident/systems/table.cc
+extern const bool valve_bench;  // ident/systems/valve_bench.cc
+}  // namespace system_anchors
+
 namespace {
 
 std::map<std::string, SystemEntry>& registry() {
@@ -22,7 +29,8 @@ std::map<std::string, SystemEntry>& registry() {
 }
 
 std::size_t builtin_anchors() {
-  static const std::vector<const bool*> anchors = {};
+  static const std::vector<const bool*> anchors = {&system_anchors::actuator, &system_anchors::boom,
+                                                    &system_anchors::table, &system_anchors::valve_bench};
   return anchors.size();
 }
 
