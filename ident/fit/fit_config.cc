@@ -179,8 +179,12 @@ FitConfig parse_fit_config(const std::string& text, const std::string& path) {
       SignalSpec s;
       s.name = name;
       s.pointer = p;
+      s.sigma_given = false;
       r.keys(spec, p, {"sigma", "weight"});
-      if (spec.contains("sigma")) s.sigma = r.positive(spec["sigma"], json_pointer(p, "sigma"));
+      if (spec.contains("sigma")) {
+        s.sigma = r.positive(spec["sigma"], json_pointer(p, "sigma"));
+        s.sigma_given = true;
+      }
       if (spec.contains("weight")) s.weight = r.positive(spec["weight"], json_pointer(p, "weight"));
       c.signals.push_back(s);
     }

@@ -60,6 +60,7 @@ struct SignalSpec {
   double sigma = 1.0;   ///< sensor noise [SI unit of the signal], > 0
   double weight = 1.0;  ///< extra weight, > 0
   std::string pointer;
+  bool sigma_given = true;  ///< false (configuration without "sigma"): the data sidecar's "noise" when stated, else 1
 };
 
 enum class LossKind { kSquared, kHuber, kCauchy };

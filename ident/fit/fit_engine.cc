@@ -150,7 +150,8 @@ double sample_in(const ParameterState& p, double u) {
   return p.lower + u * (p.upper - p.lower);
 }
 
-void global_multistart(const FitJob& job, const std::vector<bool>& held, std::vector<double>& theta, FitResult& r) {
+void global_multistart(const FitJob& job, const std::vector<bool>& held, std::vector<double>& theta, FitResult& r,
+                       std::ostream* progress) {
   const int k = job.global.starts;
   std::mt19937 rng(job.global.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -177,6 +178,8 @@ void global_multistart(const FitJob& job, const std::vector<bool>& held, std::ve
     const double cost = cost_of(plain);
     r.global_evaluations += s.num_residual_evaluations;
     r.starts.push_back({start, theta_of(job, b), cost});
+    if (progress)
+      *progress << fmt::format("  start {:>3}/{}  cost {:>13.6e}\n", r.starts.size(), starts.size(), cost) << std::flush;
     if (std::isfinite(cost) && cost < best) {
       best = cost;
       theta = theta_of(job, b);
@@ -355,11 +358,18 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
   // Signals.
   std::vector<std::string> signal_names;
   for (const auto& s : job.model->signals()) signal_names.push_back(s.name);
-  if (config.signals.empty()) {
-    for (const auto& s : signal_names) job.signals.push_back({s, 1.0, 1.0, "/signals"});
-    job.notes.push_back("no \"signals\" given: matching every model signal with sigma = 1 (SI unit)");
+  std::vector<SignalSpec> specs = config.signals;
+  if (specs.empty()) {
+    for (const auto& name : signal_names) {
+      SignalSpec spec;
+      spec.name = name;
+      spec.pointer = "/signals";
+      spec.sigma_given = false;
+      specs.push_back(spec);
+    }
+    job.notes.push_back("no \"signals\" given: matching every model signal");
   }
-  for (const auto& s : config.signals) {
+  for (const auto& s : specs) {
     if (std::find(signal_names.begin(), signal_names.end(), s.name) == signal_names.end()) {
       const std::string near = nearest_name(s.name, signal_names);
       std::string list;
@@ -367,7 +377,23 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
       throw loc.error(s.pointer, "unknown signal \"" + s.name + "\" of model " + job.model->name() +
                                      (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; known:" + list);
     }
-    job.signals.push_back(s);
+    SignalSpec resolved = s;
+    if (!s.sigma_given) {
+      // The sidecar's sensor noise of the measured channel of the same name, when stated.
+      bool found = false;
+      for (const auto& e : job.estimation) {
+        const Signal* channel = e.find(s.name);
+        if (channel != nullptr && channel->noise_std > 0.0) {
+          resolved.sigma = channel->noise_std;
+          job.notes.push_back(fmt::format("sigma of {} = {:.4g} from the noise stated for {}", s.name,
+                                          channel->noise_std, e.path));
+          found = true;
+          break;
+        }
+      }
+      if (!found) job.notes.push_back("no sigma for " + s.name + " (configuration or data sidecar): using 1 (SI unit)");
+    }
+    job.signals.push_back(resolved);
   }
 
   // Data: every experiment has what every matched signal needs.
@@ -477,7 +503,7 @@ FitResult run_fit(const FitJob& job, const RunOptions& options) {
   r.global_method = "none";
 
   // 1. Global stage.
-  if (job.global.method == GlobalMethod::kMultistart) global_multistart(job, held, theta, r);
+  if (job.global.method == GlobalMethod::kMultistart) global_multistart(job, held, theta, r, options.progress);
   if (job.global.method == GlobalMethod::kNlopt) global_nlopt(job, held, theta, r);
 
   // 2. Local solve (3. inside the profile when a parameter is profiled).

@@ -190,3 +190,21 @@ TEST(OpeningTableFit, BadOptionsAreLocated) {
 
 }  // namespace
 }  // namespace hydroid::fit
+
+namespace hydroid::fit {
+namespace {
+
+TEST(NominalFlowFit, SigmaDefaultsToTheNoiseStatedInTheDataSidecar) {
+  Experiment e = valve_experiment("data4.csv", ValveTruth{}, 1.0, 1);
+  for (auto& s : e.signals)
+    if (s.name == "qA") s.noise_std = 2e-6;  // as a sidecar "noise": {"qA": ...} would set it
+  const std::string text = R"({"model": "nominal_flow", "experiments": ["data4.csv"],
+    "free": {"nominal_flow_PA": {"start": 3e-4}}, "signals": {"qA": {}, "qB": {"sigma": 5e-6}}})";
+  const FitJob job = prepare_fit(parse_fit_config(text, "n.json"), {e}, {});
+  ASSERT_EQ(job.signals.size(), 2u);
+  EXPECT_DOUBLE_EQ(job.signals[0].sigma, 2e-6);  // from the data
+  EXPECT_DOUBLE_EQ(job.signals[1].sigma, 5e-6);  // the configuration wins
+}
+
+}  // namespace
+}  // namespace hydroid::fit
