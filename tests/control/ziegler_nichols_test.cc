@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -175,10 +176,27 @@ TEST(TuneCommand, PrintsCriticalAndRecommendedGains) {
   while (std::fgets(buffer, sizeof buffer, f)) text += buffer;
   std::fclose(f);
   EXPECT_EQ(status, 0) << text;
-  EXPECT_THAT(text, ::testing::HasSubstr("-50.0 ->  -115.0"));
-  EXPECT_THAT(text, ::testing::HasSubstr("-115.0 ->   -50.0"));
-  EXPECT_THAT(text, ::testing::HasSubstr("recommended for both directions"));
-  EXPECT_THAT(text, ::testing::HasSubstr("controller.proportional_gain = -"));
+  // One row per direction: critical gain [1/rad] and the recommended half of it. The report's
+  // boom oscillates at |Kcrit| of a few tens of 1/rad; the 5 % bracket tolerance bounds the rows.
+  const std::regex row(R"((-?[0-9.]+) -> +(-?[0-9.]+) +(-[0-9.]+) +(-[0-9.]+) +([0-9.]+) +(-[0-9.]+))");
+  std::vector<double> critical;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), row); it != std::sregex_iterator(); ++it) {
+    const double kcrit = std::stod((*it)[3]);
+    const double recommended = std::stod((*it)[6]);
+    EXPECT_NEAR(recommended, 0.5 * kcrit, 1e-3) << it->str();
+    EXPECT_GT(std::stod((*it)[5]), 0.05) << "oscillation period [s]";
+    critical.push_back(kcrit);
+  }
+  ASSERT_EQ(critical.size(), 2u) << text;
+  for (double k : critical) {
+    EXPECT_LT(k, -10.0);
+    EXPECT_GT(k, -100.0);
+  }
+  const double smaller = std::max(critical[0], critical[1]);  // smaller magnitude (both negative)
+  const std::regex final_line(R"(controller\.proportional_gain = (-[0-9.]+) 1/rad)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(text, m, final_line)) << text;
+  EXPECT_NEAR(std::stod(m[1]), 0.5 * smaller, 1e-3);
   // A parameter file of another model is refused with exit code 2.
   const std::string bad = ::testing::TempDir() + "/hydroid_tune_bad.json";
   std::FILE* g = std::fopen(bad.c_str(), "w");
