@@ -121,27 +121,8 @@ SimulationStatus simulate_rosenbrock(const S& system, const double* params, cons
   const SystemDeclaration& declaration = S::declaration();
   const std::size_t n = declaration.states.size();
   const std::size_t n_out = declaration.outputs.size();
-  SimulationStatus status;
-  out->time.clear();
-  out->outputs.clear();
-  out->states.clear();
-  out->state_count = n;
-  out->output_count = n_out;
-
-  const std::string invalid = options.Validate();
-  if (!invalid.empty() || times.empty()) {
-    status.ok = false;
-    status.message = invalid.empty() ? "simulate_rosenbrock: no sample times" : invalid;
-    return status;
-  }
-  for (std::size_t k = 1; k < times.size(); ++k) {
-    if (!(times[k] > times[k - 1])) {
-      status.ok = false;
-      status.time = times[k];
-      status.message = "simulate_rosenbrock: sample times not strictly increasing at sample " + std::to_string(k);
-      return status;
-    }
-  }
+  SimulationStatus status = begin_trajectory(declaration, "simulate_rosenbrock", options.Validate(), times, out);
+  if (!status.ok) return status;
 
   rosenbrock_detail::Problem<S> problem{system, params, inputs, options, {}, std::vector<double>(n),
                                         std::vector<double>(n)};

@@ -73,28 +73,8 @@ SimulationStatus simulate_rk4(const S& system, const T* params, const InputSourc
   const SystemDeclaration& declaration = S::declaration();
   const std::size_t n = declaration.states.size();
   const std::size_t n_out = declaration.outputs.size();
-  SimulationStatus status;
-
-  out->time.clear();
-  out->outputs.clear();
-  out->states.clear();
-  out->state_count = n;
-  out->output_count = n_out;
-
-  const std::string invalid = options.Validate();
-  if (!invalid.empty() || times.empty()) {
-    status.ok = false;
-    status.message = invalid.empty() ? "simulate_rk4: no sample times" : invalid;
-    return status;
-  }
-  for (std::size_t k = 1; k < times.size(); ++k) {
-    if (!(times[k] > times[k - 1])) {
-      status.ok = false;
-      status.time = times[k];
-      status.message = "simulate_rk4: sample times not strictly increasing at sample " + std::to_string(k);
-      return status;
-    }
-  }
+  SimulationStatus status = begin_trajectory(declaration, "simulate_rk4", options.Validate(), times, out);
+  if (!status.ok) return status;
 
   out->time.reserve(times.size());
   out->outputs.reserve(times.size() * n_out);

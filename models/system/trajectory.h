@@ -51,6 +51,35 @@ inline std::string format_g(double x) {
 }
 }  // namespace system_detail
 
+/// Shared start of the integrators: clears `out` and sizes it for `declaration`, then checks the
+/// integrator's options (`invalid`: their Validate() text) and the sample times. Returns a failed
+/// status naming `integrator` when the times are empty or not strictly increasing.
+template <typename T>
+SimulationStatus begin_trajectory(const SystemDeclaration& declaration, const char* integrator,
+                                  const std::string& invalid, const std::vector<double>& times, Trajectory<T>* out) {
+  SimulationStatus status;
+  out->time.clear();
+  out->outputs.clear();
+  out->states.clear();
+  out->state_count = declaration.states.size();
+  out->output_count = declaration.outputs.size();
+  if (!invalid.empty() || times.empty()) {
+    status.ok = false;
+    status.message = invalid.empty() ? std::string(integrator) + ": no sample times" : invalid;
+    return status;
+  }
+  for (std::size_t k = 1; k < times.size(); ++k) {
+    if (!(times[k] > times[k - 1])) {
+      status.ok = false;
+      status.time = times[k];
+      status.message =
+          std::string(integrator) + ": sample times not strictly increasing at sample " + std::to_string(k);
+      return status;
+    }
+  }
+  return status;
+}
+
 /// The divergence guard shared by the integrators: a state that is not finite (value or, for a
 /// Jet, a derivative) or whose magnitude exceeds factor * StateInfo::scale counts as diverged.
 /// Returns true and fills `status` (ok = false, time, state name, message) when diverged.
