@@ -292,6 +292,21 @@ int FitJob::index(const std::string& name) const {
   return -1;
 }
 
+void resolve_sigma(SignalSpec* spec, const std::vector<Experiment>& estimation, std::vector<std::string>* notes) {
+  if (spec->sigma_given) return;
+  // The sidecar's sensor noise of the measured channel of the same name, when stated.
+  for (const auto& e : estimation) {
+    const Signal* channel = e.find(spec->name);
+    if (channel != nullptr && channel->noise_std > 0.0) {
+      spec->sigma = channel->noise_std;
+      notes->push_back(
+          fmt::format("sigma of {} = {:.4g} from the noise stated for {}", spec->name, channel->noise_std, e.path));
+      return;
+    }
+  }
+  notes->push_back("no sigma for " + spec->name + " (configuration or data sidecar): using 1 (SI unit)");
+}
+
 FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, std::vector<Experiment> validation,
                    const ParameterSet* start) {
   FitJob job;
@@ -378,21 +393,7 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
                                      (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; known:" + list);
     }
     SignalSpec resolved = s;
-    if (!s.sigma_given) {
-      // The sidecar's sensor noise of the measured channel of the same name, when stated.
-      bool found = false;
-      for (const auto& e : job.estimation) {
-        const Signal* channel = e.find(s.name);
-        if (channel != nullptr && channel->noise_std > 0.0) {
-          resolved.sigma = channel->noise_std;
-          job.notes.push_back(fmt::format("sigma of {} = {:.4g} from the noise stated for {}", s.name,
-                                          channel->noise_std, e.path));
-          found = true;
-          break;
-        }
-      }
-      if (!found) job.notes.push_back("no sigma for " + s.name + " (configuration or data sidecar): using 1 (SI unit)");
-    }
+    resolve_sigma(&resolved, job.estimation, &job.notes);
     job.signals.push_back(resolved);
   }
 

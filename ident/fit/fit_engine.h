@@ -61,6 +61,11 @@ struct FitJob {
 /// naming the configuration file, line:column and JSON pointer for: unknown model, parameter or
 /// signal (with the nearest name), start values outside bounds, missing signals an experiment needs,
 /// and free parameters the data cannot inform (zero Jacobian column at the start).
+/// A signal configured without "sigma" takes the sensor noise its estimation data's sidecar states
+/// for the channel of the same name (first experiment that states one), else keeps 1 (SI unit);
+/// either way a note says which.
+void resolve_sigma(SignalSpec* spec, const std::vector<Experiment>& estimation, std::vector<std::string>* notes);
+
 FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, std::vector<Experiment> validation,
                    const ParameterSet* start = nullptr);
 

@@ -343,6 +343,7 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
 
   // Signals: the configured ones, else every output all estimation experiments record.
   job.signals = setup.signals;
+  for (auto& s : job.signals) fit::resolve_sigma(&s, setup.estimation, &job.notes);
   if (job.signals.empty()) {
     for (const auto& o : d.outputs) {
       bool everywhere = true;
