@@ -3,7 +3,8 @@
 // and the data before any work (exit 2 naming file:line:column and the JSON pointer), runs the
 // global stage, the local solve and the uncertainty analysis, prints the summary (parameters with
 // standard errors, warnings, quality on estimation and validation data) and writes the parameter
-// file. A fit that fails exits 3 with the reason.
+// file. A fit that fails exits 3 with the reason. "model": "system" runs the whole-system fit by
+// simulation error (ident/system_fit/system_fit.h) and reports the same tables.
 
 #include <unistd.h>
 
@@ -19,6 +20,7 @@
 #include "ident/params/parameter_set.h"
 #include "ident/report/report_builder.h"
 #include "ident/report/html_report.h"
+#include "ident/system_fit/system_fit.h"
 
 namespace hydroid {
 namespace {
@@ -38,11 +40,11 @@ std::string default_output(const std::string& config) {
 }
 
 void write_fit_report(const fit::FitJob& job, const fit::FitResult& result, const ParameterSet& set,
-                      const std::string& dir, bool force) {
+                      const std::string& summary, const std::string& dir, bool force) {
   ReportData report;
   report.title = "hydroid fit: " + job.model->name();
   report.kind = ReportKind::kFit;
-  report.summary = fit::format_fit_summary(job, result);
+  report.summary = summary;
   report.parameters = set.parameters;
   report.correlation_names = result.free_names;
   for (Eigen::Index i = 0; i < result.correlation.rows(); ++i) {
@@ -90,20 +92,35 @@ int run_fit_command(const FitArgs& args) {
   if (!args.report.empty() && std::filesystem::exists(args.report) && !args.force)
     throw InputError(SourceLocation{args.report, 0, 0}, "report directory exists; use --force to replace it");
 
-  const fit::FitJob job = fit::prepare_fit(config);
-  fit::RunOptions options;
-  if (!args.quiet && isatty(STDOUT_FILENO)) options.progress = &std::cout;
-  const fit::FitResult result = fit::run_fit(job, options);
-  if (!result.success) throw RunFailure("fit of " + args.config + " failed: " + result.message);
+  fit::FitJob job;
+  fit::FitResult result;
+  ParameterSet set;
+  std::string summary;
+  if (config.model == "system") {
+    // Whole-system fit by simulation error (ident/system_fit): method, step and cost lines come first.
+    system_fit::SystemFitOutcome outcome = system_fit::run_system_fit(system_fit::setup_from_config(config));
+    if (!outcome.result.success) throw RunFailure("fit of " + args.config + " failed: " + outcome.result.message);
+    set = system_fit::to_parameter_set(outcome);
+    summary = system_fit::format_system_fit_summary(outcome);
+    job = std::move(outcome.job);
+    result = std::move(outcome.result);
+  } else {
+    job = fit::prepare_fit(config);
+    fit::RunOptions options;
+    if (!args.quiet && isatty(STDOUT_FILENO)) options.progress = &std::cout;
+    result = fit::run_fit(job, options);
+    if (!result.success) throw RunFailure("fit of " + args.config + " failed: " + result.message);
+    set = fit::to_parameter_set(job, result);
+    summary = fit::format_fit_summary(job, result);
+  }
 
-  const ParameterSet set = fit::to_parameter_set(job, result);
   write_parameter_set(set, output, args.force);
   if (args.quiet) {
     for (const auto& w : result.warnings) std::cout << "warning: " << w << "\n";
   } else {
-    std::cout << fit::format_fit_summary(job, result);
+    std::cout << summary;
   }
-  if (!args.report.empty()) write_fit_report(job, result, set, args.report, args.force);
+  if (!args.report.empty()) write_fit_report(job, result, set, summary, args.report, args.force);
   std::cout << "wrote " << output << (args.report.empty() ? "" : " and report " + args.report) << "\n";
   return 0;
 }

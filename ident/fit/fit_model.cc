@@ -7,6 +7,7 @@
 #include "ident/fit/friction_fit.h"
 #include "ident/fit/valve_dynamics_fit.h"
 #include "ident/fit/valve_flow_fit.h"
+#include "ident/system_fit/system_fit.h"
 
 namespace hydroid::fit {
 
@@ -22,6 +23,7 @@ std::vector<std::pair<std::string, std::string>> fit_model_names() {
       {"valve_dynamics", "spool natural frequency, damping, delay (profiled), slew limit from x against u"},
       {"chamber_pressure", "bulk modulus, leakage Cl, bleed Cb, valve null leakage from chamber-pressure time data"},
       {"opening_table", "monotone relative-opening table of one valve path from flow against spool position"},
+      {"system", "whole system (boom, actuator) by simulation error: any declared parameters free (ident/system_fit)"},
   };
 }
 
@@ -33,6 +35,15 @@ std::unique_ptr<FitModel> make_fit_model(const std::string& name, const nlohmann
   if (name == "valve_dynamics") return make_valve_dynamics_model(options, locator, options_pointer);
   if (name == "chamber_pressure") return make_chamber_pressure_model(options, locator, options_pointer);
   if (name == "opening_table") return make_opening_table_model(options, locator, options_pointer);
+  if (name == "system") {
+    const system_fit::SystemFitOptions o = system_fit::parse_system_fit_options(options, locator, options_pointer);
+    const system_fit::SystemFitEntry* entry = system_fit::find_system_fit(o.system);
+    if (entry == nullptr)
+      throw locator.error(options_pointer + "/system", "unknown system \"" + o.system +
+                                                           "\" for a system fit; registered: " +
+                                                           system_fit::registered_system_fit_names());
+    return entry->make_model(o);
+  }
   std::vector<std::string> names;
   std::string list;
   for (const auto& [n, d] : fit_model_names()) {
