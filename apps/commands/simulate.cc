@@ -2,9 +2,11 @@
 //                  [--mode MODE] [--defaults] [--map COL=NAME] [--unit COL=UNIT] [--force]
 // Runs the system named by the parameter file's "model" (ident/simulation/system_registry.h), with
 // the file's effects and parameters, on the input signals of IN (by standard name, SI), and writes
-// t plus every declared output of the system to OUT.csv (contract CSV, SI, ident/data/csv_writer.h).
+// t plus every declared output of the system to OUT.csv (contract CSV, SI, ident/data/csv_writer.h)
+// and its sidecar OUT.json (description, rig, reference, SI units); neither is replaced without --force.
 // Bad input exits 2; a simulation that diverges exits 3 naming the time and the state.
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -14,6 +16,7 @@
 #include "ident/core/run_failure.h"
 #include "ident/data/csv_writer.h"
 #include "ident/data/experiment.h"
+#include "ident/data/units.h"
 #include "ident/io/output_file.h"
 #include "ident/params/parameter_set.h"
 #include "ident/simulation/simulate_experiment.h"
@@ -78,6 +81,8 @@ std::function<int()> setup(CLI::App& app) {
 
   return [args]() {
     check_may_write(args->output, args->force);
+    const std::string sidecar_path = std::filesystem::path(args->output).replace_extension(".json").string();
+    check_may_write(sidecar_path, args->force);
     const ParameterSet set = read_parameter_set(args->params);
     const std::unique_ptr<SimulatedSystem> system = system_for(set, args->mode);
     const std::vector<double> params = flat_parameters(system->declaration(), set, args->defaults);
@@ -102,9 +107,22 @@ std::function<int()> setup(CLI::App& app) {
                           for (const auto& e : system->effects().names()) on += (on.empty() ? "" : " ") + e;
                           return on.empty() ? std::string("none") : on;
                         }() + ")"};
+    // The sidecar (data contract): what made the file, and the SI unit of every column.
+    nlohmann::json sidecar;
+    sidecar["description"] = "simulation of " + set.model + " (mode " + system->mode().name + ") on the inputs of " +
+                             args->input;
+    sidecar["rig"] = "simulated: " + set.model;
+    sidecar["reference"] = "hydroid simulate " + args->params + " --input " + args->input + " (" +
+                           describe(result.report) + ")";
+    sidecar["notes"] = "noise-free model outputs, SI";
+    nlohmann::json units = nlohmann::json::object();
+    for (const Signal& signal : result.experiment.signals)
+      if (find_unit(signal.si_unit) != nullptr) units[signal.name] = signal.si_unit;
+    sidecar["units"] = units;
     write_csv(args->output, result.experiment, csv);
+    write_file_atomically(sidecar_path, sidecar.dump(2) + "\n", args->force);
     std::cout << "simulated " << set.model << " on " << input.size() << " samples of " << args->input << " ("
-              << describe(result.report) << "); wrote " << args->output << "\n";
+              << describe(result.report) << "); wrote " << args->output << " and " << sidecar_path << "\n";
     return 0;
   };
 }

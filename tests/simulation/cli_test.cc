@@ -90,6 +90,17 @@ TEST(CommandLine, GenerateThenSimulateTheActuator) {
   }
   EXPECT_GT(range, 1e-4);
   EXPECT_LT(worst, 0.01 * range);
+  // The sidecar beside the output states the rig and the SI units; it is read back by the loader.
+  const std::string sidecar = read_file(dir / "replay.json");
+  EXPECT_THAT(sidecar, HasSubstr("\"rig\": \"simulated: actuator\""));
+  EXPECT_THAT(sidecar, HasSubstr("\"pA\": \"Pa\""));
+  EXPECT_EQ(simulated.find("pA")->si_unit, "Pa");
+  // Neither file is replaced without --force (exit 2, the existing output named).
+  EXPECT_EQ(run("simulate " + (dir / "a" / "actuator_chirp.truth.json").string() + " --input " + data.string() +
+                    " -o " + replay.string(),
+                dir / "log6.txt"),
+            2);
+  EXPECT_THAT(read_file(dir / "log6.txt"), HasSubstr("replay"));
 
   // A bad --step is a usage error; a parameter file for an unknown system names it.
   EXPECT_EQ(run("simulate " + (dir / "a" / "actuator_chirp.truth.json").string() + " --input " + data.string() +
