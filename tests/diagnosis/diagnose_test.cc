@@ -1,6 +1,6 @@
 // hydroid diagnose on synthetic experiments with ONE hidden effect (magnitude drawn from a seeded
 // RNG), a validation experiment with a different input, and a baseline without the effect. Every
-// case runs the whole candidate library of the actuator (11 effects) on both cores. Asserted:
+// case runs the whole candidate library of the system on both cores. Asserted (case_checks.h):
 //   - the hidden effect is ranked first and is significant;
 //   - the extended model closes at least half the gap between the baseline validation NRMSE and the
 //     noise floor (sigma / range, mean over the signals);
@@ -15,56 +15,18 @@
 
 #include <iostream>
 
-#include "tests/diagnosis/synthetic_case.h"
+#include "tests/diagnosis/case_checks.h"
 
 namespace hydroid::diagnosis {
 namespace {
 
 using testing::actuator_case;
 using testing::draw;
+using testing::expect_found;
+using testing::run_case;
 
 constexpr double kDuration = 2.0;  // [s]
 constexpr double kRate = 400.0;    // [Hz]
-
-void print_row(const testing::Case& c, const DiagnosisResult& r) {
-  const ModelEvaluation& base = r.rounds.front().current;
-  std::string hidden, found;
-  for (Effect e : c.hidden) hidden += (hidden.empty() ? "" : "+") + std::string(effect_name(e));
-  for (Effect e : r.accepted) found += (found.empty() ? "" : "+") + std::string(effect_name(e));
-  const double dbic = r.rounds.front().candidates.empty() ? 0.0 : r.rounds.front().candidates.front().delta_bic;
-  std::cout << fmt::format("| {:<28} | {:<20} | {:<28} | {:6.1f} % | {:6.1f} % | {:+10.0f} | {:5.0f} s |\n", c.name,
-                           hidden.empty() ? "(none)" : hidden, found.empty() ? "(none)" : found, base.mean_fit_percent(),
-                           r.final_model.mean_fit_percent(), dbic, r.wall_seconds);
-}
-
-DiagnosisResult run_case(const testing::Case& c, int max_accepted) {
-  DiagnoseOptions o;
-  o.threads = 2;
-  o.max_accepted = max_accepted;
-  o.progress = &std::cout;
-  DiagnosisResult r = diagnose(c.setup, o);
-  std::cout << format_summary(r);
-  print_row(c, r);
-  return r;
-}
-
-void expect_found(const testing::Case& c, const DiagnosisResult& r, double tolerance) {
-  ASSERT_FALSE(r.rounds.empty());
-  ASSERT_FALSE(r.rounds.front().candidates.empty());
-  const CandidateResult& top = r.rounds.front().candidates.front();
-  EXPECT_EQ(effect_name(top.effect), std::string(effect_name(c.hidden.front())));
-  EXPECT_TRUE(top.significant) << top.reason;
-  ASSERT_FALSE(r.accepted.empty());
-  const ModelEvaluation& base = r.rounds.front().current;
-  const double gap = base.mean_nrmse() - base.mean_noise_nrmse();
-  const double closed = base.mean_nrmse() - r.final_model.mean_nrmse();
-  EXPECT_GT(closed, 0.5 * gap) << "NRMSE " << base.mean_nrmse() << " -> " << r.final_model.mean_nrmse() << ", floor "
-                               << base.mean_noise_nrmse();
-  for (const auto& [name, truth] : c.truth) {
-    const double v = r.final_model.value(name);
-    EXPECT_NEAR(v, truth, tolerance * std::abs(truth)) << name;
-  }
-}
 
 TEST(DiagnoseActuator, CoulombFriction) {
   const auto c = actuator_case("actuator coulomb", {Effect::coulomb_friction},

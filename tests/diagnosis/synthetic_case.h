@@ -19,6 +19,7 @@
 #include "ident/simulation/rosenbrock.h"
 #include "ident/system_fit/system_fit.h"
 #include "models/systems/actuator.h"
+#include "models/systems/boom.h"
 
 namespace hydroid::diagnosis::testing {
 
@@ -27,11 +28,12 @@ struct Noise {
   double sigma;
 };
 
-/// Experiment of system S (single input u) from the reference integrator plus sensor noise.
+/// Experiment of system S (command u; other declared inputs held at `constants`, recorded exactly)
+/// from the reference integrator plus sensor noise.
 template <typename S>
 Experiment synthesize(const S& system, const std::vector<double>& params, const std::function<double(double)>& u,
                       double duration, double rate, const std::vector<Noise>& noise, std::uint64_t seed,
-                      const std::string& label) {
+                      const std::string& label, const std::map<std::string, double>& constants = {}) {
   const std::size_t oversampling = 4;
   const std::size_t n = static_cast<std::size_t>(std::llround(duration * rate));
   std::vector<double> fine_t, fine_u;
@@ -39,7 +41,19 @@ Experiment synthesize(const S& system, const std::vector<double>& params, const 
     fine_t.push_back(static_cast<double>(k) / (rate * oversampling));
     fine_u.push_back(u(fine_t.back()));
   }
-  InputTable table({"u"}, fine_t, {fine_u});
+  const SystemDeclaration& d = S::declaration();
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+  for (const auto& input : d.inputs) {
+    names.push_back(input.name);
+    if (input.name == "u")
+      columns.push_back(fine_u);
+    else if (constants.count(input.name) != 0)
+      columns.push_back(std::vector<double>(fine_t.size(), constants.at(input.name)));
+    else
+      columns.emplace_back();  // not read in this mode
+  }
+  InputTable table(names, fine_t, columns);
   if (!table.Finalize().empty()) throw std::logic_error("input table");
   RosenbrockOptions ro;
   ro.abs_tolerance = 1e-7;
@@ -57,7 +71,13 @@ Experiment synthesize(const S& system, const std::vector<double>& params, const 
   su.si_unit = "1";
   for (std::size_t k = 0; k <= n; ++k) su.values.push_back(fine_u[k * oversampling]);
   e.signals.push_back(su);
-  const SystemDeclaration& d = S::declaration();
+  for (const auto& [name, value] : constants) {
+    Signal sc;
+    sc.name = name;
+    sc.si_unit = d.inputs[d.input_index(name)].unit;
+    sc.values.assign(n + 1, value);
+    e.signals.push_back(sc);
+  }
   for (std::size_t j = 0; j < noise.size(); ++j) {
     const std::size_t o = d.output_index(noise[j].signal);
     SensorSpec sensor;
@@ -135,6 +155,52 @@ inline Case actuator_case(const std::string& name, const std::vector<Effect>& hi
   bulk.lower = 0.7e9;
   bulk.upper = 2.5e9;
   c.setup.parameters = {kv, bulk};
+  for (const auto& n : noise) {
+    fit::SignalSpec s;
+    s.name = n.signal;
+    s.sigma = n.sigma;
+    c.setup.signals.push_back(s);
+  }
+  c.setup.solver.max_iterations = 40;
+  return c;
+}
+
+/// A boom case (open loop, measured pS = 200 bar, pT = 2 bar): `hidden` effects on with
+/// parameters `truth`. Baseline: no effects (rigid lines, no friction); free the P->A and P->B
+/// nominal flows (the truth's are 5 % off the start). Signals y, pA, pB with the bundled boom
+/// sensors' noise (20 um, 0.05 bar).
+inline Case boom_case(const std::string& name, const std::vector<Effect>& hidden,
+                      const std::map<std::string, double>& truth, double duration, double rate, std::uint64_t seed) {
+  Case c;
+  c.name = name;
+  c.hidden = hidden;
+  c.truth = truth;
+  const SystemDeclaration& d = BoomSystem::declaration();
+  std::vector<double> p;
+  for (const auto& row : d.parameters) p.push_back(row.default_value);
+  p[d.parameter_index("valve.nominal_flow_PA")] = 0.0007;
+  p[d.parameter_index("valve.nominal_flow_PB")] = 0.00064;
+  for (const auto& [k, v] : truth) p[d.parameter_index(k)] = v;
+  EffectSet on;
+  for (Effect e : hidden) on.set(e);
+  const BoomSystem truth_system(on, "open_loop");
+  const std::map<std::string, double> supply{{"pS", 2.0e7}, {"pT", 2.0e5}};
+  const std::vector<Noise> noise{{"y", 2e-5}, {"pA", 5e3}, {"pB", 5e3}};
+  c.setup.options.system = "boom";
+  c.setup.options.mode = "open_loop";
+  c.setup.estimation.push_back(synthesize(truth_system, p, estimation_input(0.06), duration, rate, noise, seed,
+                                          name + "/estimation", supply));
+  c.setup.validation.push_back(synthesize(truth_system, p, validation_input(0.07, duration), duration, rate, noise,
+                                          seed + 1, name + "/validation", supply));
+  for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"}) {
+    fit::ParameterSpec q;
+    q.name = flow;
+    q.free = true;
+    q.start = 0.0006667;
+    q.lower = 0.0003;
+    q.upper = 0.0015;
+    c.setup.parameters.push_back(q);
+  }
   for (const auto& n : noise) {
     fit::SignalSpec s;
     s.name = n.signal;

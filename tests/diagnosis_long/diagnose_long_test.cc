@@ -1,47 +1,26 @@
 // The longer diagnosis matrix (label diagnosis_long): two hidden effects found through iteration,
-// and further single effects of the actuator (same assertions as tests/diagnosis/diagnose_test.cc:
-// true effect ranked first, half the validation gap to the noise floor closed, parameters within
-// 15 %), on 3 s records at 400 Hz.
+// further single effects of the actuator on 3 s records at 400 Hz, and the boom (same assertions
+// as tests/diagnosis/diagnose_test.cc, tests/diagnosis/case_checks.h: true effect ranked first and
+// significant, half the validation gap to the noise floor closed, parameters within 15 %).
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <iostream>
 
-#include "tests/diagnosis/synthetic_case.h"
+#include "tests/diagnosis/case_checks.h"
 
 namespace hydroid::diagnosis {
 namespace {
 
 using testing::actuator_case;
 using testing::draw;
+using testing::run_case;
 
 constexpr double kDuration = 3.0;
 constexpr double kRate = 400.0;
 
-DiagnosisResult run_case(const testing::Case& c, int max_accepted) {
-  DiagnoseOptions o;
-  o.threads = 2;
-  o.max_accepted = max_accepted;
-  o.progress = &std::cout;
-  DiagnosisResult r = diagnose(c.setup, o);
-  std::cout << format_summary(r);
-  std::string hidden, found;
-  for (Effect e : c.hidden) hidden += (hidden.empty() ? "" : "+") + std::string(effect_name(e));
-  for (Effect e : r.accepted) found += (found.empty() ? "" : "+") + std::string(effect_name(e));
-  std::cout << fmt::format("| {:<28} | {:<36} | {:<36} | {:6.1f} % | {:6.1f} % | {:5.0f} s |\n", c.name, hidden,
-                           found.empty() ? "(none)" : found, r.rounds.front().current.mean_fit_percent(),
-                           r.final_model.mean_fit_percent(), r.wall_seconds);
-  return r;
-}
-
-void expect_single(const testing::Case& c, const DiagnosisResult& r) {
-  ASSERT_FALSE(r.rounds.front().candidates.empty());
-  EXPECT_EQ(std::string(effect_name(r.rounds.front().candidates.front().effect)), effect_name(c.hidden.front()));
-  const ModelEvaluation& base = r.rounds.front().current;
-  EXPECT_GT(base.mean_nrmse() - r.final_model.mean_nrmse(), 0.5 * (base.mean_nrmse() - base.mean_noise_nrmse()));
-  for (const auto& [name, truth] : c.truth) EXPECT_NEAR(r.final_model.value(name), truth, 0.15 * std::abs(truth)) << name;
-}
+void expect_single(const testing::Case& c, const DiagnosisResult& r) { testing::expect_found(c, r, 0.15); }
 
 TEST(DiagnoseActuatorLong, CoulombFrictionAndInternalLeakageByIteration) {
   const auto c = actuator_case("actuator coulomb+leakage", {Effect::coulomb_friction, Effect::internal_leakage},
@@ -78,6 +57,17 @@ TEST(DiagnoseActuatorLong, SecondControl) {
   const auto c = actuator_case("actuator control 2", {}, {}, kDuration, kRate, 206);
   const DiagnosisResult r = run_case(c, 1);
   EXPECT_EQ(r.verdict, "no significant discrepancy");
+}
+
+// The boom (open loop, measured supply): 3 s at 250 Hz, baseline without friction or leakage.
+// Measured: Coulomb friction ranked first (Stribeck a close second, reported as not separable by
+// these data), Fc 6217 N within 15 %, validation fit 29.0 -> 98.3 % (noise floor reached); 470 s,
+// of which the pressure_losses and supply_pressure_drop candidates take 270 and 470 s (stiff
+// line and supply nodes: tiny RK4 steps), hence the long label.
+TEST(DiagnoseBoomLong, CoulombFriction) {
+  const auto c = testing::boom_case("boom coulomb", {Effect::coulomb_friction},
+                                    {{"friction.coulomb_force", draw(111, 4000.0, 8000.0)}}, 3.0, 250.0, 111);
+  testing::expect_found(c, run_case(c, 1), 0.15);
 }
 
 }  // namespace
