@@ -38,7 +38,8 @@ hydroid::Experiment sine_inputs(const hydroid::SystemDeclaration& declaration, d
   return e;
 }
 
-void real_time_factor(benchmark::State& state, const std::string& model, double duration, double rate) {
+void real_time_factor(benchmark::State& state, const std::string& model, double duration, double rate,
+                      const std::string& effect_off = "") {
   const hydroid::SystemEntry* entry = hydroid::find_system(model);
   if (entry == nullptr) {
     state.SkipWithError(("system not registered: " + model).c_str());
@@ -51,6 +52,7 @@ void real_time_factor(benchmark::State& state, const std::string& model, double 
       std::filesystem::exists(nominal)
           ? hydroid::read_parameter_set(nominal)
           : hydroid::make_parameter_set(model, declaration.parameters.data(), declaration.parameters.size());
+  if (!effect_off.empty()) set.effects[effect_off] = false;
   const auto system = hydroid::system_for(set, "");
   const std::vector<double> params = hydroid::flat_parameters(system->declaration(), set, true);
   const hydroid::Experiment input = sine_inputs(system->declaration(), duration, rate);
@@ -73,6 +75,10 @@ void real_time_factor(benchmark::State& state, const std::string& model, double 
 
 BENCHMARK_CAPTURE(real_time_factor, actuator, std::string("actuator"), 2.0, 2000.0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(real_time_factor, boom, std::string("boom"), 5.0, 1000.0)->Unit(benchmark::kMillisecond);
+// The boom without pressure_losses: the line-loss orifices between the hose and chamber volumes
+// (laminar-regularised square root, |lambda| ~ 3e4 1/s) are what bound the step of the nominal boom.
+BENCHMARK_CAPTURE(real_time_factor, boom_no_pressure_losses, std::string("boom"), 5.0, 1000.0, std::string("pressure_losses"))
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(real_time_factor, table, std::string("table"), 1.0, 2000.0)->Unit(benchmark::kMillisecond);
 
 }  // namespace
