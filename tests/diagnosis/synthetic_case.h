@@ -118,50 +118,62 @@ struct Case {
   system_fit::SystemFitSetup setup;
 };
 
+/// The table defaults of `d` with `off_start` (truth values of the baseline's free parameters,
+/// away from their start) and then `hidden_truth` (the hidden effects' parameters) set.
+inline std::vector<double> case_parameters(const SystemDeclaration& d, const std::map<std::string, double>& off_start,
+                                           const std::map<std::string, double>& hidden_truth) {
+  std::vector<double> p;
+  for (const auto& row : d.parameters) p.push_back(row.default_value);
+  for (const auto& [k, v] : off_start) p[d.parameter_index(k)] = v;
+  for (const auto& [k, v] : hidden_truth) p[d.parameter_index(k)] = v;
+  return p;
+}
+
+inline EffectSet effect_set(const std::vector<Effect>& effects) {
+  EffectSet on;
+  for (Effect e : effects) on.set(e);
+  return on;
+}
+
+inline fit::ParameterSpec free_parameter(const std::string& name, double start, double lower, double upper) {
+  fit::ParameterSpec q;
+  q.name = name;
+  q.free = true;
+  q.start = start;
+  q.lower = lower;
+  q.upper = upper;
+  return q;
+}
+
+/// The baseline matches every noisy channel with its noise as sigma.
+inline void match_signals(const std::vector<Noise>& noise, system_fit::SystemFitSetup* setup) {
+  for (const auto& n : noise) {
+    fit::SignalSpec s;
+    s.name = n.signal;
+    s.sigma = n.sigma;
+    setup->signals.push_back(s);
+  }
+  setup->solver.max_iterations = 40;
+}
+
 /// An actuator case: `hidden` effects on with parameters `truth` (others at the table defaults).
 /// Baseline: no effects; free valve.flow_coefficient and cylinder.bulk_modulus.
 inline Case actuator_case(const std::string& name, const std::vector<Effect>& hidden,
                           const std::map<std::string, double>& truth, double duration, double rate, std::uint64_t seed) {
-  Case c;
-  c.name = name;
-  c.hidden = hidden;
-  c.truth = truth;
-  const SystemDeclaration& d = ActuatorSystem::declaration();
-  std::vector<double> p;
-  for (const auto& row : d.parameters) p.push_back(row.default_value);
+  Case c{name, hidden, truth, {}};
   // The truth differs from the baseline's start in the free parameters too.
-  p[d.parameter_index("valve.flow_coefficient")] = 4.3e-6;
-  p[d.parameter_index("cylinder.bulk_modulus")] = 1.25e9;
-  for (const auto& [k, v] : truth) p[d.parameter_index(k)] = v;
-  EffectSet on;
-  for (Effect e : hidden) on.set(e);
-  const ActuatorSystem truth_system(on);
+  const std::vector<double> p = case_parameters(
+      ActuatorSystem::declaration(), {{"valve.flow_coefficient", 4.3e-6}, {"cylinder.bulk_modulus", 1.25e9}}, truth);
+  const ActuatorSystem truth_system(effect_set(hidden));
   const std::vector<Noise> noise{{"y", 1e-5}, {"pA", 2e4}, {"pB", 2e4}};
   c.setup.options.system = "actuator";
   c.setup.estimation.push_back(
       synthesize(truth_system, p, estimation_input(0.025), duration, rate, noise, seed, name + "/estimation"));
   c.setup.validation.push_back(
       synthesize(truth_system, p, validation_input(0.03, duration), duration, rate, noise, seed + 1, name + "/validation"));
-  fit::ParameterSpec kv;
-  kv.name = "valve.flow_coefficient";
-  kv.free = true;
-  kv.start = 4.0e-6;
-  kv.lower = 2e-6;
-  kv.upper = 8e-6;
-  fit::ParameterSpec bulk;
-  bulk.name = "cylinder.bulk_modulus";
-  bulk.free = true;
-  bulk.start = 1.4e9;
-  bulk.lower = 0.7e9;
-  bulk.upper = 2.5e9;
-  c.setup.parameters = {kv, bulk};
-  for (const auto& n : noise) {
-    fit::SignalSpec s;
-    s.name = n.signal;
-    s.sigma = n.sigma;
-    c.setup.signals.push_back(s);
-  }
-  c.setup.solver.max_iterations = 40;
+  c.setup.parameters = {free_parameter("valve.flow_coefficient", 4.0e-6, 2e-6, 8e-6),
+                        free_parameter("cylinder.bulk_modulus", 1.4e9, 0.7e9, 2.5e9)};
+  match_signals(noise, &c.setup);
   return c;
 }
 
@@ -171,19 +183,10 @@ inline Case actuator_case(const std::string& name, const std::vector<Effect>& hi
 /// sensors' noise (20 um, 0.05 bar).
 inline Case boom_case(const std::string& name, const std::vector<Effect>& hidden,
                       const std::map<std::string, double>& truth, double duration, double rate, std::uint64_t seed) {
-  Case c;
-  c.name = name;
-  c.hidden = hidden;
-  c.truth = truth;
-  const SystemDeclaration& d = BoomSystem::declaration();
-  std::vector<double> p;
-  for (const auto& row : d.parameters) p.push_back(row.default_value);
-  p[d.parameter_index("valve.nominal_flow_PA")] = 0.0007;
-  p[d.parameter_index("valve.nominal_flow_PB")] = 0.00064;
-  for (const auto& [k, v] : truth) p[d.parameter_index(k)] = v;
-  EffectSet on;
-  for (Effect e : hidden) on.set(e);
-  const BoomSystem truth_system(on, "open_loop");
+  Case c{name, hidden, truth, {}};
+  const std::vector<double> p = case_parameters(
+      BoomSystem::declaration(), {{"valve.nominal_flow_PA", 0.0007}, {"valve.nominal_flow_PB", 0.00064}}, truth);
+  const BoomSystem truth_system(effect_set(hidden), "open_loop");
   const std::map<std::string, double> supply{{"pS", 2.0e7}, {"pT", 2.0e5}};
   const std::vector<Noise> noise{{"y", 2e-5}, {"pA", 5e3}, {"pB", 5e3}};
   c.setup.options.system = "boom";
@@ -192,22 +195,9 @@ inline Case boom_case(const std::string& name, const std::vector<Effect>& hidden
                                           name + "/estimation", supply));
   c.setup.validation.push_back(synthesize(truth_system, p, validation_input(0.07, duration), duration, rate, noise,
                                           seed + 1, name + "/validation", supply));
-  for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"}) {
-    fit::ParameterSpec q;
-    q.name = flow;
-    q.free = true;
-    q.start = 0.0006667;
-    q.lower = 0.0003;
-    q.upper = 0.0015;
-    c.setup.parameters.push_back(q);
-  }
-  for (const auto& n : noise) {
-    fit::SignalSpec s;
-    s.name = n.signal;
-    s.sigma = n.sigma;
-    c.setup.signals.push_back(s);
-  }
-  c.setup.solver.max_iterations = 40;
+  for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"})
+    c.setup.parameters.push_back(free_parameter(flow, 0.0006667, 0.0003, 0.0015));
+  match_signals(noise, &c.setup);
   return c;
 }
 
