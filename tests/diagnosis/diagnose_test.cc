@@ -52,7 +52,10 @@ TEST(DiagnoseActuator, InternalLeakage) {
 // Known failure, disabled until fixed (issue 8 stays open): viscous_friction is ranked first and
 // significant, but closes only 23 % of the gap to the noise floor (required: 50 %), because the
 // baseline's fixed-step integration error against the finer reference already leaves ~15x the
-// noise variance. Run with --gtest_also_run_disabled_tests to see it.
+// noise variance. Run with --gtest_also_run_disabled_tests to see it. Measured 2026-12-16: b is
+// recovered (18260 +- 390 N s/m, truth 17816), but validation NRMSE only goes 0.0124 -> 0.0102
+// against a floor of 0.0026 -- the same with a 4x smaller RK4 step (stability limit 0.5), so
+// the remaining misfit is NOT the integration step; still to be found.
 TEST(DiagnoseActuator, DISABLED_ViscousFriction) {
   const auto c = actuator_case("actuator viscous", {Effect::viscous_friction},
                                {{"friction.viscous_coefficient", draw(104, 1.2e4, 1.8e4)}}, kDuration, kRate, 104);
