@@ -1,5 +1,6 @@
 #include "ident/fit/fit_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -125,7 +126,34 @@ FitConfig parse_fit_config(const std::string& text, const std::string& path) {
   if (!j.contains("experiments")) throw loc.error("", "missing \"experiments\" (the data to fit)");
   c.experiments = read_experiments(r, loc, j["experiments"], "/experiments", path);
   if (j.contains("validation")) c.validation = read_experiments(r, loc, j["validation"], "/validation", path);
-  if (j.contains("start")) c.start_file = resolve(path, r.string(j["start"], "/start"));
+  if (j.contains("start")) {
+    // "start": "file.json" or a list of "file.json" / {"file": "...", "prefix": "valve.",
+    // "strip_prefix": "valve_"}.
+    const json& start = j["start"];
+    auto entry = [&](const json& e, const std::string& pointer) {
+      StartFile f;
+      f.pointer = pointer;
+      if (e.is_string()) {
+        f.path = resolve(path, e.get<std::string>());
+      } else if (e.is_object()) {
+        r.keys(e, pointer, {"file", "prefix", "strip_prefix"});
+        if (!e.contains("file")) throw loc.error(pointer, "a start entry needs \"file\" (a parameter file)");
+        f.path = resolve(path, r.string(e["file"], json_pointer(pointer, "file")));
+        if (e.contains("prefix")) f.prefix = r.string(e["prefix"], json_pointer(pointer, "prefix"));
+        if (e.contains("strip_prefix"))
+          f.strip_prefix = r.string(e["strip_prefix"], json_pointer(pointer, "strip_prefix"));
+      } else {
+        throw loc.error(pointer, "expected a parameter file name or {\"file\": ..., \"prefix\": ...}, found " +
+                                     std::string(e.type_name()));
+      }
+      c.start_files.push_back(f);
+    };
+    if (start.is_array()) {
+      for (std::size_t i = 0; i < start.size(); ++i) entry(start[i], "/start/" + std::to_string(i));
+    } else {
+      entry(start, "/start");
+    }
+  }
 
   std::set<std::string> seen;
   if (j.contains("free")) {
@@ -260,6 +288,34 @@ FitConfig parse_fit_config(const std::string& text, const std::string& path) {
     if (p.contains("refine_points")) c.profile.refine_points = r.count(p["refine_points"], "/profile/refine_points", 0);
   }
   return c;
+}
+
+std::optional<ParameterSet> read_start_parameters(const FitConfig& config) {
+  if (config.start_files.empty()) return std::nullopt;
+  std::optional<ParameterSet> merged;
+  for (const StartFile& f : config.start_files) {
+    if (!std::filesystem::is_regular_file(f.path))
+      throw config.locator.error(f.pointer, "start parameter file not found: " + f.path);
+    ParameterSet set = read_parameter_set(f.path);
+    if (!merged) {
+      merged = ParameterSet();
+      merged->model = set.model;
+    }
+    for (const Parameter& p : set.parameters) {
+      Parameter renamed = p;
+      const bool strip = !f.strip_prefix.empty() && p.name.rfind(f.strip_prefix, 0) == 0;
+      renamed.name = f.prefix + (strip ? p.name.substr(f.strip_prefix.size()) : p.name);
+      auto same = [&](const Parameter& q) { return q.name == renamed.name; };
+      const auto existing = std::find_if(merged->parameters.begin(), merged->parameters.end(), same);
+      if (existing != merged->parameters.end())
+        *existing = renamed;
+      else
+        merged->parameters.push_back(renamed);
+    }
+    for (const auto& [effect, on] : set.effects) merged->effects[effect] = on;
+    for (const auto& d : set.datasets) merged->datasets.push_back(d);
+  }
+  return merged;
 }
 
 FitConfig read_fit_config(const std::string& path) {

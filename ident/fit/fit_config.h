@@ -11,7 +11,9 @@
 //      "mat_variable": "data1"}
 //   ],
 //   "validation": [ {"path": "../datasets/friction_2.csv"} ],   // optional, same shape
-//   "start": "start_parameters.json",                     // optional parameter file with start values
+//   "start": "start_parameters.json",                     // optional parameter file with start values, or
+//   "start": ["nominal.json", {"file": "valve.params.json", "prefix": "valve.", "strip_prefix": "valve_"}],
+//                                                         // several, later ones win
 //   "free": {                                             // estimated parameters
 //     "static_force": {"start": 900, "lower": 0, "upper": 5000, "scale": 1000},
 //     "coulomb_force": {}                                 // start/bounds/scale default to the table
@@ -35,6 +37,7 @@
 
 #include "ident/data/experiment.h"
 #include "ident/fit/json_locator.h"
+#include "ident/params/parameter_set.h"
 
 namespace hydroid::fit {
 
@@ -94,6 +97,16 @@ struct ProfileSpec {
   int refine_points = 21;  ///< fine grid over +-1 coarse step around the best
 };
 
+/// One start parameter file. Its parameter names lose `strip_prefix` (where they start with it) and
+/// get `prefix` prepended, so a component fit's file ("nominal_flow_PA", "valve_delay") can start a
+/// system's parameters ("valve.nominal_flow_PA", "valve.delay").
+struct StartFile {
+  std::string path;          ///< resolved against the configuration's folder
+  std::string prefix;        ///< "" = names as in the file
+  std::string strip_prefix;  ///< removed first; "" = none
+  std::string pointer; ///< JSON pointer of the entry, for messages
+};
+
 struct FitConfig {
   std::string path;  ///< configuration file
   nlohmann::json json;
@@ -102,7 +115,8 @@ struct FitConfig {
   nlohmann::json options = nlohmann::json::object();
   std::vector<ExperimentSpec> experiments;
   std::vector<ExperimentSpec> validation;
-  std::string start_file;  ///< resolved; empty = none
+  /// Start parameter files in order (later ones override earlier ones); empty = none.
+  std::vector<StartFile> start_files;
   std::vector<ParameterSpec> parameters;  ///< "free" entries, then "fixed" entries
   std::vector<SignalSpec> signals;
   LossSpec loss;
@@ -116,6 +130,11 @@ struct FitConfig {
 /// Throws InputError naming `path`, line:column and the JSON pointer.
 FitConfig parse_fit_config(const std::string& text, const std::string& path);
 FitConfig read_fit_config(const std::string& path);
+
+/// The start values: every start file read (in order, later values win), names prefixed; the
+/// result's model is the first file's. nullopt when the configuration names none. Throws
+/// InputError for an unreadable file, naming the configuration entry.
+std::optional<ParameterSet> read_start_parameters(const FitConfig& config);
 
 /// Configuration -> JSON as stored in the parameter file's "fit_configuration".
 nlohmann::json to_json(const FitConfig& config);

@@ -462,9 +462,8 @@ FitJob prepare_fit(const FitConfig& config) {
   std::vector<Experiment> estimation, validation;
   for (const auto& e : config.experiments) estimation.push_back(load_experiment(e.path, e.options));
   for (const auto& e : config.validation) validation.push_back(load_experiment(e.path, e.options));
-  if (config.start_file.empty()) return prepare_fit(config, std::move(estimation), std::move(validation), nullptr);
-  const ParameterSet start = read_parameter_set(config.start_file);
-  return prepare_fit(config, std::move(estimation), std::move(validation), &start);
+  const std::optional<ParameterSet> start = read_start_parameters(config);
+  return prepare_fit(config, std::move(estimation), std::move(validation), start ? &*start : nullptr);
 }
 
 double evaluate_cost(const FitJob& job, const std::vector<double>& theta) {

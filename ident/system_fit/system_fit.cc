@@ -187,7 +187,7 @@ SystemFitSetup setup_from_config(const fit::FitConfig& config) {
   s.configuration = fit::to_json(config);
   for (const auto& e : config.experiments) s.estimation.push_back(load_experiment(e.path, e.options));
   for (const auto& e : config.validation) s.validation.push_back(load_experiment(e.path, e.options));
-  if (!config.start_file.empty()) s.start = read_parameter_set(config.start_file);
+  s.start = fit::read_start_parameters(config);
   return s;
 }
 
