@@ -5,6 +5,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,6 +23,7 @@
 #include <sstream>
 
 #include "ident/core/input_error.h"
+#include "ident/params/parameter_set.h"
 #include "ident/report/report_builder.h"
 
 namespace hydroid {
@@ -620,6 +622,90 @@ TEST_F(HtmlReport, RelativeReportDirectoryAndGnuplotFoundInPath) {
   EXPECT_TRUE(fs::exists(work_ / "relative" / "img" / "ts_001.png"));
   // flat data: gnuplot warns about the empty y range, into the log
   EXPECT_THAT(read_text(work_ / "relative" / "data" / "gnuplot.log"), HasSubstr("empty y range"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reports written by the command line on real runs: a bundled fit and a diagnosis.
+
+int run_hydroid(const std::string& arguments, const fs::path& log) {
+  const std::string command = std::string(HYDROID_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::size_t images_in(const fs::path& dir) {
+  std::size_t n = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir / "img")) n += e.path().extension() == ".png";
+  return n;
+}
+
+TEST_F(HtmlReport, BundledFitReportFromTheCommandLine) {
+  if (::access("/usr/bin/gnuplot", X_OK) != 0) GTEST_SKIP() << "gnuplot not installed at /usr/bin/gnuplot";
+  const fs::path dir = work_ / "bundled_fit";
+  const fs::path params = work_ / "friction.params.json";
+  ASSERT_EQ(run_hydroid("fit " + std::string(HYDROID_SOURCE_DIR) + "/fits/friction_example.json -o " + params.string() +
+                            " --report " + dir.string(),
+                        work_ / "fit.log"),
+            0)
+      << read_text(work_ / "fit.log");
+  const std::string html = read_text(dir / "index.html");
+  expect_relative_local_links(html);
+  EXPECT_THAT(html, HasSubstr("friction_estimation.csv"));
+  EXPECT_THAT(html, HasSubstr("friction_validation.csv"));
+  const ParameterSet set = read_parameter_set(params.string());
+  if (!chromium_available()) GTEST_SKIP() << "chromium not installed at " << kChromium << "; browser checks skipped";
+  const auto rows = parameter_rows(check_in_browser(dir, images_in(dir), work_));
+  ASSERT_EQ(rows.count("coulomb_force"), 1u);
+  // The table shows the value the parameter file holds (data-value round-trips exactly).
+  EXPECT_EQ(rows.at("coulomb_force").second, set.value("coulomb_force"));
+  EXPECT_EQ(rows.at("static_force").second, set.value("static_force"));
+}
+
+TEST_F(HtmlReport, DiagnosisReportFromTheCommandLine) {
+  if (::access("/usr/bin/gnuplot", X_OK) != 0) GTEST_SKIP() << "gnuplot not installed at /usr/bin/gnuplot";
+  // Actuator data with Coulomb friction (2 kN) hidden, an estimation and a validation run, made by
+  // hydroid generate; the baseline has no friction. Three candidates keep the test short (the
+  // diagnosis itself is tested in tests/diagnosis).
+  auto spec = [&](const std::string& name, const std::string& input, int seed) {
+    const fs::path path = work_ / (name + ".spec.json");
+    std::ofstream(path) << R"({"name": ")" << name << R"(", "system": "actuator",
+  "parameters": {"friction.coulomb_force": 2000.0}, "effects": {"coulomb_friction": true},
+  "duration": 1.5, "sample_rate": 400, "seed": )" << seed << R"(, "inputs": {"u": )" << input << R"(},
+  "sensors": {"y": {"noise": 1e-5}, "pA": {"noise": 2e4}, "pB": {"noise": 2e4}}})";
+    EXPECT_EQ(run_hydroid("generate " + path.string() + " -o " + work_.string(), work_ / (name + ".log")), 0)
+        << read_text(work_ / (name + ".log"));
+  };
+  spec("estimation", R"({"type": "multisine", "amplitude": 0.05, "f_min": 0.5, "f_max": 8})", 11);
+  spec("validation", R"({"type": "sine", "amplitude": 0.05, "frequency": 1.3})", 12);
+  const fs::path config = work_ / "diagnose.json";
+  std::ofstream(config) << R"({"model": "system", "options": {"system": "actuator", "effects": []},
+  "experiments": ["estimation.csv"], "validation": ["validation.csv"],
+  "free": {"valve.flow_coefficient": {}, "cylinder.bulk_modulus": {}},
+  "signals": {"y": {}, "pA": {}, "pB": {}}})";
+  const fs::path dir = work_ / "diagnosis";
+  ASSERT_EQ(run_hydroid("diagnose " + config.string() + " --max-effects 1 --quiet --candidates coulomb_friction "
+                            "--candidates viscous_friction --candidates transport_delay --json " +
+                            (work_ / "diagnosis.json").string() + " --report " + dir.string(),
+                        work_ / "diagnose.log"),
+            0)
+      << read_text(work_ / "diagnose.log");
+  EXPECT_THAT(read_text(work_ / "diagnose.log"), HasSubstr("missing: coulomb_friction"));
+  // The extended model (default output beside the configuration) holds the found friction: 2 kN
+  // within 5 % (measured 2008 +- 12 N).
+  const ParameterSet extended = read_parameter_set((work_ / "diagnose.extended.params.json").string());
+  EXPECT_TRUE(extended.effect("coulomb_friction"));
+  EXPECT_NEAR(extended.value("friction.coulomb_force"), 2000.0, 100.0);
+  const std::string html = read_text(dir / "index.html");
+  expect_relative_local_links(html);
+  // Coulomb friction ranks first among the candidates.
+  const std::size_t coulomb = html.find("data-effect=\"coulomb_friction\"");
+  ASSERT_NE(coulomb, std::string::npos);
+  EXPECT_LT(coulomb, html.find("data-effect=\"viscous_friction\""));
+  EXPECT_LT(coulomb, html.find("data-effect=\"transport_delay\""));
+  if (!chromium_available()) GTEST_SKIP() << "chromium not installed at " << kChromium << "; browser checks skipped";
+  const std::string dom = check_in_browser(dir, images_in(dir), work_);
+  EXPECT_THAT(dom, HasSubstr("Candidate effects"));
+  EXPECT_GT(images_in(dir), 2u);  // diagnostics and the before/after comparison
 }
 
 TEST(HtmlEscape, EscapesMarkupCharacters) {
