@@ -4,7 +4,8 @@
 // global stage, the local solve and the uncertainty analysis, prints the summary (parameters with
 // standard errors, warnings, quality on estimation and validation data) and writes the parameter
 // file. A fit that fails exits 3 with the reason. "model": "system" runs the whole-system fit by
-// simulation error (ident/system_fit/system_fit.h) and reports the same tables.
+// simulation error (ident/system_fit/system_fit.h) and reports the same tables; "model": "frequency"
+// fits one stage of the paper's appendix to an FRF (ident/frequency/frequency_fit.h).
 
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 #include "ident/core/run_failure.h"
 #include "ident/fit/fit_config.h"
 #include "ident/fit/fit_engine.h"
+#include "ident/frequency/frequency_fit.h"
 #include "ident/io/output_file.h"
 #include "ident/params/parameter_set.h"
 #include "ident/report/report_builder.h"
@@ -92,6 +94,24 @@ int run_fit_command(const FitArgs& args) {
   if (!args.report.empty() && std::filesystem::exists(args.report) && !args.force)
     throw InputError(SourceLocation{args.report, 0, 0}, "report directory exists; use --force to replace it");
 
+  if (config.model == "frequency") {
+    // Frequency-domain stage (valve, mechanical, hydraulic): linear LS answer, then the refinement.
+    const frequency::FrequencyFitSetup setup = frequency::setup_frequency_fit(config);
+    const frequency::FrequencyFitOutcome outcome = frequency::run_frequency_fit(setup);
+    if (!outcome.ok) throw RunFailure("fit of " + args.config + " failed: " + outcome.reason);
+    const ParameterSet set = frequency::to_parameter_set(setup, outcome);
+    const std::string summary = frequency::format_frequency_fit_summary(setup, outcome);
+    write_parameter_set(set, output, args.force);
+    if (!args.quiet) std::cout << summary;
+    if (!args.report.empty()) {
+      ReportOptions options;
+      options.force = args.force;
+      write_report(frequency::frequency_fit_report(setup, outcome, set, summary), args.report, options);
+    }
+    std::cout << "wrote " << output << (args.report.empty() ? "" : " and report " + args.report) << "\n";
+    return 0;
+  }
+
   fit::FitJob job;
   fit::FitResult result;
   ParameterSet set;
@@ -136,7 +156,7 @@ std::function<int()> setup(CLI::App& app) {
   return [args] { return run_fit_command(*args); };
 }
 
-const bool registered = register_command({"fit", "Fit model parameters to experiments (Ceres, time domain)", setup});
+const bool registered = register_command({"fit", "Fit model parameters to experiments (Ceres; time domain, or frequency domain with \"model\": \"frequency\")", setup});
 
 }  // namespace
 }  // namespace hydroid

@@ -24,6 +24,7 @@ std::vector<std::pair<std::string, std::string>> fit_model_names() {
       {"chamber_pressure", "bulk modulus, leakage Cl, bleed Cb, valve null leakage from chamber-pressure time data"},
       {"opening_table", "monotone relative-opening table of one valve path from flow against spool position"},
       {"system", "whole system (boom, actuator) by simulation error: any declared parameters free (ident/system_fit)"},
+      {"frequency", "appendix stage (valve V(s), mechanics, hydraulics) fitted to an FRF (ident/frequency/frequency_fit.h)"},
   };
 }
 
@@ -44,6 +45,9 @@ std::unique_ptr<FitModel> make_fit_model(const std::string& name, const nlohmann
                                                            system_fit::registered_system_fit_names());
     return entry->make_model(o);
   }
+  if (name == "frequency")
+    throw locator.error(name_pointer, "\"frequency\" is fitted to FRFs by ident/frequency/frequency_fit.h "
+                                      "(hydroid fit dispatches it), not by the time-domain engine");
   std::vector<std::string> names;
   std::string list;
   for (const auto& [n, d] : fit_model_names()) {

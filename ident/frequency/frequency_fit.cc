@@ -1,0 +1,583 @@
+#include "ident/frequency/frequency_fit.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "ident/data/experiment.h"
+#include "ident/fit/fit_model.h"
+#include "ident/frequency/frf_io.h"
+#include "ident/io/sha256.h"
+
+namespace hydroid::frequency {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+constexpr double kPi = 3.14159265358979323846;
+
+const std::vector<std::string> kOptionKeys{"stage",    "input",         "output",       "reference",
+                                           "segment",  "overlap",       "window",       "periodic",
+                                           "skip_periods", "band",      "minimum_coherence", "max_delay",
+                                           "max_iterations", "valve_parameters", "mechanics_parameters"};
+
+const ParameterInfo* find_row(const std::string& name) {
+  for (const auto& r : linear::kValveDynamicsTable)
+    if (name == r.name) return &r;
+  for (const auto& r : linear::kMechanicalTable)
+    if (name == r.name) return &r;
+  for (const auto& r : linear::kHydraulicTable)
+    if (name == r.name) return &r;
+  return nullptr;
+}
+
+std::string resolve(const std::string& config_path, const std::string& path) {
+  const fs::path p(path);
+  if (p.is_absolute()) return path;
+  return (fs::path(config_path).parent_path() / p).lexically_normal().string();
+}
+
+/// An FRF file starts (after '#' comments and blank lines) with a frequency column.
+bool looks_like_frf_file(const std::string& path) {
+  if (fs::path(path).extension() == ".mat") return false;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::string first = line.substr(0, line.find(','));
+    first.erase(std::remove_if(first.begin(), first.end(), [](unsigned char c) { return std::isspace(c); }),
+                first.end());
+    std::transform(first.begin(), first.end(), first.begin(), [](unsigned char c) { return std::tolower(c); });
+    return first == "f_hz" || first == "f" || first == "freq" || first == "frequency";
+  }
+  return false;
+}
+
+class OptionReader {
+ public:
+  OptionReader(const json& options, const fit::JsonLocator& locator) : o_(options), loc_(locator) {}
+
+  std::string pointer(const std::string& key) const { return fit::json_pointer("/options", key); }
+  bool has(const std::string& key) const { return o_.contains(key); }
+  fit::JsonLocator const& locator() const { return loc_; }
+
+  std::string string(const std::string& key) const {
+    const json& v = o_.at(key);
+    if (!v.is_string() || v.get<std::string>().empty())
+      throw loc_.error(pointer(key), "expected a non-empty string, found " + v.dump());
+    return v.get<std::string>();
+  }
+  double number(const std::string& key, double lower, double upper, const std::string& what) const {
+    const json& v = o_.at(key);
+    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < lower || v.get<double>() > upper)
+      throw loc_.error(pointer(key), "expected " + what + ", found " + v.dump());
+    return v.get<double>();
+  }
+  std::size_t count(const std::string& key, long lower, const std::string& what) const {
+    const json& v = o_.at(key);
+    if (!v.is_number_integer() || v.get<long>() < lower)
+      throw loc_.error(pointer(key), "expected " + what + ", found " + v.dump());
+    return static_cast<std::size_t>(v.get<long>());
+  }
+
+ private:
+  const json& o_;
+  const fit::JsonLocator& loc_;
+};
+
+/// Known values: "fixed" entries, then the parameter files in order.
+class KnownValues {
+ public:
+  KnownValues(const fit::FitConfig& config, const std::vector<std::pair<std::string, ParameterSet>>& files)
+      : config_(config), files_(files) {}
+
+  double get(const std::string& name, const std::string& needed_by) const {
+    for (const auto& p : config_.parameters)
+      if (!p.free && p.name == name && p.start) return *p.start;
+    for (const auto& [path, set] : files_)
+      if (const Parameter* p = set.find(name)) return p->value;
+    std::string sources = "\"fixed\"";
+    for (const auto& f : files_) sources += ", " + f.first;
+    throw config_.locator.error("/fixed", "the " + needed_by + " stage needs the known value \"" + name +
+                                              "\" (SI); give it in \"fixed\" or in a parameter file (looked in " +
+                                              sources + ")");
+  }
+
+ private:
+  const fit::FitConfig& config_;
+  const std::vector<std::pair<std::string, ParameterSet>>& files_;
+};
+
+std::string si_unit_of(const Experiment& e, const std::string& name) {
+  const Signal* s = e.find(name);
+  return s == nullptr ? "" : s->si_unit;
+}
+
+void require_signal(const Experiment& e, const std::string& name, const fit::JsonLocator& loc,
+                    const std::string& pointer) {
+  if (e.find(name) != nullptr) return;
+  std::vector<std::string> names;
+  std::string list;
+  for (const auto& s : e.signals) {
+    names.push_back(s.name);
+    list += " " + s.name;
+  }
+  const std::string near = nearest_name(name, names);
+  throw loc.error(pointer, "signal \"" + name + "\" is not in " + e.path +
+                               (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; it has:" + list);
+}
+
+std::complex<double> to_std(const linear::ComplexPair<double>& z) { return {z.re, z.im}; }
+
+FrequencyParameter row(const std::string& name, double linear_value, double refined, double sigma, bool free) {
+  const ParameterInfo* info = find_row(name);
+  FrequencyParameter p;
+  p.name = name;
+  p.unit = info != nullptr ? info->unit : "";
+  p.description = info != nullptr ? info->description : "";
+  p.linear = linear_value;
+  p.refined = refined;
+  p.sigma = sigma;
+  p.free = free;
+  return p;
+}
+
+FrequencyParameter derived(const std::string& name, const std::string& unit, const std::string& description,
+                           double linear_value, double refined, double sigma) {
+  FrequencyParameter p;
+  p.name = name;
+  p.unit = unit;
+  p.description = description;
+  p.linear = linear_value;
+  p.refined = refined;
+  p.sigma = sigma;
+  p.free = false;
+  return p;
+}
+
+json error_json(const ResponseError& e) {
+  return {{"lines", e.lines},
+          {"rms_magnitude_db", e.rms_magnitude_db},
+          {"max_magnitude_db", e.max_magnitude_db},
+          {"rms_phase_deg", e.rms_phase_deg},
+          {"max_phase_deg", e.max_phase_deg}};
+}
+
+std::string what_is_fitted(Stage stage) {
+  switch (stage) {
+    case Stage::kValve: return "valve spool V(s) = x/u, eq. (17)";
+    case Stage::kMechanical: return "mechanics G(s) = piston acceleration / yc, (A8), (A15)";
+    case Stage::kHydraulic: return "actuator H(s) = yc/u, (A32)-(A38)";
+  }
+  return "";
+}
+
+}  // namespace
+
+const char* stage_name(Stage stage) {
+  switch (stage) {
+    case Stage::kValve: return "valve";
+    case Stage::kMechanical: return "mechanical";
+    case Stage::kHydraulic: return "hydraulic";
+  }
+  return "?";
+}
+
+FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
+  const fit::JsonLocator& loc = config.locator;
+  if (config.model != "frequency")
+    throw loc.error("/model", "a frequency-domain fit needs \"model\": \"frequency\" (found \"" + config.model + "\")");
+  FrequencyFitSetup s;
+  s.config_path = config.path;
+  s.configuration = fit::to_json(config);
+  const OptionReader r(config.options, loc);
+  for (const auto& [key, value] : config.options.items()) {
+    (void)value;
+    if (std::find(kOptionKeys.begin(), kOptionKeys.end(), key) != kOptionKeys.end()) continue;
+    const std::string near = nearest_name(key, kOptionKeys);
+    std::string list;
+    for (const auto& k : kOptionKeys) list += " " + k;
+    throw loc.error(r.pointer(key), "unknown option \"" + key + "\" of the frequency fit" +
+                                        (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; expected:" + list);
+  }
+
+  if (!r.has("stage")) throw loc.error("/options", "missing \"stage\": \"valve\", \"mechanical\" or \"hydraulic\"");
+  const std::string stage = r.string("stage");
+  if (stage == "valve")
+    s.stage = Stage::kValve;
+  else if (stage == "mechanical")
+    s.stage = Stage::kMechanical;
+  else if (stage == "hydraulic")
+    s.stage = Stage::kHydraulic;
+  else {
+    const std::string near = nearest_name(stage, {"valve", "mechanical", "hydraulic"});
+    throw loc.error(r.pointer("stage"), "unknown stage \"" + stage + "\"" +
+                                            (near.empty() ? "" : " (did you mean \"" + near + "\"?)") +
+                                            "; expected \"valve\", \"mechanical\" or \"hydraulic\"");
+  }
+  for (const char* key : {"input", "output"})
+    if (!r.has(key))
+      throw loc.error("/options", std::string("missing \"") + key + "\": the FRF's " + key +
+                                      " signal (valve: x over u, mechanical: a over y, hydraulic: y over u)");
+  s.input = r.string("input");
+  s.output = r.string("output");
+  if (r.has("reference")) s.reference = r.string("reference");
+
+  if (r.has("segment")) s.frf.segment_length = r.count("segment", 16, "an integer >= 16 (samples per segment)");
+  if (r.has("overlap")) s.frf.overlap = r.number("overlap", 0.0, 0.95, "a fraction in [0, 0.95]");
+  if (r.has("window")) {
+    const std::string w = r.string("window");
+    if (w == "hann")
+      s.frf.window = Window::hann;
+    else if (w == "rect")
+      s.frf.window = Window::rectangular;
+    else
+      throw loc.error(r.pointer("window"), "expected \"hann\" or \"rect\", found \"" + w + "\"");
+  }
+  if (r.has("periodic")) s.frf.period_samples = r.count("periodic", 0, "an integer >= 0 (period in samples; 0 = Welch)");
+  if (r.has("skip_periods")) s.frf.skip_periods = r.count("skip_periods", 0, "an integer >= 0");
+  if (const std::string why = s.frf.Validate(); !why.empty()) throw loc.error("/options", "FRF estimation: " + why);
+
+  if (r.has("band")) {
+    const json& b = config.options.at("band");
+    const bool shape = b.is_array() && b.size() == 2 && b[0].is_number() && b[1].is_number();
+    if (!shape || !(b[0].get<double>() >= 0.0) || !(b[1].get<double>() > b[0].get<double>()) ||
+        !std::isfinite(b[1].get<double>()))
+      throw loc.error(r.pointer("band"), "expected [lower, upper] in Hz with 0 <= lower < upper, found " + b.dump());
+    s.fit.minimum_frequency = b[0].get<double>();
+    s.fit.maximum_frequency = b[1].get<double>();
+  }
+  if (r.has("minimum_coherence"))
+    s.fit.minimum_coherence = r.number("minimum_coherence", 0.0, 0.999999, "a coherence in [0, 1)");
+  if (r.has("max_delay")) s.fit.max_delay = r.number("max_delay", 1e-9, 10.0, "a delay > 0 [s]");
+  if (r.has("max_iterations"))
+    s.fit.max_iterations = static_cast<int>(r.count("max_iterations", 1, "an integer >= 1"));
+
+  for (const auto& p : config.parameters)
+    if (p.free)
+      throw loc.error(p.pointer, "a frequency fit decides its free parameters by the stage; list known values in "
+                                 "\"fixed\" instead");
+  if (!config.validation.empty())
+    throw loc.error("/validation", "a frequency fit takes no validation data (its errors are reported over the band)");
+  if (!config.signals.empty())
+    throw loc.error("/signals", "a frequency fit weights each line by its own FRF error; \"signals\" does not apply");
+  if (config.experiments.size() != 1)
+    throw loc.error("/experiments", "a frequency fit takes exactly one experiment (found " +
+                                        std::to_string(config.experiments.size()) + ")");
+
+  // The experiment: an FRF file or time data.
+  const fit::ExperimentSpec& spec = config.experiments.front();
+  s.experiment_path = spec.path;
+  if (!fs::exists(spec.path)) throw loc.error(spec.pointer, "data file " + spec.path + " does not exist");
+  s.experiment_is_frf = looks_like_frf_file(spec.path);
+  if (s.experiment_is_frf) {
+    for (const char* key : {"reference", "segment", "overlap", "window", "periodic", "skip_periods"})
+      if (r.has(key))
+        throw loc.error(r.pointer(key), std::string("\"") + key + "\" applies to time data; " + spec.path +
+                                            " is already an FRF file");
+    s.measured = read_frf_csv(spec.path);
+    s.sha256 = sha256_of_file(spec.path);
+  } else {
+    s.time_data = load_experiment(spec.path, spec.options);
+    const Experiment& e = s.time_data;
+    require_signal(e, s.input, loc, r.pointer("input"));
+    require_signal(e, s.output, loc, r.pointer("output"));
+    if (!s.reference.empty()) require_signal(e, s.reference, loc, r.pointer("reference"));
+    if (!e.uniform_sampling)
+      throw loc.error(spec.pointer, e.path + " is not uniformly sampled; an FRF needs uniform sampling");
+    s.input_unit = si_unit_of(e, s.input);
+    s.output_unit = si_unit_of(e, s.output);
+    s.sha256 = e.sha256;
+    s.estimate = s.reference.empty()
+                     ? estimate_frf(e, s.input, s.output, s.frf)
+                     : estimate_frf_with_reference(e.require(s.reference, "reference"), e.require(s.input, "input"),
+                                                   e.require(s.output, "output"), e.sample_period, s.frf);
+    if (!s.estimate.ok) throw loc.error(spec.pointer, "cannot estimate the FRF from " + e.path + ": " + s.estimate.reason);
+    s.measured = s.estimate.frf;
+  }
+  if (!s.measured.frequency.empty() && s.fit.minimum_frequency > s.measured.frequency.back())
+    throw loc.error(r.pointer("band"), fmt::format("band starts at {:g} Hz, above the FRF's highest line {:g} Hz",
+                                                   s.fit.minimum_frequency, s.measured.frequency.back()));
+
+  // Known values.
+  std::vector<std::pair<std::string, ParameterSet>> files;
+  for (const char* key : {"valve_parameters", "mechanics_parameters"})
+    if (r.has(key)) {
+      const std::string path = resolve(config.path, r.string(key));
+      if (!fs::exists(path)) throw loc.error(r.pointer(key), "parameter file " + path + " does not exist");
+      files.emplace_back(path, read_parameter_set(path));
+    }
+  if (!config.start_file.empty()) {
+    if (!fs::exists(config.start_file)) throw loc.error("/start", "start file " + config.start_file + " does not exist");
+    files.emplace_back(config.start_file, read_parameter_set(config.start_file));
+  }
+  for (const auto& f : files) s.parameter_files.push_back(f.first);
+  for (const auto& p : config.parameters)
+    if (find_row(p.name) == nullptr) {
+      std::vector<std::string> names;
+      for (const auto& t : linear::kValveDynamicsTable) names.push_back(t.name);
+      for (const auto& t : linear::kMechanicalTable) names.push_back(t.name);
+      for (const auto& t : linear::kHydraulicTable) names.push_back(t.name);
+      const std::string near = nearest_name(p.name, names);
+      throw loc.error(p.pointer, "unknown parameter \"" + p.name + "\" of the frequency fit" +
+                                     (near.empty() ? "" : " (did you mean \"" + near + "\"?)"));
+    }
+  const KnownValues known(config, files);
+  const std::string who = stage_name(s.stage);
+  if (s.stage == Stage::kMechanical || s.stage == Stage::kHydraulic) {
+    s.mechanics.table_mass = known.get("table_mass", who);
+    if (!(s.mechanics.table_mass > 0.0)) throw loc.error("/fixed", "table_mass must be > 0 [kg]");
+  }
+  if (s.stage == Stage::kHydraulic) {
+    s.valve = {known.get("valve_natural_frequency", who), known.get("valve_damping_ratio", who),
+               known.get("valve_delay", who)};
+    s.mechanics.mount_stiffness = known.get("mount_stiffness", who);
+    s.mechanics.mount_damping = known.get("mount_damping", who);
+    s.mechanics.pushrod_stiffness = known.get("pushrod_stiffness", who);
+    s.mechanics.pushrod_damping = known.get("pushrod_damping", who);
+    linear::HydraulicParams<double>& h = s.hydraulic;
+    h.piston_area = known.get("piston_area", who);
+    h.half_volume = known.get("half_volume", who);
+    h.leakage = known.get("leakage", who);
+    h.nominal_pressure = known.get("nominal_pressure", who);
+    h.supply_pressure = known.get("supply_pressure", who);
+    h.return_pressure = known.get("return_pressure", who);
+    if (!(h.piston_area > 0.0 && h.half_volume > 0.0 && h.leakage >= 0.0 && h.nominal_pressure > 0.0 &&
+          h.supply_pressure > h.return_pressure && h.return_pressure >= 0.0))
+      throw loc.error("/fixed", "known hydraulic values need piston_area > 0, half_volume > 0, leakage >= 0, "
+                                "nominal_pressure > 0 and supply_pressure > return_pressure >= 0");
+    if (!(s.valve.natural_frequency > 0.0 && s.valve.damping_ratio > 0.0 && s.valve.delay >= 0.0))
+      throw loc.error("/fixed", "known valve values need natural frequency > 0, damping > 0, delay >= 0");
+  }
+  return s;
+}
+
+FrequencyFitOutcome run_frequency_fit(const FrequencyFitSetup& s) {
+  FrequencyFitOutcome o;
+  o.stage = s.stage;
+  // Lines shown in the Bode plot: every line of the band, also those below the coherence
+  // threshold (the plot's coherence panel shows which ones the fit left out).
+  std::vector<std::size_t> shown;
+  for (std::size_t k = 0; k < s.measured.size(); ++k) {
+    const double f = s.measured.frequency[k];
+    if (f >= s.fit.minimum_frequency && f <= s.fit.maximum_frequency) shown.push_back(k);
+  }
+  auto model_on_lines = [&](auto response) {
+    o.model.clear();
+    for (std::size_t k : shown) o.model.push_back(response(2.0 * kPi * s.measured.frequency[k]));
+  };
+
+  if (s.stage == Stage::kValve) {
+    const ValveFit f = fit_valve(s.measured, s.fit);
+    o.ok = f.ok;
+    o.reason = f.reason;
+    if (!f.ok) return o;
+    o.parameters = {row("valve_natural_frequency", f.scan.natural_frequency, f.refined.natural_frequency,
+                        f.refined_sigma.natural_frequency, true),
+                    row("valve_damping_ratio", f.scan.damping_ratio, f.refined.damping_ratio,
+                        f.refined_sigma.damping_ratio, true),
+                    row("valve_delay", f.scan.delay, f.refined.delay, f.refined_sigma.delay, true)};
+    o.linear_cost = f.scan_cost;
+    o.refined_cost = f.refined_cost;
+    o.linear_error = f.scan_error;
+    o.refined_error = f.refined_error;
+    o.lines = f.lines;
+    o.stage_details = {{"linear_method", "delay scan with one-parameter weighted least squares for 1/wnv^2 and 2 zeta/wnv"}};
+    model_on_lines([&](double w) { return to_std(linear::valve_response(w, f.refined)); });
+  } else if (s.stage == Stage::kMechanical) {
+    const MechanicalFit f = fit_mechanical(s.measured, s.mechanics.table_mass, s.fit);
+    o.ok = f.ok;
+    o.reason = f.reason;
+    if (!f.ok) return o;
+    o.parameters = {
+        row("mount_stiffness", f.linear.mount_stiffness, f.refined.mount_stiffness, f.refined_sigma.mount_stiffness, true),
+        row("mount_damping", f.linear.mount_damping, f.refined.mount_damping, f.refined_sigma.mount_damping, true),
+        row("pushrod_stiffness", f.linear.pushrod_stiffness, f.refined.pushrod_stiffness,
+            f.refined_sigma.pushrod_stiffness, true),
+        row("pushrod_damping", f.linear.pushrod_damping, f.refined.pushrod_damping, f.refined_sigma.pushrod_damping,
+            true),
+        row("table_mass", s.mechanics.table_mass, s.mechanics.table_mass, 0.0, false)};
+    o.linear_cost = f.linear_cost;
+    o.refined_cost = f.refined_cost;
+    o.linear_error = f.linear_error;
+    o.refined_error = f.refined_error;
+    o.lines = f.lines;
+    o.stage_details = {{"linear_method", "(A15) iteratively reweighted least squares for a, b, c; (A12) assumed"},
+                       {"a", f.coefficients.a}, {"a_sigma", f.coefficient_sigma.a},
+                       {"b", f.coefficients.b}, {"b_sigma", f.coefficient_sigma.b},
+                       {"c", f.coefficients.c}, {"c_sigma", f.coefficient_sigma.c}};
+    model_on_lines([&](double w) { return to_std(linear::piston_acceleration_response(w, f.refined)); });
+  } else {
+    const HydraulicFit f = fit_hydraulic(s.measured, s.valve, s.mechanics, s.hydraulic, s.fit);
+    o.ok = f.ok;
+    o.reason = f.reason;
+    if (!f.ok) return o;
+    o.parameters = {
+        row("flow_coefficient", f.linear.flow_coefficient, f.refined.flow_coefficient,
+            f.refined_sigma.flow_coefficient, true),
+        row("bulk_modulus", f.linear.bulk_modulus, f.refined.bulk_modulus, f.refined_sigma.bulk_modulus, true),
+        row("bleed", f.linear.bleed, f.refined.bleed, f.refined_sigma.bleed, true),
+        derived("hydraulic_stiffness", "N/m", "oil-column stiffness Kh = 2 B A^2 / V (A23)", f.linear.stiffness,
+                f.refined.stiffness, f.refined_sigma.stiffness),
+        derived("series_damping", "N s/m", "series damping Ch = A^2 / (Cl + Cb/(2 sqrt(dP))) (A24)", f.linear.damping,
+                f.refined.damping, f.refined_sigma.damping)};
+    const std::pair<const char*, double> known[] = {
+        {"valve_natural_frequency", s.valve.natural_frequency}, {"valve_damping_ratio", s.valve.damping_ratio},
+        {"valve_delay", s.valve.delay},
+        {"table_mass", s.mechanics.table_mass}, {"mount_stiffness", s.mechanics.mount_stiffness},
+        {"mount_damping", s.mechanics.mount_damping}, {"pushrod_stiffness", s.mechanics.pushrod_stiffness},
+        {"pushrod_damping", s.mechanics.pushrod_damping},
+        {"piston_area", s.hydraulic.piston_area}, {"half_volume", s.hydraulic.half_volume},
+        {"leakage", s.hydraulic.leakage}, {"nominal_pressure", s.hydraulic.nominal_pressure},
+        {"supply_pressure", s.hydraulic.supply_pressure}, {"return_pressure", s.hydraulic.return_pressure}};
+    for (const auto& [name, value] : known) o.parameters.push_back(row(name, value, value, 0.0, false));
+    o.linear_cost = f.linear_cost;
+    o.refined_cost = f.refined_cost;
+    o.linear_error = f.linear_error;
+    o.refined_error = f.refined_error;
+    o.lines = f.lines;
+    o.stage_details = {{"linear_method", "(A38, sign corrected) iteratively reweighted least squares for g, d, e"},
+                       {"g", f.coefficients.g}, {"g_sigma", f.coefficient_sigma.g},
+                       {"d", f.coefficients.d}, {"d_sigma", f.coefficient_sigma.d},
+                       {"e", f.coefficients.e}, {"e_sigma", f.coefficient_sigma.e}};
+    linear::HydraulicParams<double> refined = s.hydraulic;
+    refined.flow_coefficient = f.refined.flow_coefficient;
+    refined.bulk_modulus = f.refined.bulk_modulus;
+    refined.bleed = f.refined.bleed;
+    const linear::ActuatorCoefficients<double> k = linear::actuator_coefficients(refined);
+    model_on_lines([&](double w) {
+      return to_std(linear::actuator_response(w, linear::valve_response(w, s.valve),
+                                              linear::table_force_response(w, s.mechanics), k));
+    });
+  }
+  for (std::size_t k : shown) {
+    o.frequency.push_back(s.measured.frequency[k]);
+    o.measured.push_back(s.measured.response[k]);
+    if (s.measured.coherence.size() == s.measured.size()) o.coherence.push_back(s.measured.coherence[k]);
+  }
+  return o;
+}
+
+ParameterSet to_parameter_set(const FrequencyFitSetup& s, const FrequencyFitOutcome& o) {
+  ParameterSet set;
+  set.model = std::string("frequency_") + stage_name(s.stage);
+  set.hydroid_version = HYDROID_VERSION;
+  set.created = iso8601_utc_now();
+  json linear_values = json::object(), refined_values = json::object();
+  for (const auto& p : o.parameters) {
+    Parameter out;
+    out.name = p.name;
+    out.value = p.refined;
+    out.unit = p.unit;
+    out.free = p.free;
+    if (p.sigma > 0.0) out.standard_error = p.sigma;
+    out.description = p.description;
+    set.parameters.push_back(out);
+    if (p.free || p.linear != p.refined) {
+      linear_values[p.name] = p.linear;
+      refined_values[p.name] = p.refined;
+    }
+  }
+  set.datasets.push_back({s.experiment_path, s.sha256});
+  for (const auto& f : s.parameter_files) set.datasets.push_back({f, sha256_of_file(f)});
+  set.fit_configuration = s.configuration;
+  json frf = {{"source", s.experiment_is_frf ? "frf_file" : "estimated"},
+              {"output", s.output},
+              {"input", s.input},
+              {"lines_in_file", s.measured.size()}};
+  if (!s.experiment_is_frf) {
+    frf["reference"] = s.reference;
+    frf["periodic"] = s.estimate.periodic;
+    frf["window"] = window_name(s.estimate.window);
+    frf["segment_length"] = s.estimate.segment_length;
+    frf["segments"] = s.estimate.segments;
+    frf["effective_averages"] = s.measured.averages;
+    frf["sample_period"] = s.estimate.sample_period;
+  }
+  set.fit_quality = {{"stage", stage_name(s.stage)},
+                     {"fitted", what_is_fitted(s.stage)},
+                     {"frf", frf},
+                     {"band_hz", {s.fit.minimum_frequency, std::isfinite(s.fit.maximum_frequency)
+                                                               ? json(s.fit.maximum_frequency)
+                                                               : json("inf")}},
+                     {"minimum_coherence", s.fit.minimum_coherence},
+                     {"lines", o.lines},
+                     {"linear", {{"parameters", linear_values}, {"cost", o.linear_cost}, {"error", error_json(o.linear_error)}}},
+                     {"refined", {{"parameters", refined_values}, {"cost", o.refined_cost}, {"error", error_json(o.refined_error)}}},
+                     {"details", o.stage_details}};
+  return set;
+}
+
+std::string format_frequency_fit_summary(const FrequencyFitSetup& s, const FrequencyFitOutcome& o) {
+  std::string out;
+  out += fmt::format("frequency fit, {} stage: {}\n", stage_name(s.stage), what_is_fitted(s.stage));
+  if (s.experiment_is_frf) {
+    out += fmt::format("  FRF {} over {} read from {} ({} lines)\n", s.output, s.input, s.experiment_path,
+                       s.measured.size());
+  } else {
+    out += fmt::format("  FRF {} over {}{} estimated from {}: {}, {} {} of {} samples, {:.4g} effective averages\n",
+                       s.output, s.input, s.reference.empty() ? "" : " (reference " + s.reference + ")",
+                       s.experiment_path,
+                       s.estimate.periodic ? "periodic" : std::string("Welch H1, ") + window_name(s.estimate.window),
+                       s.estimate.segments, s.estimate.periodic ? "periods" : "segments", s.estimate.segment_length,
+                       s.measured.averages);
+  }
+  out += fmt::format("  band {:g} .. {:g} Hz, coherence >= {:g}: {} lines fitted\n", s.fit.minimum_frequency,
+                     s.fit.maximum_frequency, s.fit.minimum_coherence, o.lines);
+  out += fmt::format("\n  {:<26} {:>14} {:>14} {:>12}  {}\n", "parameter", "linear LS", "refined", "1 sigma", "unit");
+  for (const auto& p : o.parameters) {
+    if (!p.free && p.linear == p.refined) continue;  // known values below
+    out += fmt::format("  {:<26} {:>14.6g} {:>14.6g} {:>12} {}{}\n", p.name, p.linear, p.refined,
+                       p.sigma > 0.0 ? fmt::format("{:.3g}", p.sigma) : std::string("-"), p.unit,
+                       p.free ? "" : "  (derived)");
+  }
+  bool any_known = false;
+  for (const auto& p : o.parameters)
+    if (!p.free && p.linear == p.refined) {
+      if (!any_known) out += "  known:";
+      out += fmt::format(" {} = {:.6g} {};", p.name, p.refined, p.unit);
+      any_known = true;
+    }
+  if (any_known) out += "\n";
+  out += fmt::format("\n  {:<10} {:>14} {:>14} {:>14} {:>14} {:>12}\n", "model", "rms |H| [dB]", "max |H| [dB]",
+                     "rms phase [deg]", "max phase [deg]", "cost");
+  auto error_row = [&](const char* label, const ResponseError& e, double cost) {
+    out += fmt::format("  {:<10} {:>14.4f} {:>14.4f} {:>14.3f} {:>14.3f} {:>12.5g}\n", label, e.rms_magnitude_db,
+                       e.max_magnitude_db, e.rms_phase_deg, e.max_phase_deg, cost);
+  };
+  error_row("linear LS", o.linear_error, o.linear_cost);
+  error_row("refined", o.refined_error, o.refined_cost);
+  out += fmt::format("  (over the {} fitted lines; cost = 0.5 sum |(H_model - H)/(|H| sigma)|^2)\n", o.lines);
+  return out;
+}
+
+ReportData frequency_fit_report(const FrequencyFitSetup& s, const FrequencyFitOutcome& o, const ParameterSet& set,
+                                const std::string& summary) {
+  ReportData report;
+  report.title = std::string("hydroid fit: frequency, ") + stage_name(s.stage) + " stage";
+  report.kind = ReportKind::kFrequency;
+  report.summary = summary;
+  report.parameters = set.parameters;
+  FrfComparison c;
+  c.name = s.output + "/" + s.input + " (" + what_is_fitted(s.stage) + ")";
+  c.experiment = s.experiment_path;
+  c.input = s.input;
+  c.output = s.output;
+  if (!s.input_unit.empty() || !s.output_unit.empty())
+    c.unit = (s.output_unit.empty() ? "?" : s.output_unit) + "/" + (s.input_unit.empty() ? "?" : s.input_unit);
+  c.frequency = o.frequency;
+  c.measured = o.measured;
+  c.coherence = o.coherence;
+  c.model = o.model;
+  report.frequency_responses.push_back(std::move(c));
+  report.provenance.datasets = set.datasets;
+  report.provenance.configuration = set.fit_configuration;
+  return report;
+}
+
+}  // namespace hydroid::frequency
