@@ -1,0 +1,178 @@
+// `hydroid fit` with "model": "frequency" end to end: the bundled valve FRF configuration recovers
+// the servovalve truth and reproduces its committed parameter file; configuration errors exit 2
+// naming file:line:column; --report writes the Bode figure.
+//
+// Tolerances (truth: datasets/truth/table_valve_chirp.truth.json, read by the test, never by a fit):
+//   wnv, zeta_v  2 %: the chirp amplitude 0.05 keeps the spool linear (peak spool speed ~ 50 1/s,
+//                far below the 700 1/s slew limit), so what remains is H1 leakage/bias of the Hann
+//                window on a swept (non-stationary) input and the 0.002 LVDT noise; the fit's own
+//                1σ is ~0.1 %.
+//   D            a fifth of a sample period (0.2 x 0.2 ms at 5 kHz): the delay is exact in the
+//                data, and a phase slope over 3-380 Hz resolves it far better than one sample.
+// Reproduction: the committed fits/frf_valve_servovalve.params.json equals a fresh run within
+// 1e-4 relative (floating-point differences between machines).
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "ident/params/parameter_set.h"
+
+namespace hydroid {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct CommandRun {
+  int code;
+  std::string output;
+};
+
+CommandRun run(const std::string& args) {
+  const std::string command = std::string(HYDROID_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+fs::path root() { return fs::path(HYDROID_SOURCE_DIR); }
+
+class FrfFitCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("hydroid_frf_fit_command_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  /// A configuration in the temporary directory that reads the bundled chirp.
+  fs::path write_config(const std::string& name, const std::string& options) const {
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << "{\n  \"model\": \"frequency\",\n  \"options\": " << options
+                        << ",\n  \"experiments\": [\"" << (root() / "datasets/table_valve_chirp.csv").string()
+                        << "\"]\n}\n";
+    return path;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(FrfFitCommand, BundledValveConfigurationRecoversTheServovalveTruth) {
+  const fs::path out = dir_ / "valve.params.json";
+  const CommandRun r = run("fit " + (root() / "fits/frf_valve_servovalve.json").string() + " -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::cout << r.output;
+  EXPECT_THAT(r.output, HasSubstr("linear LS"));
+  EXPECT_THAT(r.output, HasSubstr("refined"));
+
+  const ParameterSet fitted = read_parameter_set(out.string());
+  const ParameterSet truth = read_parameter_set((root() / "datasets/truth/table_valve_chirp.truth.json").string());
+  EXPECT_EQ(fitted.model, "frequency_valve");
+  const double sample_period = 1.0 / 5000.0;
+  EXPECT_NEAR(fitted.value("valve_natural_frequency"), truth.value("valve.natural_frequency"),
+              0.02 * truth.value("valve.natural_frequency"));
+  EXPECT_NEAR(fitted.value("valve_damping_ratio"), truth.value("valve.damping_ratio"),
+              0.02 * truth.value("valve.damping_ratio"));
+  EXPECT_NEAR(fitted.value("valve_delay"), truth.value("valve.delay"), 0.2 * sample_period);
+  for (const auto& p : fitted.parameters) {
+    EXPECT_TRUE(p.free) << p.name;
+    ASSERT_TRUE(p.standard_error.has_value()) << p.name;
+    EXPECT_GT(*p.standard_error, 0.0) << p.name;
+  }
+  ASSERT_EQ(fitted.datasets.size(), 1u);
+  EXPECT_EQ(fitted.datasets[0].sha256.size(), 64u);
+  // Both answers with their band errors are kept.
+  for (const char* answer : {"linear", "refined"}) {
+    ASSERT_TRUE(fitted.fit_quality.contains(answer)) << answer;
+    const auto& e = fitted.fit_quality[answer]["error"];
+    EXPECT_GT(e["lines"].get<int>(), 100) << answer;
+    EXPECT_LT(e["rms_magnitude_db"].get<double>(), 0.5) << answer;
+    EXPECT_LT(e["rms_phase_deg"].get<double>(), 5.0) << answer;
+  }
+  EXPECT_LE(fitted.fit_quality["refined"]["cost"].get<double>(), fitted.fit_quality["linear"]["cost"].get<double>());
+
+  // The committed parameter file is what this configuration produces.
+  const ParameterSet stored = read_parameter_set((root() / "fits/frf_valve_servovalve.params.json").string());
+  for (const auto& p : fitted.parameters) {
+    const Parameter* q = stored.find(p.name);
+    ASSERT_NE(q, nullptr) << p.name;
+    EXPECT_NEAR(q->value, p.value, 1e-4 * std::abs(p.value)) << p.name;
+  }
+
+  // Nothing is overwritten without --force.
+  const CommandRun again = run("fit " + (root() / "fits/frf_valve_servovalve.json").string() + " -o " + out.string());
+  EXPECT_EQ(again.code, 2) << again.output;
+}
+
+TEST_F(FrfFitCommand, UnknownStageExitsTwoNamingTheLocation) {
+  const fs::path config = write_config("stage.json", R"({"stage": "valves", "input": "u", "output": "x"})");
+  const CommandRun r = run("fit " + config.string() + " -o " + (dir_ / "p.json").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("stage.json:3:24: at /options/stage"));
+  EXPECT_THAT(r.output, HasSubstr("did you mean \"valve\""));
+  EXPECT_FALSE(fs::exists(dir_ / "p.json"));
+}
+
+TEST_F(FrfFitCommand, MissingInputSignalExitsTwoNamingTheLocation) {
+  const fs::path config = write_config("signal.json", R"({"stage": "valve", "input": "w", "output": "x"})");
+  const CommandRun r = run("fit " + config.string() + " -o " + (dir_ / "p.json").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("signal.json:3:42: at /options/input"));
+  EXPECT_THAT(r.output, HasSubstr("signal \"w\" is not in"));
+}
+
+TEST_F(FrfFitCommand, BadBandExitsTwoNamingTheLocation) {
+  const fs::path config =
+      write_config("band.json", R"({"stage": "valve", "input": "u", "output": "x", "band": [400, 3]})");
+  const CommandRun r = run("fit " + config.string() + " -o " + (dir_ / "p.json").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("band.json:3:"));
+  EXPECT_THAT(r.output, HasSubstr("at /options/band"));
+  EXPECT_THAT(r.output, HasSubstr("0 <= lower < upper"));
+}
+
+TEST_F(FrfFitCommand, FrfFileInputAndReportWithBodePlot) {
+  // An FRF CSV (hydroid frf) as the experiment: read, not estimated.
+  const fs::path frf = dir_ / "x_over_u.csv";
+  const CommandRun est = run("frf " + (root() / "datasets/table_valve_chirp.csv").string() + " --in u --out x -o " +
+                             frf.string());
+  ASSERT_EQ(est.code, 0) << est.output;
+  const fs::path config = dir_ / "from_frf.json";
+  std::ofstream(config) << R"({"model": "frequency", "options": {"stage": "valve", "input": "u", "output": "x",
+    "band": [3, 380], "minimum_coherence": 0.9}, "experiments": ["x_over_u.csv"]})";
+  const fs::path report = dir_ / "report";
+  const CommandRun r = run("fit " + config.string() + " --report " + report.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("read from"));
+  const ParameterSet fitted = read_parameter_set((dir_ / "from_frf.params.json").string());
+  EXPECT_NEAR(fitted.value("valve_natural_frequency"), 942.5, 0.02 * 942.5);
+
+  const fs::path index = report / "index.html";
+  ASSERT_TRUE(fs::exists(index));
+  std::ifstream in(index);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(html, HasSubstr("Bode plot of"));
+  const std::string marker = "src=\"img/bode";
+  const std::size_t at = html.find(marker);
+  ASSERT_NE(at, std::string::npos) << "no Bode image in the page";
+  const std::size_t start = at + 5;
+  const std::string image = html.substr(start, html.find('"', start) - start);
+  EXPECT_TRUE(fs::exists(report / image)) << image;
+  EXPECT_GT(fs::file_size(report / image), 1000u) << image;
+}
+
+}  // namespace
+}  // namespace hydroid
