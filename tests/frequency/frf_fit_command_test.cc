@@ -9,8 +9,19 @@
 //                1σ is ~0.1 %.
 //   D            a fifth of a sample period (0.2 x 0.2 ms at 5 kHz): the delay is exact in the
 //                data, and a phase slope over 3-380 Hz resolves it far better than one sample.
-// Reproduction: the committed fits/frf_valve_servovalve.params.json equals a fresh run within
-// 1e-4 relative (floating-point differences between machines).
+// Mechanical and hydraulic stages (truth: datasets/truth/table_pink.truth.json) are model-limited,
+// not noise-limited: the appendix model has a massless piston and cylinder body (the data: 150 kg
+// and 800 kg), a linear valve (the data: overlap, null leakage, body and manifold losses) and a
+// constant supply. Hence
+//   Kp           2 %: the pushrod spring sets the anti-resonance, which the massless-body model keeps.
+//   Km           10 %: the body mass (800 kg) on the mount shifts the resonance the fit attributes to Km.
+//   Cp           within a factor 2; Cm not checked (the paper: "not very sensitive to Cm").
+//   B            5 % (1σ 1 %): the oil column is modelled as in the data.
+//   Kv, Cb       effective values: Kv between half and all of the land coefficient (the body and
+//                manifold losses are in series), Cb >= 0 and below 1e-7 (no cross-port bleed in the
+//                data; the valve's null leakage shows up as bleed).
+// Reproduction: each committed fits/frf_*.params.json equals a fresh run within 1e-4 relative
+// (floating-point differences between machines).
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -115,6 +126,56 @@ TEST_F(FrfFitCommand, BundledValveConfigurationRecoversTheServovalveTruth) {
   // Nothing is overwritten without --force.
   const CommandRun again = run("fit " + (root() / "fits/frf_valve_servovalve.json").string() + " -o " + out.string());
   EXPECT_EQ(again.code, 2) << again.output;
+}
+
+/// Runs fits/NAME.json into the temporary directory; checks the committed file is reproduced.
+ParameterSet run_bundled(const std::string& name, const fs::path& dir) {
+  const fs::path out = dir / (name + ".params.json");
+  const CommandRun r = run("fit " + (root() / "fits" / (name + ".json")).string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  std::cout << r.output;
+  const ParameterSet fitted = read_parameter_set(out.string());
+  const ParameterSet stored = read_parameter_set((root() / "fits" / (name + ".params.json")).string());
+  for (const auto& p : fitted.parameters) {
+    const Parameter* q = stored.find(p.name);
+    EXPECT_NE(q, nullptr) << p.name;
+    if (q != nullptr) {
+      EXPECT_NEAR(q->value, p.value, 1e-4 * std::abs(p.value)) << name << ": " << p.name;
+    }
+  }
+  return fitted;
+}
+
+TEST_F(FrfFitCommand, BundledMechanicalAndHydraulicStagesGiveSensibleValues) {
+  const ParameterSet truth = read_parameter_set((root() / "datasets/truth/table_pink.truth.json").string());
+  const ParameterSet mechanics = run_bundled("frf_mechanical_table", dir_);
+  EXPECT_EQ(mechanics.model, "frequency_mechanical");
+  EXPECT_NEAR(mechanics.value("pushrod_stiffness"), truth.value("pushrod.stiffness"),
+              0.02 * truth.value("pushrod.stiffness"));
+  EXPECT_NEAR(mechanics.value("mount_stiffness"), truth.value("mount.stiffness"), 0.10 * truth.value("mount.stiffness"));
+  EXPECT_GT(mechanics.value("pushrod_damping"), 0.5 * truth.value("pushrod.damping"));
+  EXPECT_LT(mechanics.value("pushrod_damping"), 2.0 * truth.value("pushrod.damping"));
+  EXPECT_GE(mechanics.value("mount_damping"), 0.0);
+  EXPECT_FALSE(mechanics.find("table_mass")->free);
+
+  const ParameterSet hydraulics = run_bundled("frf_hydraulic_table", dir_);
+  EXPECT_EQ(hydraulics.model, "frequency_hydraulic");
+  EXPECT_NEAR(hydraulics.value("bulk_modulus"), truth.value("cylinder.bulk_modulus"),
+              0.05 * truth.value("cylinder.bulk_modulus"));
+  EXPECT_GT(hydraulics.value("flow_coefficient"), 0.5 * truth.value("valve.flow_coefficient"));
+  EXPECT_LT(hydraulics.value("flow_coefficient"), truth.value("valve.flow_coefficient"));
+  EXPECT_GE(hydraulics.value("bleed"), 0.0);
+  EXPECT_LT(hydraulics.value("bleed"), 1e-7);
+  // V(s) and F(s) came from the committed stage files, recorded with their hashes.
+  EXPECT_EQ(hydraulics.datasets.size(), 3u);
+}
+
+TEST_F(FrfFitCommand, MissingKnownValueExitsTwo) {
+  const fs::path config = write_config("mass.json", R"({"stage": "mechanical", "input": "u", "output": "x"})");
+  const CommandRun r = run("fit " + config.string() + " -o " + (dir_ / "p.json").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("mass.json:1:1:"));
+  EXPECT_THAT(r.output, HasSubstr("needs the known value \"table_mass\""));
 }
 
 TEST_F(FrfFitCommand, UnknownStageExitsTwoNamingTheLocation) {
