@@ -489,7 +489,7 @@ ParameterSet to_parameter_set(const FrequencyFitSetup& s, const FrequencyFitOutc
   json frf = {{"source", s.experiment_is_frf ? "frf_file" : "estimated"},
               {"output", s.output},
               {"input", s.input},
-              {"lines_in_file", s.measured.size()}};
+              {"lines", s.measured.size()}};
   if (!s.experiment_is_frf) {
     frf["reference"] = s.reference;
     frf["periodic"] = s.estimate.periodic;
