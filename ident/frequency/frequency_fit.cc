@@ -300,9 +300,14 @@ FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
     if (!s.estimate.ok) throw loc.error(spec.pointer, "cannot estimate the FRF from " + e.path + ": " + s.estimate.reason);
     s.measured = s.estimate.frf;
   }
-  if (!s.measured.frequency.empty() && s.fit.minimum_frequency > s.measured.frequency.back())
-    throw loc.error(r.pointer("band"), fmt::format("band starts at {:g} Hz, above the FRF's highest line {:g} Hz",
-                                                   s.fit.minimum_frequency, s.measured.frequency.back()));
+  std::size_t in_band = 0;
+  for (double f : s.measured.frequency) in_band += f >= s.fit.minimum_frequency && f <= s.fit.maximum_frequency ? 1 : 0;
+  if (in_band < 4 && !s.measured.frequency.empty())
+    throw loc.error(r.has("band") ? r.pointer("band") : std::string("/options"),
+                    fmt::format("{} FRF lines lie in the band [{:g}, {:g}] Hz (the FRF has {:g} .. {:g} Hz); a fit "
+                                "needs at least 4",
+                                in_band, s.fit.minimum_frequency, s.fit.maximum_frequency, s.measured.frequency.front(),
+                                s.measured.frequency.back()));
 
   // Known values.
   std::vector<std::pair<std::string, ParameterSet>> files;

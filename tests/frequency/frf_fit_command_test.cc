@@ -203,6 +203,14 @@ TEST_F(FrfFitCommand, BadBandExitsTwoNamingTheLocation) {
   EXPECT_THAT(r.output, HasSubstr("band.json:3:"));
   EXPECT_THAT(r.output, HasSubstr("at /options/band"));
   EXPECT_THAT(r.output, HasSubstr("0 <= lower < upper"));
+
+  // A band beyond the FRF's lines (Nyquist of the 5 kHz data: 2.5 kHz; lines to ~550 Hz at 2048).
+  const fs::path empty =
+      write_config("empty.json", R"({"stage": "valve", "input": "u", "output": "x", "band": [3000, 4000]})");
+  const CommandRun e = run("fit " + empty.string() + " -o " + (dir_ / "p.json").string());
+  EXPECT_EQ(e.code, 2) << e.output;
+  EXPECT_THAT(e.output, HasSubstr("empty.json:3:"));
+  EXPECT_THAT(e.output, HasSubstr("0 FRF lines lie in the band [3000, 4000] Hz"));
 }
 
 TEST_F(FrfFitCommand, FrfFileInputAndReportWithBodePlot) {
