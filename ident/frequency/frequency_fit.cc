@@ -317,9 +317,12 @@ FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
       if (!fs::exists(path)) throw loc.error(r.pointer(key), "parameter file " + path + " does not exist");
       files.emplace_back(path, read_parameter_set(path));
     }
-  if (!config.start_file.empty()) {
-    if (!fs::exists(config.start_file)) throw loc.error("/start", "start file " + config.start_file + " does not exist");
-    files.emplace_back(config.start_file, read_parameter_set(config.start_file));
+  for (const fit::StartFile& start : config.start_files) {
+    if (!fs::exists(start.path)) throw loc.error(start.pointer, "start file " + start.path + " does not exist");
+    // One file at a time (its hash goes into the provenance), renamed as read_start_parameters does.
+    fit::FitConfig single = config;
+    single.start_files = {start};
+    files.emplace_back(start.path, *fit::read_start_parameters(single));
   }
   for (const auto& f : files) s.parameter_files.push_back(f.first);
   for (const auto& p : config.parameters)
