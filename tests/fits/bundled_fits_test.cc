@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "ident/params/parameter_set.h"
+#include "tests/support/command_line.h"
 
 namespace hydroid {
 namespace {
@@ -60,15 +61,6 @@ std::ostream& operator<<(std::ostream& os, const BundledFit& f) { return os << f
 
 fs::path root() { return fs::path(HYDROID_SOURCE_DIR); }
 
-std::string run(const std::string& command, int* status) {
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  std::string text;
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) text.append(buffer, n);
-  *status = WEXITSTATUS(pclose(pipe));
-  return text;
-}
-
 class BundledFits : public ::testing::TestWithParam<BundledFit> {};
 
 TEST_P(BundledFits, RecoverTheTruthAndReproduceTheCommittedParameterFile) {
@@ -77,10 +69,9 @@ TEST_P(BundledFits, RecoverTheTruthAndReproduceTheCommittedParameterFile) {
   const fs::path committed = root() / "fits" / (c.config + ".params.json");
   const fs::path out =
       fs::temp_directory_path() / ("hydroid_bundled_" + c.config + "_" + std::to_string(::getpid()) + ".json");
-  int status = 0;
-  const std::string text =
-      run(std::string(HYDROID_BINARY) + " fit " + config.string() + " -o " + out.string() + " --force", &status);
-  ASSERT_EQ(status, 0) << text;
+  const test_support::CommandRun fit = test_support::run_hydroid("fit " + config.string() + " -o " + out.string() + " --force");
+  const std::string& text = fit.output;
+  ASSERT_EQ(fit.code, 0) << text;
   std::cout << text;
   const ParameterSet fitted = read_parameter_set(out.string());
   fs::remove(out);

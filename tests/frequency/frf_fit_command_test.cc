@@ -36,6 +36,7 @@
 #include <string>
 
 #include "ident/params/parameter_set.h"
+#include "tests/support/command_line.h"
 
 namespace hydroid {
 namespace {
@@ -43,20 +44,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct CommandRun {
-  int code;
-  std::string output;
-};
-
-CommandRun run(const std::string& args) {
-  const std::string command = std::string(HYDROID_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using test_support::CommandRun;
+CommandRun run(const std::string& args) { return test_support::run_hydroid(args); }
 
 fs::path root() { return fs::path(HYDROID_SOURCE_DIR); }
 
