@@ -49,14 +49,12 @@ TEST(DiagnoseActuator, InternalLeakage) {
   expect_found(c, r, 0.15);
 }
 
-// Known failure, disabled until fixed (issue 8 stays open): viscous_friction is ranked first and
-// significant, but closes only 23 % of the gap to the noise floor (required: 50 %), because the
-// baseline's fixed-step integration error against the finer reference already leaves ~15x the
-// noise variance. Run with --gtest_also_run_disabled_tests to see it. Measured 2026-12-16: b is
-// recovered (18260 +- 390 N s/m, truth 17816), but validation NRMSE only goes 0.0124 -> 0.0102
-// against a floor of 0.0026 -- the same with a 4x smaller RK4 step (stability limit 0.5), so
-// the remaining misfit is NOT the integration step; still to be found.
-TEST(DiagnoseActuator, DISABLED_ViscousFriction) {
+// Viscous friction is the weakest effect of the set (baseline validation fit 92 %). It was once a
+// known failure: the validation input jumped into its hold, and a jump is placed differently by the
+// reference's fine input grid and by the fit's interpolation of the samples, which left a misfit of
+// ~15 sigma^2 that no effect could remove. With the hold faded in and out (synthetic_case.h) the
+// control baseline sits at the noise (0.95 sigma^2) and this case closes the whole gap.
+TEST(DiagnoseActuator, ViscousFriction) {
   const auto c = actuator_case("actuator viscous", {Effect::viscous_friction},
                                {{"friction.viscous_coefficient", draw(104, 1.2e4, 1.8e4)}}, kDuration, kRate, 104);
   const DiagnosisResult r = run_case(c, 1);

@@ -103,10 +103,16 @@ inline std::function<double(double)> estimation_input(double amplitude) {
 /// Validation input: other tones, and a hold at u = 0 in the middle.
 inline std::function<double(double)> validation_input(double amplitude, double duration) {
   return [amplitude, duration](double t) {
-    const double a = 0.45 * duration, b = 0.55 * duration;
-    if (t > a && t < b) return 0.0;
-    return amplitude * (std::sin(2 * M_PI * 1.1 * t + 0.3) + 0.7 * std::sin(2 * M_PI * 2.9 * t + 2.2) +
-                        0.5 * std::sin(2 * M_PI * 5.3 * t + 1.4));
+    // Faded in and out of the hold with raised cosines over `fade`: a jump in u would be placed
+    // differently by the reference's fine input grid and by the fit's sample-rate interpolation.
+    const double a = 0.45 * duration, b = 0.55 * duration, fade = 0.05 * duration;
+    double envelope = 1.0;
+    if (t > a && t < b) envelope = 0.0;
+    else if (t > a - fade && t <= a) envelope = 0.5 * (1.0 + std::cos(M_PI * (t - (a - fade)) / fade));
+    else if (t >= b && t < b + fade) envelope = 0.5 * (1.0 - std::cos(M_PI * (t - b) / fade));
+    return envelope * amplitude *
+           (std::sin(2 * M_PI * 1.1 * t + 0.3) + 0.7 * std::sin(2 * M_PI * 2.9 * t + 2.2) +
+            0.5 * std::sin(2 * M_PI * 5.3 * t + 1.4));
   };
 }
 
