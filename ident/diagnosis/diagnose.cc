@@ -442,6 +442,51 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
       break;
     }
   }
+  // Backward check (stepwise selection): an effect accepted early can stand in for one accepted
+  // later (a delay mimicking leakage before leakage is in). Each accepted effect must still pass
+  // the acceptance test when it is the one added last; the first that does not is dropped and
+  // the check repeats.
+  for (bool again = result.accepted.size() >= 2; again && result.accepted.size() >= 2;) {
+    again = false;
+    for (std::size_t k = 0; k < result.accepted.size(); ++k) {
+      const Effect e = result.accepted[k];
+      system_fit::SystemFitSetup reduced = current_setup;
+      reduced.options.effects.set(e, false);
+      const std::vector<std::string>& own = d.effect_info(e)->parameters;
+      reduced.parameters.erase(std::remove_if(reduced.parameters.begin(), reduced.parameters.end(),
+                                              [&](const fit::ParameterSpec& p) {
+                                                return std::find(own.begin(), own.end(), p.name) != own.end();
+                                              }),
+                               reduced.parameters.end());
+      system_fit::SystemFitOutcome out;
+      try {
+        out = system_fit::fit_system<S>(reduced);
+      } catch (const std::exception& ex) {
+        log(fmt::format("backward check: refit without {} failed: {}", effect_name(e), ex.what()));
+        continue;
+      }
+      if (!out.result.success) continue;
+      EffectSet on = current.effects;
+      on.set(e, false);
+      const ModelEvaluation without = evaluator.evaluate(out, on, nullptr);
+      CandidateResult back;
+      back.effect = e;
+      back.model = current;
+      fill_statistics(without, &back, options);
+      log(fmt::format("backward check: {} added last: dBIC {:+.1f}, validation MS {:.3g} -> {:.3g}{}", effect_name(e),
+                      back.delta_bic, without.validation_mean_square, current.validation_mean_square,
+                      back.significant ? " (kept)" : " (dropped)"));
+      if (back.significant) continue;
+      result.dropped.push_back(e);
+      result.dropped_reasons.push_back(fmt::format("{}: not significant once the others are in ({})", effect_name(e),
+                                                   back.reason));
+      result.accepted.erase(result.accepted.begin() + static_cast<std::ptrdiff_t>(k));
+      current = without;
+      current_setup = reduced;
+      again = true;
+      break;
+    }
+  }
   result.final_model = current;
   if (result.accepted.empty()) {
     result.verdict = "no significant discrepancy";
@@ -527,6 +572,7 @@ std::string format_summary(const DiagnosisResult& r) {
                        round.candidates[q].significant ? "*" : "", round.candidates[q].delta_bic);
     s << "\n";
   }
+  for (const auto& reason : r.dropped_reasons) s << "dropped by the backward check: " << reason << "\n";
   s << "verdict: " << r.verdict;
   if (!r.accepted.empty())
     s << fmt::format("; extended model validation fit {:.1f} % (NRMSE {:.3g} -> {:.3g}, noise floor {:.3g})",
@@ -573,6 +619,10 @@ nlohmann::ordered_json to_json(const DiagnosisResult& r) {
   nlohmann::ordered_json acc = nlohmann::ordered_json::array();
   for (Effect e : r.accepted) acc.push_back(effect_name(e));
   j["accepted"] = acc;
+  nlohmann::ordered_json dropped = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < r.dropped.size(); ++k)
+    dropped.push_back({{"effect", effect_name(r.dropped[k])}, {"reason", r.dropped_reasons[k]}});
+  j["dropped"] = dropped;
   j["baseline"] = metrics_json(r.rounds.empty() ? r.final_model : r.rounds.front().current);
   j["final"] = metrics_json(r.final_model);
   nlohmann::ordered_json rounds = nlohmann::ordered_json::array();

@@ -137,7 +137,11 @@ struct Round {
 struct DiagnosisResult {
   std::string system;
   std::vector<Round> rounds;
-  std::vector<Effect> accepted;
+  std::vector<Effect> accepted;     ///< in the final model, in the order they were accepted
+  /// Accepted in a round, then dropped by the backward check: not significant once the later
+  /// effects were in (one line each: effect and the statistic).
+  std::vector<Effect> dropped;
+  std::vector<std::string> dropped_reasons;
   std::string verdict;              ///< "no significant discrepancy" or "missing: a, b"
   ModelEvaluation final_model;
   double wall_seconds = 0.0;
