@@ -290,27 +290,33 @@ FitConfig parse_fit_config(const std::string& text, const std::string& path) {
   return c;
 }
 
+ParameterSet read_start_file(const StartFile& file, const JsonLocator& locator) {
+  if (!std::filesystem::is_regular_file(file.path))
+    throw locator.error(file.pointer, "start parameter file not found: " + file.path);
+  ParameterSet set = read_parameter_set(file.path);
+  for (Parameter& p : set.parameters) {
+    const bool strip = !file.strip_prefix.empty() && p.name.rfind(file.strip_prefix, 0) == 0;
+    p.name = file.prefix + (strip ? p.name.substr(file.strip_prefix.size()) : p.name);
+  }
+  return set;
+}
+
 std::optional<ParameterSet> read_start_parameters(const FitConfig& config) {
   if (config.start_files.empty()) return std::nullopt;
   std::optional<ParameterSet> merged;
   for (const StartFile& f : config.start_files) {
-    if (!std::filesystem::is_regular_file(f.path))
-      throw config.locator.error(f.pointer, "start parameter file not found: " + f.path);
-    ParameterSet set = read_parameter_set(f.path);
+    const ParameterSet set = read_start_file(f, config.locator);
     if (!merged) {
       merged = ParameterSet();
       merged->model = set.model;
     }
     for (const Parameter& p : set.parameters) {
-      Parameter renamed = p;
-      const bool strip = !f.strip_prefix.empty() && p.name.rfind(f.strip_prefix, 0) == 0;
-      renamed.name = f.prefix + (strip ? p.name.substr(f.strip_prefix.size()) : p.name);
-      auto same = [&](const Parameter& q) { return q.name == renamed.name; };
+      auto same = [&](const Parameter& q) { return q.name == p.name; };
       const auto existing = std::find_if(merged->parameters.begin(), merged->parameters.end(), same);
       if (existing != merged->parameters.end())
-        *existing = renamed;
+        *existing = p;
       else
-        merged->parameters.push_back(renamed);
+        merged->parameters.push_back(p);
     }
     for (const auto& [effect, on] : set.effects) merged->effects[effect] = on;
     for (const auto& d : set.datasets) merged->datasets.push_back(d);

@@ -131,6 +131,10 @@ struct FitConfig {
 FitConfig parse_fit_config(const std::string& text, const std::string& path);
 FitConfig read_fit_config(const std::string& path);
 
+/// One start file, its parameters renamed (strip_prefix, then prefix). Throws InputError at the
+/// configuration entry when the file is missing, and the parameter-file reader's errors.
+ParameterSet read_start_file(const StartFile& file, const JsonLocator& locator);
+
 /// The start values: every start file read (in order, later values win), names prefixed; the
 /// result's model is the first file's. nullopt when the configuration names none. Throws
 /// InputError for an unreadable file, naming the configuration entry.

@@ -317,13 +317,8 @@ FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
       if (!fs::exists(path)) throw loc.error(r.pointer(key), "parameter file " + path + " does not exist");
       files.emplace_back(path, read_parameter_set(path));
     }
-  for (const fit::StartFile& start : config.start_files) {
-    if (!fs::exists(start.path)) throw loc.error(start.pointer, "start file " + start.path + " does not exist");
-    // One file at a time (its hash goes into the provenance), renamed as read_start_parameters does.
-    fit::FitConfig single = config;
-    single.start_files = {start};
-    files.emplace_back(start.path, *fit::read_start_parameters(single));
-  }
+  // One file at a time: each file's hash goes into the provenance.
+  for (const fit::StartFile& start : config.start_files) files.emplace_back(start.path, fit::read_start_file(start, loc));
   for (const auto& f : files) s.parameter_files.push_back(f.first);
   for (const auto& p : config.parameters)
     if (find_row(p.name) == nullptr) {
