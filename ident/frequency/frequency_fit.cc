@@ -134,21 +134,8 @@ void require_signal(const Experiment& e, const std::string& name, const fit::Jso
 
 std::complex<double> to_std(const linear::ComplexPair<double>& z) { return {z.re, z.im}; }
 
-FrequencyParameter row(const std::string& name, double linear_value, double refined, double sigma, bool free) {
-  const ParameterInfo* info = find_row(name);
-  FrequencyParameter p;
-  p.name = name;
-  p.unit = info != nullptr ? info->unit : "";
-  p.description = info != nullptr ? info->description : "";
-  p.linear = linear_value;
-  p.refined = refined;
-  p.sigma = sigma;
-  p.free = free;
-  return p;
-}
-
 FrequencyParameter derived(const std::string& name, const std::string& unit, const std::string& description,
-                           double linear_value, double refined, double sigma) {
+                           double linear_value, double refined, double sigma, bool free = false) {
   FrequencyParameter p;
   p.name = name;
   p.unit = unit;
@@ -156,8 +143,25 @@ FrequencyParameter derived(const std::string& name, const std::string& unit, con
   p.linear = linear_value;
   p.refined = refined;
   p.sigma = sigma;
-  p.free = false;
+  p.free = free;
   return p;
+}
+
+/// A parameter of the appendix tables (unit and description from its row).
+FrequencyParameter row(const std::string& name, double linear_value, double refined, double sigma, bool free) {
+  const ParameterInfo* info = find_row(name);
+  return derived(name, info != nullptr ? info->unit : "", info != nullptr ? info->description : "", linear_value,
+                 refined, sigma, free);
+}
+
+/// Costs, response errors and line count of a mechanical or hydraulic fit (linear LS, refined).
+template <typename Fit>
+void take_linear_and_refined(const Fit& f, FrequencyFitOutcome* o) {
+  o->linear_cost = f.linear_cost;
+  o->refined_cost = f.refined_cost;
+  o->linear_error = f.linear_error;
+  o->refined_error = f.refined_error;
+  o->lines = f.lines;
 }
 
 json error_json(const ResponseError& e) {
@@ -405,11 +409,7 @@ FrequencyFitOutcome run_frequency_fit(const FrequencyFitSetup& s) {
         row("pushrod_damping", f.linear.pushrod_damping, f.refined.pushrod_damping, f.refined_sigma.pushrod_damping,
             true),
         row("table_mass", s.mechanics.table_mass, s.mechanics.table_mass, 0.0, false)};
-    o.linear_cost = f.linear_cost;
-    o.refined_cost = f.refined_cost;
-    o.linear_error = f.linear_error;
-    o.refined_error = f.refined_error;
-    o.lines = f.lines;
+    take_linear_and_refined(f, &o);
     o.stage_details = {{"linear_method", "(A15) iteratively reweighted least squares for a, b, c; (A12) assumed"},
                        {"a", f.coefficients.a}, {"a_sigma", f.coefficient_sigma.a},
                        {"b", f.coefficients.b}, {"b_sigma", f.coefficient_sigma.b},
@@ -439,11 +439,7 @@ FrequencyFitOutcome run_frequency_fit(const FrequencyFitSetup& s) {
         {"leakage", s.hydraulic.leakage}, {"nominal_pressure", s.hydraulic.nominal_pressure},
         {"supply_pressure", s.hydraulic.supply_pressure}, {"return_pressure", s.hydraulic.return_pressure}};
     for (const auto& [name, value] : known) o.parameters.push_back(row(name, value, value, 0.0, false));
-    o.linear_cost = f.linear_cost;
-    o.refined_cost = f.refined_cost;
-    o.linear_error = f.linear_error;
-    o.refined_error = f.refined_error;
-    o.lines = f.lines;
+    take_linear_and_refined(f, &o);
     o.stage_details = {{"linear_method", "(A38, sign corrected) iteratively reweighted least squares for g, d, e"},
                        {"g", f.coefficients.g}, {"g_sigma", f.coefficient_sigma.g},
                        {"d", f.coefficients.d}, {"d_sigma", f.coefficient_sigma.d},
