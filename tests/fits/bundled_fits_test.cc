@@ -10,6 +10,10 @@
 //   spool dynamics  wn and zeta: noise-limited (0.1 %); allowed 1 %. Delay: the stepped command is
 //                   interpolated linearly between samples, which delays it by half a sample period
 //                   (0.5 ms at 1 kHz, 0.05 ms at 10 kHz); allowed half a sample + 0.1 ms.
+//   opening tables  the full-opening value is 1 within 2 %: the fixed nominal flow (from data 4/5,
+//                   0.3 %) defines flow at full opening. Between breakpoints the fit is linear and
+//                   the truth's table PCHIP, so the inner values differ by up to ~17 % and are
+//                   checked only through the validation fit.
 //   leakage, bulk   C_L within 5 % (pressure offsets 0.15-0.2 bar bias the leakage flow); the
 //                   effective bulk modulus of hose + chamber oil lies between the hoses' 0.7 GPa
 //                   and the cylinder's 1.4 GPa.
@@ -137,10 +141,10 @@ INSTANTIATE_TEST_SUITE_P(
                    {{"internal_leakage", "cylinder.internal_leakage", 0.05},
                     {"bulk_modulus", "", 0.0, 0.0, 0.7e9, 1.4e9}},
                    70.0},
-        BundledFit{"opening_table_PA_report_valve", "valve_data1", {}, 95.0},
-        BundledFit{"opening_table_BT_report_valve", "valve_data1", {}, 95.0},
-        BundledFit{"opening_table_PB_report_valve", "valve_data2", {}, 95.0},
-        BundledFit{"opening_table_AT_report_valve", "valve_data2", {}, 95.0},
+        BundledFit{"opening_table_PA_report_valve", "valve_data1", {{"opening_7", "", 0.0, 0.0, 0.98, 1.02}}, 95.0},
+        BundledFit{"opening_table_BT_report_valve", "valve_data1", {{"opening_7", "", 0.0, 0.0, 0.98, 1.02}}, 95.0},
+        BundledFit{"opening_table_PB_report_valve", "valve_data2", {{"opening_0", "", 0.0, 0.0, 0.98, 1.02}}, 95.0},
+        BundledFit{"opening_table_AT_report_valve", "valve_data2", {{"opening_0", "", 0.0, 0.0, 0.98, 1.02}}, 95.0},
         BundledFit{"boom_friction_system", "boom_data4",
                    {{"friction.static_force", "friction.static_force", 0.03},
                     {"friction.coulomb_force", "friction.coulomb_force", 0.03},
