@@ -17,10 +17,12 @@
 // for oil. K_h follows from the pressure loss at a nominal flow: K_h = Q_n / sqrt(dp_n). The signed
 // square root is regularised like the valve orifices: laminar below dp_t = 0.5 bar, relative error
 // < 0.25 (dp_t/dp)^2 above it (1.6 % at the nominal 2 bar). dp_t also sets the stiffness of the
-// hose node: the laminar conductance K_h / sqrt(dp_t) with the hose capacitance V_h / B_h gives the
-// time constant V_h sqrt(dp_t) / (B_h K_h) = 7e-5 s, i.e. an eigenvalue of 1.4e4 1/s that bounds the
-// explicit step (RK4: h < 1.4e-4 s). A smaller dp_t is more exact but proportionally stiffer. (Hose
-// flow at small drops is in fact laminar, Hagen-Poiseuille, so the laminar region is not unphysical.)
+// node: the laminar conductance K_h / sqrt(dp_t) with the capacitance V_h / B_h gives the time
+// constant V_h sqrt(dp_t) / (B_h K_h) = 7e-5 s for the hose defaults (an eigenvalue of 1.4e4 1/s that
+// would bound an explicit step at ~1.4e-4 s). The boom therefore uses the parameters in another
+// lumping of the same line: the orifice in series with the valve paths, the volume with the chamber
+// (models/systems/boom.h, pressure_losses). (Hose flow at small drops is in fact laminar,
+// Hagen-Poiseuille, so the laminar region is not unphysical.)
 //
 // Schematic (port 1 = valve side, port 2 = cylinder side; positive flow from 1 to 2):
 //

@@ -7,6 +7,7 @@
 //                         |                                                ^-  |
 //   u --[sat]--[delay D]--[2nd order]-- x --> 4/3 valve --A--[hose A]--> chamber A |        |
 //                                             |        --B--[hose B]--> chamber B  cylinder --> F --> arm --> theta
+//   (each hose: its resistance at the valve end, its oil volume with the chamber; see pressure_losses)
 //   pT ---------------------------------------T                                              (gravity -y)
 //
 // Components (each header documents its equations and positive directions):
@@ -14,19 +15,18 @@
 //                    zeta = 0.989; slew limit and spool end stops off: the report's valve has a
 //                    command saturation, a delay and a linear 2nd-order lag, Fig. 2)
 //   valve            models/valve/directional_valve.h (opening tables, null leakage, 4 orifices)
-//   hoses            models/hose/hose.h             (volume + orifice per line)
+//   hoses            models/hose/hose.h             (volume + orifice per line; parameters only, lumped
+//                                                   as described under pressure_losses)
 //   cylinder         models/cylinder/differential_cylinder.h (chambers, leakage, end stops)
 //   friction         models/friction/friction.h     (Stribeck map on the piston velocity)
 //   mechanism        models/mechanics/boom_mechanism.h (cylinder kinematics, r x F, gravity)
 //   controller       models/control/p_controller.h
 //
 // States (declaration order):
-//   0 x            valve spool position [-]            5 pB           chamber B pressure [Pa]
-//   1 valve.v      spool lag state [1/s]               6 theta        joint angle [rad]
-//   2 hose_A.p     hose A pressure (valve side) [Pa]   7 omega        joint rate [rad/s]
-//   3 hose_B.p     hose B pressure (valve side) [Pa]   8 delay.z1     Pade state [-] (closed loop + delay)
-//   4 pA           chamber A pressure [Pa]             9 delay.z2     Pade state [1/s]
-//                                                     10 supply.p     supply pressure at the valve [Pa]
+//   0 x            valve spool position [-]              4 theta      joint angle [rad]
+//   1 valve.v      spool lag state [1/s]                 5 omega      joint rate [rad/s]
+//   2 pA           chamber A (and hose A) pressure [Pa]  6 delay.z1   Pade state [-] (closed loop + delay)
+//   3 pB           chamber B (and hose B) pressure [Pa]  7 delay.z2   Pade state [1/s]
 // Inputs: u [-] (open_loop), theta_ref [rad] (closed_loop), pS [Pa], pT [Pa] (constant or measured).
 // Outputs: x, y (piston position from the retracted stop), v (piston velocity), F (hydraulic force
 // pA A_A - pB A_B), pA, pB, qA, qB (valve port flows into the hoses), theta, omega, u (the command
@@ -46,14 +46,25 @@
 //   viscous_friction      friction.viscous_coefficient · v.
 //   hose_compliance       the hose walls' compliance: hose_*.bulk_modulus is the effective modulus;
 //                         off: the hoses are rigid pipes whose oil has the cylinder's bulk modulus
-//                         (the hose volume still holds compressible oil).
-//   pressure_losses       the hose orifices hose_*.flow_coefficient between hose volume and chamber;
-//                         off: lossless, hose and chamber form one node (capacitance V_A/B + V_h/B_h)
-//                         and hose_*.p equals the chamber pressure.
+//                         (the hose volume still holds compressible oil). Either way the hose's oil
+//                         and the chamber form one pressure node of capacitance V_A/B + V_h/B_h.
+//   pressure_losses       the hose orifices hose_*.flow_coefficient, in series with the valve paths of
+//                         their port (models/valve/series_orifice.h: path and hose are one orifice);
+//                         off: lossless lines. Lumping: the report's Fig. 11-12 draws each hose as a
+//                         volume then an orifice, i.e. a second node between valve and chamber. Here
+//                         the line's resistance sits at its valve end and its volume at the chamber
+//                         end (the other one-segment lumping of the same line). The node between
+//                         would add a mode of time constant V_h sqrt(dp_t) / (B_h K_h) ~ 35-70 us
+//                         (2-bar resistance between two volumes), far above any sensor bandwidth, that
+//                         bounded the explicit step at 7e-5 s; without it RK4 runs at the sample rate.
+//                         The valve-side pressure pA + q_A|q_A| / K_h^2 is not a state.
 //   internal_leakage      cylinder.internal_leakage across the piston.
-//   supply_pressure_drop  a supply line (orifice supply.flow_coefficient into a volume supply.volume,
-//                         supply.bulk_modulus) between the measured/constant pS and the valve's P port:
-//                         the valve sees supply.p, which falls with the drawn flow. Off: P = pS.
+//   supply_pressure_drop  the supply line's resistance supply.flow_coefficient between the measured or
+//                         constant pS and the valve's P port, in series with the P paths: the P port
+//                         sees pS - q_P|q_P| / K_s^2, which falls with the drawn flow. Off: P = pS. The
+//                         line's oil volume is lumped with pS: a 2-litre line at 1 GPa behind a 10-bar
+//                         resistance has a time constant of 0.27 ms, not resolved by 1 kHz data, and as
+//                         a node of its own it bounded the explicit step.
 // Not supported (no meaning for this circuit or not in the report): slew_rate_limit, valve_overlap
 // (the opening tables contain the measured overlap), cross_port_bleed, mount_compliance.
 //
@@ -94,7 +105,7 @@ namespace hydroid {
 
 class BoomSystem {
  public:
-  enum StateIndex { kSpool, kSpoolRate, kHoseA, kHoseB, kPA, kPB, kTheta, kOmega, kPade1, kPade2, kSupply, kStates };
+  enum StateIndex { kSpool, kSpoolRate, kPA, kPB, kTheta, kOmega, kPade1, kPade2, kStates };
   enum InputIndex { kInU, kInThetaRef, kInPS, kInPT };
   enum OutputIndex { kOutX, kOutY, kOutV, kOutF, kOutPA, kOutPB, kOutQA, kOutQB, kOutTheta, kOutOmega, kOutU, kOutputs };
 
@@ -125,7 +136,8 @@ class BoomSystem {
   struct Components {
     ValveDynamicsParams<T> valve_dynamics;
     DirectionalValveParams<T> valve;
-    HoseParams<T> hose_A, hose_B, supply;
+    HoseParams<T> hose_A, hose_B;
+    T supply_coefficient;  ///< K_s, supply line resistance
     DifferentialCylinderParams<T> cylinder;
     FrictionParams<T> friction;
     BoomMechanismParams<T> arm;
@@ -142,11 +154,9 @@ class BoomSystem {
     T u_command;      ///< command before delay (input u or controller output)
     T y, v;           ///< piston position and velocity
     T F_h, F_rod;     ///< hydraulic force; net force on the rod (hydraulic + end stop - friction)
-    T q_vA, q_vB;     ///< valve port flows into the hoses
+    T q_vA, q_vB;     ///< valve port flows into the hoses (= the chamber nodes' inflows)
     T q_P;            ///< valve supply flow
-    T q_hA, q_hB;     ///< hose outflows into the chambers (pressure_losses on)
     T q_L;            ///< internal leakage A -> B
-    T q_supply;       ///< supply line flow (supply_pressure_drop on)
     T lever;          ///< dL/dtheta
     T torque_sum;     ///< cylinder + gravity torque
   };
@@ -154,7 +164,7 @@ class BoomSystem {
   Evaluation<T> evaluate(const Components<T>& c, const T* s, const T& u_command, const T& spool, const T& p_S,
                          const T& p_T) const;
 
-  /// Equilibrium residuals r (4) for unknowns z = (pA, pB, third, p_supply) where third is v (open
+  /// Equilibrium residuals r (3) for unknowns z = (pA, pB, third) where third is v (open
   /// loop) or theta (closed loop); also fills the full state.
   template <typename T>
   void equilibrium(const Components<T>& c, const T* z, const T& command_or_ref, const T& p_S, const T& p_T,
@@ -177,7 +187,8 @@ namespace boom_detail {
 struct ParameterIndex {
   std::size_t wn, zeta, delay;
   std::array<std::size_t, 8> valve;     // nominal_flow_PA..BT, null_leakage_PA..BT
-  std::array<std::size_t, 3> hose_A, hose_B, supply;  // volume, bulk_modulus, flow_coefficient
+  std::array<std::size_t, 3> hose_A, hose_B;  // volume, bulk_modulus, flow_coefficient
+  std::size_t supply;                          // flow_coefficient
   std::array<std::size_t, 9> cylinder;  // area_A .. end_stop_damping
   std::array<std::size_t, 4> friction;  // static, coulomb, stribeck velocity, viscous
   std::array<std::size_t, 9> arm;       // boom_point_x .. cylinder_min_length
@@ -217,15 +228,12 @@ inline const SystemDeclaration& BoomSystem::declaration() {
     d.states = {
         {"x", "1", 1.0, "valve spool position, normalised"},
         {"valve.v", "1/s", 40.0, "valve lag state (spool velocity when unconstrained)"},
-        {"hose_A.p", "Pa", 1e7, "hose A pressure, valve side"},
-        {"hose_B.p", "Pa", 1e7, "hose B pressure, valve side"},
-        {"pA", "Pa", 1e7, "cylinder chamber A pressure"},
-        {"pB", "Pa", 1e7, "cylinder chamber B pressure"},
+        {"pA", "Pa", 1e7, "cylinder chamber A pressure (and hose A's oil)"},
+        {"pB", "Pa", 1e7, "cylinder chamber B pressure (and hose B's oil)"},
         {"theta", "rad", 1.0, "arm joint angle"},
         {"omega", "rad/s", 1.0, "arm joint rate"},
         {"delay.z1", "1", 1.0, "Pade delay state (closed loop with transport_delay)"},
         {"delay.z2", "1/s", 100.0, "Pade delay state rate"},
-        {"supply.p", "Pa", 1e7, "supply pressure at the valve P port (supply_pressure_drop)"},
     };
     d.inputs = {{"u", "1", "valve command, normalised to [-1, 1] (open loop)"},
                 {"theta_ref", "rad", "joint angle reference (closed loop)"},
@@ -255,12 +263,8 @@ inline const SystemDeclaration& BoomSystem::declaration() {
     P.push_back(renamed(kPControllerParameterTable[0], "controller.proportional_gain"));
     P.push_back({"arm.initial_angle", "theta_0", "rad", -50.0 * M_PI / 180.0, -M_PI, M_PI, 1.0,
                  "report step references (-50 deg)", "joint angle at t0 in open loop (closed loop: near theta_ref)"});
-    P.push_back({"supply.volume", "V_s", "m^3", 2.0e-3, 1e-6, 1e-1, 2e-3, "assumed (supply line and valve block)",
-                 "oil volume between supply and valve P port"});
-    P.push_back({"supply.bulk_modulus", "B_s", "Pa", 1.0e9, 1e7, 2.5e9, 1e9, "assumed",
-                 "effective bulk modulus of the supply line"});
     P.push_back({"supply.flow_coefficient", "K_s", "m^3/(s Pa^0.5)", 1.667e-6, 1e-9, 1e-3, 1.667e-6,
-                 "assumed (10 bar at 100 L/min)", "supply line resistance, q = K_s sqrt(pS - p)"});
+                 "assumed (10 bar at 100 L/min)", "supply line resistance, q = K_s sqrt(pS - p_P)"});
     d.effects = {
         {Effect::transport_delay, {"valve.delay"}, "u(t - D) open loop; 2nd-order Pade in closed loop"},
         {Effect::valve_null_leakage,
@@ -273,10 +277,10 @@ inline const SystemDeclaration& BoomSystem::declaration() {
         {Effect::hose_compliance, {"hose_A.bulk_modulus", "hose_B.bulk_modulus"},
          "effective hose bulk modulus (off: rigid pipes, oil modulus)"},
         {Effect::pressure_losses, {"hose_A.flow_coefficient", "hose_B.flow_coefficient"},
-         "hose orifices between hose volume and chamber (off: one lossless node)"},
+         "hose orifices in series with the valve paths of their port (off: lossless lines)"},
         {Effect::internal_leakage, {"cylinder.internal_leakage"}, "C_L (pA - pB) across the piston"},
-        {Effect::supply_pressure_drop, {"supply.volume", "supply.bulk_modulus", "supply.flow_coefficient"},
-         "supply line orifice and volume between pS and the valve P port"},
+        {Effect::supply_pressure_drop, {"supply.flow_coefficient"},
+         "supply line resistance between pS and the valve P port, in series with the P paths"},
     };
     d.modes = {{"open_loop", {"u", "pS", "pT"}, "valve command u given"},
                {"closed_loop", {"theta_ref", "pS", "pT"}, "P controller on theta, theta_ref given"}};
@@ -298,7 +302,7 @@ inline const boom_detail::ParameterIndex& boom_detail::parameter_index() {
       ix.hose_A[i] = at(std::string("hose_A.") + kHoseParameterTable[i].name);
       ix.hose_B[i] = at(std::string("hose_B.") + kHoseParameterTable[i].name);
     }
-    ix.supply = {at("supply.volume"), at("supply.bulk_modulus"), at("supply.flow_coefficient")};
+    ix.supply = at("supply.flow_coefficient");
     for (std::size_t i = 0; i < 9; ++i) {
       ix.cylinder[i] = at(std::string("cylinder.") + kDifferentialCylinderParameterTable[i].name);
       ix.arm[i] = at(std::string("arm.") + kBoomMechanismParameterTable[i].name);
@@ -355,10 +359,7 @@ BoomSystem::Components<T> BoomSystem::components(const T* p) const {
   };
   c.hose_A = hose(ix.hose_A);
   c.hose_B = hose(ix.hose_B);
-  c.supply = default_hose_params<T>();
-  c.supply.volume = p[ix.supply[0]];
-  c.supply.bulk_modulus = p[ix.supply[1]];
-  c.supply.flow_coefficient = p[ix.supply[2]];
+  c.supply_coefficient = p[ix.supply];
   // Friction terms switched off by their effects (see header): Coulomb off -> Fc = 0; Stribeck off ->
   // Fs = Fc (no drop); viscous off -> b = 0.
   c.friction = default_friction_params<T>();
@@ -392,17 +393,17 @@ BoomSystem::Evaluation<T> BoomSystem::evaluate(const Components<T>& c, const T* 
   e.y = k.position;
   e.v = k.velocity;
   e.lever = k.lever;
-  const bool supply_drop = effects_.has(Effect::supply_pressure_drop);
-  const T p_P = supply_drop ? s[kSupply] : p_S;
+  PortRestrictions<T> lines;
+  if (effects_.has(Effect::pressure_losses)) {
+    lines.A = c.hose_A.flow_coefficient;
+    lines.B = c.hose_B.flow_coefficient;
+  }
+  if (effects_.has(Effect::supply_pressure_drop)) lines.P = c.supply_coefficient;
   const DirectionalValveFlows<T> f =
-      directional_valve_flows(spool, p_P, p_T, s[kHoseA], s[kHoseB], c.valve, report_opening_tables(), valve_effects_);
+      directional_valve_flows(spool, p_S, p_T, s[kPA], s[kPB], c.valve, lines, report_opening_tables(), valve_effects_);
   e.q_vA = f.q_A;
   e.q_vB = f.q_B;
   e.q_P = f.q_P;
-  e.q_supply = supply_drop ? hose_outflow(p_S, s[kSupply], c.supply) : f.q_P;
-  const bool losses = effects_.has(Effect::pressure_losses);
-  e.q_hA = losses ? hose_outflow(s[kHoseA], s[kPA], c.hose_A) : f.q_A;
-  e.q_hB = losses ? hose_outflow(s[kHoseB], s[kPB], c.hose_B) : f.q_B;
   e.q_L = internal_leakage_flow(s[kPA], s[kPB], c.cylinder, cylinder_effects_);
   e.F_h = hydraulic_force(s[kPA], s[kPB], c.cylinder);
   e.F_rod = e.F_h + end_stop_force(e.y, e.v, c.cylinder) - friction_force(e.v, c.friction);
@@ -445,27 +446,13 @@ void BoomSystem::derivatives(T t, const T* s, const T* p, const InputSource<T>& 
 
   const Evaluation<T> e = evaluate(c, s, u_command, s[kSpool], p_S, p_T);
 
-  // Supply line.
-  ds[kSupply] = effects_.has(Effect::supply_pressure_drop) ? hose_pressure_rate(e.q_supply, e.q_P, c.supply) : T(0.0);
 
-  // Hoses and chambers.
+  // Chamber nodes: capacitance V/B of the chamber plus V_h/B_h of its hose (report eq. of continuity).
   const ChamberVolumes<T> vol = chamber_volumes(e.y, c.cylinder);
-  if (effects_.has(Effect::pressure_losses)) {
-    ds[kHoseA] = hose_pressure_rate(e.q_vA, e.q_hA, c.hose_A);
-    ds[kHoseB] = hose_pressure_rate(e.q_vB, e.q_hB, c.hose_B);
-    const ChamberPressureRates<T> r =
-        chamber_pressure_rates(e.y, e.v, s[kPA], s[kPB], e.q_hA, e.q_hB, c.cylinder, cylinder_effects_);
-    ds[kPA] = r.dp_A;
-    ds[kPB] = r.dp_B;
-  } else {
-    // One node per line: capacitance V/B of the chamber plus V_h/B_h of the hose.
-    const T C_A = vol.V_A / c.cylinder.bulk_modulus + c.hose_A.volume / c.hose_A.bulk_modulus;
-    const T C_B = vol.V_B / c.cylinder.bulk_modulus + c.hose_B.volume / c.hose_B.bulk_modulus;
-    ds[kPA] = (e.q_vA - c.cylinder.area_A * e.v - e.q_L) / C_A;
-    ds[kPB] = (e.q_vB + c.cylinder.area_B * e.v + e.q_L) / C_B;
-    ds[kHoseA] = ds[kPA];
-    ds[kHoseB] = ds[kPB];
-  }
+  const T C_A = vol.V_A / c.cylinder.bulk_modulus + c.hose_A.volume / c.hose_A.bulk_modulus;
+  const T C_B = vol.V_B / c.cylinder.bulk_modulus + c.hose_B.volume / c.hose_B.bulk_modulus;
+  ds[kPA] = (e.q_vA - c.cylinder.area_A * e.v - e.q_L) / C_A;
+  ds[kPB] = (e.q_vB + c.cylinder.area_B * e.v + e.q_L) / C_B;
 
   // Arm.
   ds[kTheta] = s[kOmega];
@@ -493,7 +480,7 @@ void BoomSystem::outputs(T t, const T* s, const T* p, const InputSource<T>& in, 
 template <typename T>
 void BoomSystem::equilibrium(const Components<T>& c, const T* z, const T& command_or_ref, const T& p_S, const T& p_T,
                              T* r, T* s) const {
-  // Unknowns z = (pA, pB, v or theta, p_supply). Builds the state and the residuals.
+  // Unknowns z = (pA, pB, v or theta). Builds the state and the residuals.
   for (int i = 0; i < kStates; ++i) s[i] = T(0.0);
   s[kPA] = z[0];
   s[kPB] = z[1];
@@ -513,29 +500,18 @@ void BoomSystem::equilibrium(const Components<T>& c, const T* z, const T& comman
   s[kSpoolRate] = T(0.0);
   s[kPade1] = u_command;  // Pade at rest: z1 = u, z2 = 0 (output = u)
   s[kPade2] = T(0.0);
-  const bool supply_drop = effects_.has(Effect::supply_pressure_drop);
-  s[kSupply] = supply_drop ? z[3] : p_S;
 
   // Flows into the chambers that keep dp/dt = 0: A_A v + q_L into A, -(A_B v + q_L) into B.
   const CylinderKinematics<T> k = cylinder_kinematics(s[kTheta], s[kOmega], c.arm);
   const T q_L = internal_leakage_flow(s[kPA], s[kPB], c.cylinder, cylinder_effects_);
   const T q_cA = c.cylinder.area_A * k.velocity + q_L;
   const T q_cB = -(c.cylinder.area_B * k.velocity + q_L);
-  if (effects_.has(Effect::pressure_losses)) {
-    s[kHoseA] = s[kPA] + hose_pressure_drop(q_cA, c.hose_A);
-    s[kHoseB] = s[kPB] + hose_pressure_drop(q_cB, c.hose_B);
-  } else {
-    s[kHoseA] = s[kPA];
-    s[kHoseB] = s[kPB];
-  }
   const Evaluation<T> e = evaluate(c, s, u_command, spool, p_S, p_T);
   const double q_scale = 1e-4;    // [m^3/s] typical valve flow
   const double tau_scale = 1e4;   // [N m] typical joint torque
-  const double p_scale = 1e6;     // [Pa]
   r[0] = (e.q_vA - q_cA) / T(q_scale);
   r[1] = (e.q_vB - q_cB) / T(q_scale);
   r[2] = e.torque_sum / T(tau_scale);
-  r[3] = supply_drop ? T((e.q_supply - e.q_P) / T(q_scale)) : T((z[3] - p_S) / T(p_scale));
 }
 
 template <typename T>
@@ -552,23 +528,23 @@ void BoomSystem::initial_state(T t0, const T* params, const InputSource<T>& inpu
   const Components<double> cd = components(pd.data());
   const double pSd = scalar_value(p_S), pTd = scalar_value(p_T), cmd = scalar_value(command_or_ref);
   double sd[kStates];
-  auto residual = [&](const Eigen::Vector4d& z) {
-    double r[4];
+  auto residual = [&](const Eigen::Vector3d& z) {
+    double r[3];
     equilibrium(cd, z.data(), cmd, pSd, pTd, r, sd);
-    return Eigen::Vector4d(r[0], r[1], r[2], r[3]);
+    return Eigen::Vector3d(r[0], r[1], r[2]);
   };
   // Start: both chambers at the null-leakage bridge pressure ~ pT + (pS - pT)/5, at rest.
   const double p_bridge = pTd + 0.2 * (pSd - pTd);
-  Eigen::Vector4d z(p_bridge, p_bridge, closed_loop_ ? cmd : 0.0, pSd);
-  // Unknowns are scaled (Pa, m/s or rad, Pa). Where the equilibrium is not unique (a tight valve
+  Eigen::Vector3d z(p_bridge, p_bridge, closed_loop_ ? cmd : 0.0);
+  // Unknowns are scaled (Pa, Pa, m/s or rad). Where the equilibrium is not unique (a tight valve
   // without internal leakage leaves pA, pB free along pA A_A - pB A_B = const) the step leaves the
   // free direction alone.
-  const Eigen::Vector4d z_scale(1e6, 1e6, closed_loop_ ? 1e-2 : 1e-3, 1e6);
-  const Eigen::Vector4d fd_step(1.0, 1.0, closed_loop_ ? 1e-7 : 1e-8, 1.0);
-  auto scaled_jacobian = [&](const Eigen::Vector4d& at) {
-    Eigen::Matrix4d J;
-    for (int j = 0; j < 4; ++j) {
-      Eigen::Vector4d zp = at, zm = at;
+  const Eigen::Vector3d z_scale(1e6, 1e6, closed_loop_ ? 1e-2 : 1e-3);
+  const Eigen::Vector3d fd_step(1.0, 1.0, closed_loop_ ? 1e-7 : 1e-8);
+  auto scaled_jacobian = [&](const Eigen::Vector3d& at) {
+    Eigen::Matrix3d J;
+    for (int j = 0; j < 3; ++j) {
+      Eigen::Vector3d zp = at, zm = at;
       zp[j] += fd_step[j];
       zm[j] -= fd_step[j];
       J.col(j) = (residual(zp) - residual(zm)) / (2.0 * fd_step[j]) * z_scale[j];
@@ -578,20 +554,20 @@ void BoomSystem::initial_state(T t0, const T* params, const InputSource<T>& inpu
   // G = diag(z_scale) pinv(J_s): the Newton step is dz = -G r. The pseudo-inverse (complete orthogonal
   // decomposition, pivots below 1e-12 of the largest dropped) is the exact inverse for a regular J_s
   // and leaves the free direction of a non-unique equilibrium untouched.
-  auto step_matrix = [&](const Eigen::Vector4d& at) {
-    Eigen::CompleteOrthogonalDecomposition<Eigen::Matrix4d> cod(scaled_jacobian(at));
+  auto step_matrix = [&](const Eigen::Vector3d& at) {
+    Eigen::CompleteOrthogonalDecomposition<Eigen::Matrix3d> cod(scaled_jacobian(at));
     cod.setThreshold(1e-12);
-    const Eigen::Matrix4d G = z_scale.asDiagonal() * cod.pseudoInverse();
+    const Eigen::Matrix3d G = z_scale.asDiagonal() * cod.pseudoInverse();
     return G;
   };
-  Eigen::Vector4d r = residual(z);
+  Eigen::Vector3d r = residual(z);
   for (int it = 0; it < 100 && r.norm() > 1e-13; ++it) {
-    const Eigen::Vector4d dz = -step_matrix(z) * r;
+    const Eigen::Vector3d dz = -step_matrix(z) * r;
     double lambda = 1.0;
     bool improved = false;
     for (int ls = 0; ls < 30 && !improved; ++ls, lambda *= 0.5) {
-      const Eigen::Vector4d trial = z + lambda * dz;
-      const Eigen::Vector4d rt = residual(trial);
+      const Eigen::Vector3d trial = z + lambda * dz;
+      const Eigen::Vector3d rt = residual(trial);
       if (rt.allFinite() && rt.norm() < (1.0 - 1e-4 * lambda) * r.norm()) {
         z = trial;
         r = rt;
@@ -603,17 +579,17 @@ void BoomSystem::initial_state(T t0, const T* params, const InputSource<T>& inpu
 
   // 2. One Newton correction in T at the converged point: z_T = z - G r_T(z). Its value is z (r = 0);
   //    its derivative is -J^-1 dr/dparams, the implicit-function derivative of the equilibrium.
-  const Eigen::Matrix4d G = step_matrix(z);
-  T zt[4] = {T(z[0]), T(z[1]), T(z[2]), T(z[3])};
-  T rt[4];
+  const Eigen::Matrix3d G = step_matrix(z);
+  T zt[3] = {T(z[0]), T(z[1]), T(z[2])};
+  T rt[3];
   T scratch[kStates];
   equilibrium(c, zt, command_or_ref, p_S, p_T, rt, scratch);
-  T zc[4];
-  for (int i = 0; i < 4; ++i) {
+  T zc[3];
+  for (int i = 0; i < 3; ++i) {
     zc[i] = zt[i];
-    for (int j = 0; j < 4; ++j) zc[i] -= T(G(i, j)) * rt[j];
+    for (int j = 0; j < 3; ++j) zc[i] -= T(G(i, j)) * rt[j];
   }
-  T rc[4];
+  T rc[3];
   equilibrium(c, zc, command_or_ref, p_S, p_T, rc, state);
 }
 

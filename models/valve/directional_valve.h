@@ -51,10 +51,12 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include "models/core/parameter_info.h"
 #include "models/numerics/smooth.h"
 #include "models/valve/opening_table.h"
+#include "models/valve/series_orifice.h"
 #include "models/valve/valve_dynamics.h"
 
 namespace hydroid {
@@ -163,6 +165,24 @@ DirectionalValveFlows<T> directional_valve_flows(const T& x, const T& p_S, const
                                                  const DirectionalValveTables& tables = report_opening_tables(),
                                                  const DirectionalValveEffects& effects = {});
 
+/// Line restrictions in series with ports A, B (the boom's hoses) and P (its supply line)
+/// [m^3/(s Pa^0.5)]; an empty one is a lossless line.
+template <typename T>
+struct PortRestrictions {
+  std::optional<T> A, B, P;
+};
+
+/// As above with line restrictions in series with the ports; p_S, p_A, p_B are then the pressures
+/// beyond them (supply, chambers). Each path and the restrictions of its ports form one orifice
+/// (series_orifice.h), regularised once. Exact when one path per restriction conducts; when two do
+/// (null leakage at x ~ 0) each gets its own copy of the restriction, an error of (K_path / K_line)^2
+/// relative on the smaller path's flow (~1e-6 for the report's leakage openings).
+template <typename T>
+DirectionalValveFlows<T> directional_valve_flows(const T& x, const T& p_S, const T& p_T, const T& p_A, const T& p_B,
+                                                 const DirectionalValveParams<T>& p, const PortRestrictions<T>& lines,
+                                                 const DirectionalValveTables& tables = report_opening_tables(),
+                                                 const DirectionalValveEffects& effects = {});
+
 // ----------------------------------------------------------------------------------------------
 // Implementation
 // ----------------------------------------------------------------------------------------------
@@ -248,12 +268,31 @@ DirectionalValveFlows<T> directional_valve_flows(const T& x, const T& p_S, const
                                                  const DirectionalValveParams<T>& p,
                                                  const DirectionalValveTables& tables,
                                                  const DirectionalValveEffects& effects) {
+  return directional_valve_flows(x, p_S, p_T, p_A, p_B, p, PortRestrictions<T>{}, tables, effects);
+}
+
+template <typename T>
+DirectionalValveFlows<T> directional_valve_flows(const T& x, const T& p_S, const T& p_T, const T& p_A, const T& p_B,
+                                                 const DirectionalValveParams<T>& p, const PortRestrictions<T>& lines,
+                                                 const DirectionalValveTables& tables,
+                                                 const DirectionalValveEffects& effects) {
+  using std::sqrt;
   const ValveOpenings<T> o = valve_openings(x, p, tables, effects);
+  // Path Qn o ssqrt(dp) / sqrt(dpn), or with restrictions: (Qn o / sqrt(dpn)) in series with each.
+  auto path = [&](const T& nominal_flow, const T& opening, const std::optional<T>& port,
+                  const std::optional<T>& supply, const T& dp) {
+    if (!port && !supply) return valve_path_flow(nominal_flow, opening, dp, p);
+    T K = nominal_flow * opening / T(sqrt(p.nominal_pressure_difference));
+    if (supply) K = series_coefficient(K, *supply);
+    if (port) K = series_coefficient(K, *port);
+    return T(K * signed_sqrt(dp, p.laminar_transition_pressure));
+  };
+  const std::optional<T> none;
   DirectionalValveFlows<T> f;
-  f.Q_PA = valve_path_flow(p.nominal_flow_PA, o.PA, T(p_S - p_A), p);
-  f.Q_PB = valve_path_flow(p.nominal_flow_PB, o.PB, T(p_S - p_B), p);
-  f.Q_AT = valve_path_flow(p.nominal_flow_AT, o.AT, T(p_A - p_T), p);
-  f.Q_BT = valve_path_flow(p.nominal_flow_BT, o.BT, T(p_B - p_T), p);
+  f.Q_PA = path(p.nominal_flow_PA, o.PA, lines.A, lines.P, T(p_S - p_A));
+  f.Q_PB = path(p.nominal_flow_PB, o.PB, lines.B, lines.P, T(p_S - p_B));
+  f.Q_AT = path(p.nominal_flow_AT, o.AT, lines.A, none, T(p_A - p_T));
+  f.Q_BT = path(p.nominal_flow_BT, o.BT, lines.B, none, T(p_B - p_T));
   f.q_A = f.Q_PA - f.Q_AT;
   f.q_B = f.Q_PB - f.Q_BT;
   f.q_P = f.Q_PA + f.Q_PB;

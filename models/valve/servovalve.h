@@ -35,12 +35,8 @@
 //   Pressure losses (paper eqs. (14)-(15)), 1/Kl^2 = 1/Kb^2 + 1/Kf^2:
 //       pv1 - p1 = sgn(q1) q1^2 / Kl^2,     p2 - pv2 = sgn(q2) q2^2 / Kl^2
 //
-//   Series solution (closed form). Claim: a turbulent orifice K1 in series with a turbulent orifice
-//   K2 carrying the same flow q is itself a turbulent orifice Ks = (1/K1^2 + 1/K2^2)^(-1/2).
-//   Proof: each law reads dp_i = q |q| / K_i^2 (the inverse of q = K_i phi(dp_i), since
-//   phi(dp) |phi(dp)| = dp). The drops add: dp = dp_1 + dp_2 = q |q| (1/K1^2 + 1/K2^2). The map
-//   q -> q|q| is strictly increasing and onto, so q = phi(dp) / sqrt(1/K1^2 + 1/K2^2) is its unique
-//   solution. With K1 = Kv a (land) and K2 = Kl (eq. 14):
+//   Series solution (closed form, models/valve/series_orifice.h): each open land Kv a in series with
+//   the loss restriction Kl is one orifice (1/(Kv a)^2 + 1/Kl^2)^(-1/2):
 //       q = sgn(dp) sqrt( |dp| / (1/(Kv a)^2 + 1/Kb^2 + 1/Kf^2) ),
 //       Ks(a) = Kv a Kl / sqrt((Kv a)^2 + Kl^2)        (the form used: finite and -> Kv a as a -> 0).
 //   Hence, per port, with each open path in series with the loss restriction:
@@ -69,6 +65,7 @@
 
 #include "models/core/parameter_info.h"
 #include "models/numerics/smooth.h"
+#include "models/valve/series_orifice.h"
 
 namespace hydroid {
 
@@ -124,11 +121,6 @@ ServovalveParams<T> servovalve_defaults();
 template <typename T>
 T overlap_opening(const T& x, const T& L);
 
-/// Flow coefficient of two turbulent orifices in series: (1/K1^2 + 1/K2^2)^(-1/2), written as
-/// K1 K2 / sqrt(K1^2 + K2^2) (finite for K1 -> 0). K1, K2 >= 0, not both 0.
-template <typename T>
-T series_coefficient(const T& K1, const T& K2);
-
 /// Combined valve-body + manifold coefficient Kl = (1/Kb^2 + 1/Kf^2)^(-1/2) of eqs. (14)-(15).
 template <typename T>
 T loss_coefficient(const ServovalveParams<T>& p);
@@ -173,21 +165,13 @@ T overlap_opening(const T& x, const T& L) {
 }
 
 template <typename T>
-T series_coefficient(const T& K1, const T& K2) {
-  using std::sqrt;
-  return K1 * K2 / sqrt(K1 * K1 + K2 * K2);
-}
-
-template <typename T>
 T loss_coefficient(const ServovalveParams<T>& p) {
   return series_coefficient(p.valve_body_coefficient, p.manifold_coefficient);
 }
 
 template <typename T>
 T loss_pressure_drop(const T& q, const ServovalveParams<T>& p) {
-  using std::abs;
-  const T Kl = loss_coefficient(p);
-  return q * abs(q) / (Kl * Kl);  // q|q| = sgn(q) q^2, C^1 at q = 0
+  return orifice_pressure_drop(q, loss_coefficient(p));
 }
 
 template <typename T>

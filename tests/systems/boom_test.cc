@@ -165,7 +165,7 @@ TEST(Boom, NaiveStartHasTransient) {
   double naive[BoomSystem::kStates];
   std::copy(x0, x0 + BoomSystem::kStates, naive);
   naive[BoomSystem::kTheta] = -50.0 * kDeg;
-  for (int i : {BoomSystem::kPA, BoomSystem::kPB, BoomSystem::kHoseA, BoomSystem::kHoseB}) naive[i] = 4e6;
+  for (int i : {BoomSystem::kPA, BoomSystem::kPB}) naive[i] = 4e6;
   EXPECT_GT(sys.equilibrium_residual(naive, p.data(), in, 0.0), 1.0);
   Rk4Options options;
   options.max_step = 1e-4;
@@ -242,28 +242,44 @@ TEST(Boom, EffectsChangeWhatTheyShould) {
   EXPECT_GT(std::abs(x_on[BoomSystem::kOmega]), 1e-5);
   EXPECT_LT(std::abs(x_off[BoomSystem::kOmega]), 1e-12);
 
-  // During a fast motion: pressure losses make hose and chamber pressures differ by the hose drop;
-  // the supply line makes the P-port pressure fall below pS.
+  // During a fast motion: the drops of valve path and hose add (series orifices, pressure_losses):
+  // the valve alone, at the valve-side pressure pA + q|q|/K_h^2 that the hose drop implies, passes
+  // the same flow q. The supply line's drop q_P|q_P|/K_s^2 comes before it (q_P ~ qA: the P->B
+  // path is at its null leakage).
   const std::vector<double> tm = time_grid(0.6, 1e-3);
   std::vector<double> command(tm.size(), 1.0);
   command[0] = 0.0;
   const InputTable move = make_inputs(tm, command, {0.0});
   const Trajectory<double> out = run(BoomSystem(all_effects(), "open_loop"), p, move, tm);
   const std::size_t k = out.samples() - 1;
-  const double pA = out.state(k, BoomSystem::kPA), hA = out.state(k, BoomSystem::kHoseA);
   const double q = out.output(k, output("qA"));
   ASSERT_GT(q, 1e-3);  // > 60 L/min
-  HoseParams<double> hose = default_hose_params<double>();
-  hose.flow_coefficient = p[param("hose_A.flow_coefficient")];
-  // Near steady flow, the drop carries the flow (the hose outflow differs from qA by the compressibility
-  // term V_h/B_h dp/dt, a few % during this acceleration).
-  EXPECT_NEAR(hA - pA, hose_pressure_drop(q, hose), 0.1 * hose_pressure_drop(q, hose));
-  EXPECT_LT(out.state(k, BoomSystem::kSupply), 20e6 - 1e5);
+  const double K_hose_A = p[param("hose_A.flow_coefficient")], K_hose_B = p[param("hose_B.flow_coefficient")];
+  const double K_supply = p[param("supply.flow_coefficient")];
+  const double qB = out.output(k, output("qB"));
+  const double valve_side_A = out.state(k, BoomSystem::kPA) + q * std::abs(q) / (K_hose_A * K_hose_A);
+  const double valve_side_B = out.state(k, BoomSystem::kPB) + qB * std::abs(qB) / (K_hose_B * K_hose_B);
+  EXPECT_GT(valve_side_A - out.state(k, BoomSystem::kPA), 1e5);  // > 1 bar hose drop at > 60 L/min
+  DirectionalValveParams<double> valve = default_directional_valve_params<double>();
+  valve.nominal_flow_PA = p[param("valve.nominal_flow_PA")];
+  valve.nominal_flow_PB = p[param("valve.nominal_flow_PB")];
+  valve.nominal_flow_AT = p[param("valve.nominal_flow_AT")];
+  valve.nominal_flow_BT = p[param("valve.nominal_flow_BT")];
+  valve.null_leakage_PA = p[param("valve.null_leakage_PA")];
+  valve.null_leakage_PB = p[param("valve.null_leakage_PB")];
+  valve.null_leakage_AT = p[param("valve.null_leakage_AT")];
+  valve.null_leakage_BT = p[param("valve.null_leakage_BT")];
+  const DirectionalValveFlows<double> alone =
+      directional_valve_flows(out.state(k, BoomSystem::kSpool), 20e6 - q * q / (K_supply * K_supply), 0.0, valve_side_A,
+                              valve_side_B, valve);
+  // Equal up to the regularisation, applied once to the series path and once to the valve alone
+  // (relative 0.25 (dp_t/dp)^2 with dp_t = 0.1 bar and dp > 5 bar: < 1e-4), and the null-leakage
+  // path A->T in parallel (its own copy of the hose restriction: ~1e-6).
+  EXPECT_NEAR(alone.q_A, q, 1e-3 * q);
+  EXPECT_GT(q * q / (K_supply * K_supply), 1e5);  // > 1 bar supply line drop
   EffectSet lossless = all_effects();
   lossless.set(Effect::pressure_losses, false).set(Effect::supply_pressure_drop, false);
   const Trajectory<double> ideal = run(BoomSystem(lossless, "open_loop"), p, move, tm);
-  EXPECT_EQ(ideal.state(k, BoomSystem::kHoseA), ideal.state(k, BoomSystem::kPA));
-  EXPECT_EQ(ideal.state(k, BoomSystem::kSupply), 20e6);
   // Without losses the arm moves faster.
   EXPECT_GT(ideal.output(k, output("v")), out.output(k, output("v")));
 }
@@ -344,7 +360,7 @@ TEST(Boom, DerivativesMatchFiniteDifferencesInMotion) {
       std::vector<T> s(s0.begin(), s0.end());
       std::vector<T> p(base.begin(), base.end());
       s[BoomSystem::kSpool] = x[0];
-      s[BoomSystem::kHoseA] = x[1];
+      p[param("supply.flow_coefficient")] = x[1];
       s[BoomSystem::kPA] = x[2];
       s[BoomSystem::kPB] = x[3];
       s[BoomSystem::kTheta] = x[4];
@@ -356,10 +372,13 @@ TEST(Boom, DerivativesMatchFiniteDifferencesInMotion) {
       sys.derivatives(T(0.3), s.data(), p.data(), source, ds);
       for (int i = 0; i < BoomSystem::kStates; ++i) out[i] = ds[i] / T(BoomSystem::declaration().states[i].scale);
     };
-    const std::array<double, 8> x{s0[BoomSystem::kSpool], s0[BoomSystem::kHoseA], s0[BoomSystem::kPA],
+    const std::array<double, 8> x{s0[BoomSystem::kSpool], base[param("supply.flow_coefficient")], s0[BoomSystem::kPA],
                                   s0[BoomSystem::kPB],    s0[BoomSystem::kTheta], s0[BoomSystem::kOmega],
                                   base[param("friction.static_force")], base[param("valve.delay")]};
-    const std::array<double, 8> scale{1e-2, 1e4, 1e4, 1e4, 1e-3, 1e-2, 1e3, 1e-3};
+    // theta's scale 3e-2 rad (FD step 3e-8 rad). The end stop's smooth_positive(-x) = (-x + sqrt(x^2 +
+    // w^2)) / 2 cancels to ~eps x, times the stop stiffness 1e9 N/m: force noise ~1e-7 N, i.e. ~1e-11
+    // in domega/dt, which at a 1e-8 rad step is 1e-4 of the derivative; at 1e-7 rad the truncation is.
+    const std::array<double, 8> scale{1e-2, 1e-6, 1e4, 1e4, 3e-2, 1e-2, 1e3, 1e-3};
     hydroid::testing::expect_derivatives_match<8>(f, x, scale, BoomSystem::kStates, closed ? "closed" : "open");
   }
 }
