@@ -116,6 +116,33 @@ inline std::function<double(double)> validation_input(double amplitude, double d
   };
 }
 
+/// Raised-cosine ramp from 0 (t <= 0) to 1 (t >= rise): C^1, so the reference's fine input grid and
+/// the fit's interpolation of the samples agree when `rise` spans several samples.
+inline double smooth_ramp(double t, double rise) {
+  if (t <= 0.0) return 0.0;
+  if (t >= rise) return 1.0;
+  return 0.5 * (1.0 - std::cos(M_PI * t / rise));
+}
+
+/// Doublets of command steps on top of `base`: at t0 + k period a step to +h_k for `width`, to -h_k
+/// for `width`, back to 0 (no net flow, so the piston returns), edges `rise` long; h_k cycles
+/// through `heights` (several sizes: a slew limit lags a large step more than a small one, a
+/// transport delay lags both alike).
+inline std::function<double(double)> with_doublets(std::function<double(double)> base, std::vector<double> heights,
+                                                   double t0, double period, double width, double rise) {
+  return [=](double t) {
+    double u = base(t);
+    for (std::size_t k = 0;; ++k) {
+      const double start = t0 + static_cast<double>(k) * period;
+      if (start > t) break;
+      const double h = heights[k % heights.size()];
+      u += h * (smooth_ramp(t - start, rise) - 2.0 * smooth_ramp(t - start - width, rise) +
+                smooth_ramp(t - start - 2.0 * width, rise));
+    }
+    return u;
+  };
+}
+
 /// One case: system parameters with the hidden effects' parameters set, experiments and setup.
 struct Case {
   std::string name;
@@ -162,10 +189,12 @@ inline void match_signals(const std::vector<Noise>& noise, system_fit::SystemFit
   setup->solver.max_iterations = 40;
 }
 
-/// An actuator case: `hidden` effects on with parameters `truth` (others at the table defaults).
-/// Baseline: no effects; free valve.flow_coefficient and cylinder.bulk_modulus.
+/// An actuator case on given commands: `hidden` effects on with parameters `truth` (others at the
+/// table defaults). Baseline: no effects; free valve.flow_coefficient and cylinder.bulk_modulus.
 inline Case actuator_case(const std::string& name, const std::vector<Effect>& hidden,
-                          const std::map<std::string, double>& truth, double duration, double rate, std::uint64_t seed) {
+                          const std::map<std::string, double>& truth, double duration, double rate, std::uint64_t seed,
+                          const std::function<double(double)>& estimation_command,
+                          const std::function<double(double)>& validation_command) {
   Case c{name, hidden, truth, {}};
   // The truth differs from the baseline's start in the free parameters too.
   const std::vector<double> p = case_parameters(
@@ -174,13 +203,22 @@ inline Case actuator_case(const std::string& name, const std::vector<Effect>& hi
   const std::vector<Noise> noise{{"y", 1e-5}, {"pA", 2e4}, {"pB", 2e4}};
   c.setup.options.system = "actuator";
   c.setup.estimation.push_back(
-      synthesize(truth_system, p, estimation_input(0.025), duration, rate, noise, seed, name + "/estimation"));
+      synthesize(truth_system, p, estimation_command, duration, rate, noise, seed, name + "/estimation"));
   c.setup.validation.push_back(
-      synthesize(truth_system, p, validation_input(0.03, duration), duration, rate, noise, seed + 1, name + "/validation"));
+      synthesize(truth_system, p, validation_command, duration, rate, noise, seed + 1, name + "/validation"));
   c.setup.parameters = {free_parameter("valve.flow_coefficient", 4.0e-6, 2e-6, 8e-6),
                         free_parameter("cylinder.bulk_modulus", 1.4e9, 0.7e9, 2.5e9)};
   match_signals(noise, &c.setup);
   return c;
+}
+
+/// The actuator case on the standard commands (estimation_input(0.025), validation_input(0.03)),
+/// both scaled by `input_scale` (1: the estimation multisine peaks at ~0.07, y moves ~19 mm).
+inline Case actuator_case(const std::string& name, const std::vector<Effect>& hidden,
+                          const std::map<std::string, double>& truth, double duration, double rate, std::uint64_t seed,
+                          double input_scale = 1.0) {
+  return actuator_case(name, hidden, truth, duration, rate, seed, estimation_input(0.025 * input_scale),
+                       validation_input(0.03 * input_scale, duration));
 }
 
 /// A boom case (open loop, measured pS = 200 bar, pT = 2 bar): `hidden` effects on with
