@@ -41,7 +41,9 @@ inline DiagnosisResult run_case(const Case& c, int max_accepted) {
   return r;
 }
 
-inline void expect_found(const Case& c, const DiagnosisResult& r, double tolerance) {
+/// The checks of expect_found without the parameter values (for effects whose parameters are only
+/// identifiable in combination: the caller asserts the combination).
+inline void expect_found_effect(const Case& c, const DiagnosisResult& r) {
   ASSERT_FALSE(r.rounds.empty());
   ASSERT_FALSE(r.rounds.front().candidates.empty());
   const CandidateResult& top = r.rounds.front().candidates.front();
@@ -53,6 +55,11 @@ inline void expect_found(const Case& c, const DiagnosisResult& r, double toleran
   const double closed = base.mean_nrmse() - r.final_model.mean_nrmse();
   EXPECT_GT(closed, 0.5 * gap) << "NRMSE " << base.mean_nrmse() << " -> " << r.final_model.mean_nrmse() << ", floor "
                                << base.mean_noise_nrmse();
+}
+
+inline void expect_found(const Case& c, const DiagnosisResult& r, double tolerance) {
+  expect_found_effect(c, r);
+  if (::testing::Test::HasFatalFailure()) return;
   for (const auto& [name, truth] : c.truth) {
     const double v = r.final_model.value(name);
     EXPECT_NEAR(v, truth, tolerance * std::abs(truth)) << name;
