@@ -252,11 +252,13 @@ system_fit::SystemFitSetup extended_setup(const SystemDeclaration& d, const syst
       }
       // Bounds: the table's, narrowed to a factor kEffectRange around the nominal value unless the
       // configuration gives them (the table bounds of e.g. a mount stiffness span four decades, and
-      // the step rule at their corners would make every refit crawl).
+      // the step rule at their corners would make every refit crawl). A table lower bound of 0 is
+      // kept: there the effect vanishes (delay, leakage, friction force), so the extended model
+      // nests the current one, as the likelihood-ratio and F statistics assume.
       if (!it->lower || !it->upper) {
         const ParameterInfo& row = d.parameters[d.parameter_index(name)];
         const double nominal = row.default_value > 0.0 ? row.default_value : row.scale;
-        if (!it->lower) it->lower = std::max(row.lower, nominal / kEffectRange);
+        if (!it->lower) it->lower = row.lower == 0.0 ? 0.0 : std::max(row.lower, nominal / kEffectRange);
         if (!it->upper) it->upper = std::min(row.upper, nominal * kEffectRange);
       }
       const bool was_free = std::find(current.free.begin(), current.free.end(), name) != current.free.end();

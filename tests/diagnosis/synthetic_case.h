@@ -224,9 +224,12 @@ inline Case actuator_case(const std::string& name, const std::vector<Effect>& hi
 /// A boom case (open loop, measured pS = 200 bar, pT = 2 bar): `hidden` effects on with
 /// parameters `truth`. Baseline: no effects (rigid lines, no friction); free the P->A and P->B
 /// nominal flows (the truth's are 5 % off the start). Signals y, pA, pB with the bundled boom
-/// sensors' noise (20 um, 0.05 bar).
+/// sensors' noise (20 um, 0.05 bar). Commands estimation_input(0.06) and validation_input(0.07)
+/// scaled by `input_scale` (1: peak ~0.17, valve openings of ~3 %, ~7 l/min; 3: peak ~0.5, ~16 %,
+/// ~30 l/min, for the effects of flow: line and supply losses).
 inline Case boom_case(const std::string& name, const std::vector<Effect>& hidden,
-                      const std::map<std::string, double>& truth, double duration, double rate, std::uint64_t seed) {
+                      const std::map<std::string, double>& truth, double duration, double rate, std::uint64_t seed,
+                      double input_scale = 1.0) {
   Case c{name, hidden, truth, {}};
   const std::vector<double> p = case_parameters(
       BoomSystem::declaration(), {{"valve.nominal_flow_PA", 0.0007}, {"valve.nominal_flow_PB", 0.00064}}, truth);
@@ -235,9 +238,9 @@ inline Case boom_case(const std::string& name, const std::vector<Effect>& hidden
   const std::vector<Noise> noise{{"y", 2e-5}, {"pA", 5e3}, {"pB", 5e3}};
   c.setup.options.system = "boom";
   c.setup.options.mode = "open_loop";
-  c.setup.estimation.push_back(synthesize(truth_system, p, estimation_input(0.06), duration, rate, noise, seed,
+  c.setup.estimation.push_back(synthesize(truth_system, p, estimation_input(0.06 * input_scale), duration, rate, noise, seed,
                                           name + "/estimation", supply));
-  c.setup.validation.push_back(synthesize(truth_system, p, validation_input(0.07, duration), duration, rate, noise,
+  c.setup.validation.push_back(synthesize(truth_system, p, validation_input(0.07 * input_scale, duration), duration, rate, noise,
                                           seed + 1, name + "/validation", supply));
   for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"})
     c.setup.parameters.push_back(free_parameter(flow, 0.0006667, 0.0003, 0.0015));

@@ -1,8 +1,8 @@
 // The longer diagnosis matrix (label diagnosis_long): two hidden effects found through iteration,
 // further single effects of the actuator on 3 s records at 400 Hz (the slew limit on a 1.5 s step
-// test at 2 kHz), and the boom (same assertions
-// as tests/diagnosis/diagnose_test.cc, tests/diagnosis/case_checks.h: true effect ranked first and
-// significant, half the validation gap to the noise floor closed, parameters within 15 %).
+// test at 2 kHz); the boom cases are in tests/diagnosis/diagnose_boom_test.cc. Same assertions as
+// tests/diagnosis/diagnose_test.cc (tests/diagnosis/case_checks.h): true effect ranked first and
+// significant, half the validation gap to the noise floor closed, parameters within 15 %.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -147,17 +147,6 @@ TEST(DiagnoseActuatorLong, SupplyPressureDrop) {
   testing::expect_found_effect(c, r);
   EXPECT_NEAR(r.final_model.value("pump.flow"), c.truth.at("pump.flow"), 0.15 * c.truth.at("pump.flow"));
   EXPECT_NEAR(stiffness, stiffness_true, 0.15 * stiffness_true);
-}
-
-// The boom (open loop, measured supply): 3 s at 250 Hz, baseline without friction or leakage.
-// Measured: Coulomb friction ranked first (Stribeck a close second, reported as not separable by
-// these data), Fc 6217 N within 15 %, validation fit 29.0 -> 98.3 % (noise floor reached); 470 s,
-// of which the pressure_losses and supply_pressure_drop candidates take 270 and 470 s (stiff
-// line and supply nodes: tiny RK4 steps), hence the long label.
-TEST(DiagnoseBoomLong, CoulombFriction) {
-  const auto c = testing::boom_case("boom coulomb", {Effect::coulomb_friction},
-                                    {{"friction.coulomb_force", draw(111, 4000.0, 8000.0)}}, 3.0, 250.0, 111);
-  testing::expect_found(c, run_case(c, 1), 0.15);
 }
 
 }  // namespace
