@@ -1,5 +1,6 @@
-// hydroid diagnose on one 10 s actuator experiment (200 Hz, hidden Coulomb friction): the baseline
-// fit plus the full candidate library (11 effects) refitted on both cores, one round. Prints the wall
+// hydroid diagnose on one 10 s experiment of each system: the actuator (200 Hz, hidden Coulomb
+// friction, 11 candidate effects) and the boom (250 Hz, hidden Coulomb friction, 9 candidates). The
+// baseline fit plus the full candidate library refitted on both cores, one round. Prints the wall
 // time (target < 2 min on 2 cores) and the summary.
 //
 //   build-xxx/bench/bench_diagnose [--benchmark_...]
@@ -13,10 +14,8 @@
 
 namespace {
 
-void BM_DiagnoseActuator10s(benchmark::State& state) {
+void run_diagnosis(benchmark::State& state, const hydroid::diagnosis::testing::Case& c) {
   using namespace hydroid;
-  const auto c = diagnosis::testing::actuator_case("bench actuator coulomb 10 s", {Effect::coulomb_friction},
-                                                   {{"friction.coulomb_force", 2200.0}}, 10.0, 200.0, 7);
   for (auto _ : state) {
     diagnosis::DiagnoseOptions o;
     o.threads = 2;
@@ -31,7 +30,21 @@ void BM_DiagnoseActuator10s(benchmark::State& state) {
     state.counters["candidates"] = static_cast<double>(r.rounds.front().candidates.size());
   }
 }
+
+void BM_DiagnoseActuator10s(benchmark::State& state) {
+  using namespace hydroid;
+  run_diagnosis(state, diagnosis::testing::actuator_case("bench actuator coulomb 10 s", {Effect::coulomb_friction},
+                                                         {{"friction.coulomb_force", 2200.0}}, 10.0, 200.0, 7));
+}
+
+void BM_DiagnoseBoom10s(benchmark::State& state) {
+  using namespace hydroid;
+  run_diagnosis(state, diagnosis::testing::boom_case("bench boom coulomb 10 s", {Effect::coulomb_friction},
+                                                     {{"friction.coulomb_force", 6000.0}}, 10.0, 250.0, 8));
+}
+
 BENCHMARK(BM_DiagnoseActuator10s)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_DiagnoseBoom10s)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 
