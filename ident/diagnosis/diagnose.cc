@@ -272,6 +272,50 @@ system_fit::SystemFitSetup extended_setup(const SystemDeclaration& d, const syst
   return s;
 }
 
+/// Effects that move a resonance (a line's or a mount's stiffness against a mass). The simulation-
+/// error cost of such a stiffness has a minimum at every alignment of the model's oscillation with
+/// the data's, so one local solve from the nominal start can stop in the wrong one (the boom's hose
+/// compliance did: one hose at its bound, a nominal flow 26 % off).
+bool shifts_a_resonance(Effect e) { return e == Effect::hose_compliance || e == Effect::mount_compliance; }
+
+/// Score above which a residual spectral peak counts as a resonance (diagnostics.cc spectral_peak:
+/// ~3 units per white-noise spread above the white-noise expectation).
+constexpr double kResonanceScore = 9.0;
+
+/// Fits `setup`; for a resonance-shifting `effect` with a resonance seen in the residuals at
+/// `resonance_frequency` [Hz] (0: none seen), also by multiple shooting on segments of one period of
+/// it, where the cost has one minimum per segment instead of one per cycle alignment, polished by a
+/// refit of `setup`'s own method from that estimate. Returns the outcome with the lowest estimation
+/// cost (both costs from `setup`'s method) and leaves its setup in `setup`.
+template <typename S>
+system_fit::SystemFitOutcome fit_candidate(const SystemDeclaration& d, Effect effect, double resonance_frequency,
+                                           system_fit::SystemFitSetup* setup) {
+  system_fit::SystemFitOutcome best = system_fit::fit_system<S>(*setup);
+  if (!shifts_a_resonance(effect) || !(resonance_frequency > 0.0)) return best;
+  try {
+    system_fit::SystemFitSetup segmented = *setup;
+    segmented.options.method = system_fit::Method::kMultipleShooting;
+    segmented.options.segment_duration = 1.0 / resonance_frequency;
+    const system_fit::SystemFitOutcome rough = system_fit::fit_system<S>(segmented);
+    if (!rough.result.success) return best;
+    system_fit::SystemFitSetup polish = *setup;
+    for (auto& spec : polish.parameters) {
+      const auto i = d.find_parameter(spec.name);
+      if (!spec.free || !i || !spec.lower || !spec.upper) continue;
+      const double margin = 1e-3 * (*spec.upper - *spec.lower);
+      spec.start = std::min(std::max(rough.result.estimate[*i], *spec.lower + margin), *spec.upper - margin);
+    }
+    system_fit::SystemFitOutcome out = system_fit::fit_system<S>(polish);
+    if (out.result.success && (!best.result.success || out.result.cost < best.result.cost)) {
+      best = std::move(out);
+      *setup = std::move(polish);
+    }
+  } catch (const std::exception&) {
+    // The segmented fit is a second opinion; if it fails, the direct refit stands.
+  }
+  return best;
+}
+
 void fill_statistics(const ModelEvaluation& cur, CandidateResult* c, const DiagnoseOptions& o) {
   const ModelEvaluation& m = c->model;
   c->delta_bic = m.bic - cur.bic;
@@ -347,6 +391,13 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
     for (const auto& f : r.findings)
       for (const auto& [name, v] : f.starts)
         if (!starts.count(name)) starts[name] = v;
+    // The strongest resonance in the residuals (findings are sorted by score), if any stands out.
+    double resonance_frequency = 0.0;
+    for (const auto& f : r.findings)
+      if (f.score > kResonanceScore && f.numbers.contains("peak_frequency")) {
+        resonance_frequency = f.numbers["peak_frequency"].get<double>();
+        break;
+      }
 
     std::vector<Effect> todo;
     for (Effect e : library)
@@ -372,8 +423,8 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
         c.diagnostic_score = r.effect_scores.count(c.effect) ? r.effect_scores.at(c.effect) : 0.0;
         const auto tc = Clock::now();
         try {
-          const system_fit::SystemFitSetup cs = extended_setup(d, current_setup, current, c.effect, starts);
-          const system_fit::SystemFitOutcome out = system_fit::fit_system<S>(cs);
+          system_fit::SystemFitSetup cs = extended_setup(d, current_setup, current, c.effect, starts);
+          const system_fit::SystemFitOutcome out = fit_candidate<S>(d, c.effect, resonance_frequency, &cs);
           EffectSet on = current.effects;
           on.set(c.effect);
           c.model = evaluator.evaluate(out, on, &cand_diag[i]);

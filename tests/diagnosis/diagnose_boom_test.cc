@@ -62,12 +62,11 @@ TEST(DiagnoseBoom, ViscousFriction) {
   expect_found(c, run_case(c, 1), 0.15);
 }
 
-// Known failure, disabled: the hose_compliance refit stops in a local minimum (hose_A 4.9e8 against
-// the truth 3.16e8, hose_B at its 2e9 bound, nominal_flow_PB 26 % low; validation 26.7 -> 41.8 %),
-// and the friction candidates, which bend the baseline towards the data, rank above it. The
-// diagnostics do point at it (pB error spectrum: a peak 1.9e3 x the local median at 9.36 Hz); a start
-// from that resonance, or multiple shooting of the oscillating record, is the fix still to make.
-TEST(DiagnoseBoom, DISABLED_HoseCompliance) {
+// Without friction the oil column rings at ~9.4 Hz through the whole record, so the simulation
+// error of a hose modulus has a minimum per cycle alignment: from the nominal start (2.2x the truth)
+// single shooting stopped with hose_B at its bound. The candidate is also fitted by multiple
+// shooting on one-period segments of the resonance the residual spectrum shows (diagnose.cc).
+TEST(DiagnoseBoom, HoseCompliance) {
   const double modulus = draw(117, 3e8, 5e8);
   const auto c = boom_case("boom hose compliance", {Effect::hose_compliance},
                            {{"hose_A.bulk_modulus", modulus}, {"hose_B.bulk_modulus", modulus}}, kDuration, kRate, 117);
