@@ -24,6 +24,7 @@
 
 #include "models/system/declaration.h"
 #include "models/system/input_source.h"
+#include "models/system/system.h"
 #include "models/system/trajectory.h"
 
 namespace hydroid {
@@ -92,8 +93,16 @@ SimulationStatus simulate_rk4(const S& system, const T* params, const InputSourc
     return status;
   }
 
+  // With outputs_and_derivatives (system.h), a sample's evaluation also gives the next step's k1.
+  constexpr bool combined = system_detail::has_outputs_and_derivatives<S, T>::value;
+  bool k1_at_sample = false;
   auto write_sample = [&](double t) -> bool {
-    system.outputs(T(t), x.data(), params, inputs, y.data());
+    if constexpr (combined) {
+      system.outputs_and_derivatives(T(t), x.data(), params, inputs, y.data(), k1.data());
+      k1_at_sample = true;
+    } else {
+      system.outputs(T(t), x.data(), params, inputs, y.data());
+    }
     if (detect_bad_output(declaration, y.data(), t, &status)) return false;
     out->time.push_back(t);
     out->outputs.insert(out->outputs.end(), y.begin(), y.end());
@@ -110,7 +119,8 @@ SimulationStatus simulate_rk4(const S& system, const T* params, const InputSourc
       const double t = times[k] + s * h;
       const double t_end = s + 1 == m ? times[k + 1] : times[k] + (s + 1) * h;
       const double half = 0.5 * h;
-      system.derivatives(T(t), x.data(), params, inputs, k1.data());
+      if (!(s == 0 && k1_at_sample)) system.derivatives(T(t), x.data(), params, inputs, k1.data());
+      k1_at_sample = false;
       for (std::size_t i = 0; i < n; ++i) stage[i] = x[i] + half * k1[i];
       system.derivatives(T(t + half), stage.data(), params, inputs, k2.data());
       for (std::size_t i = 0; i < n; ++i) stage[i] = x[i] + half * k2[i];

@@ -17,6 +17,13 @@
 //   template <typename T>
 //   void initial_state(T t0, const T* params, const InputSource<T>& inputs, T* state) const;
 //
+// Optional, for speed: both at one state from one shared evaluation (equal to calling the two):
+//   template <typename T>
+//   void outputs_and_derivatives(T t, const T* state, const T* params, const InputSource<T>& inputs,
+//                                T* out, T* state_dot) const;
+// simulate_rk4 then computes each sample's outputs together with the next step's first stage (one
+// evaluation fewer per sample: 4 instead of 5 at one step per sample).
+//
 // Conventions:
 //   - `state`, `state_dot` have declaration().states.size() entries, in declaration order; `params`
 //     has declaration().parameters.size() entries in declaration order ALWAYS, whatever the effects
@@ -134,6 +141,16 @@ struct has_members<
                                                                    std::declval<const InputSource<double>&>(),
                                                                    std::declval<double*>()))>>
     : std::true_type {};
+
+/// Whether S has the optional outputs_and_derivatives() for scalar T.
+template <typename S, typename T, typename = void>
+struct has_outputs_and_derivatives : std::false_type {};
+template <typename S, typename T>
+struct has_outputs_and_derivatives<
+    S, T,
+    std::void_t<decltype(std::declval<const S&>().outputs_and_derivatives(
+        std::declval<T>(), std::declval<const T*>(), std::declval<const T*>(), std::declval<const InputSource<T>&>(),
+        std::declval<T*>(), std::declval<T*>()))>> : std::true_type {};
 }  // namespace system_detail
 
 template <typename S>

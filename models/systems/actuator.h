@@ -110,6 +110,10 @@ class ActuatorSystem {
   void outputs(T t, const T* state, const T* params, const InputSource<T>& inputs, T* out) const;
   template <typename T>
   void initial_state(T t0, const T* params, const InputSource<T>& inputs, T* state) const;
+  /// Both from one evaluation (models/system/system.h: the optional member simulate_rk4 uses).
+  template <typename T>
+  void outputs_and_derivatives(T t, const T* state, const T* params, const InputSource<T>& inputs, T* out,
+                               T* state_dot) const;
 
   /// Everything derived from one state (shared by derivatives, outputs and the equilibrium solve).
   template <typename T>
@@ -126,6 +130,8 @@ class ActuatorSystem {
   };
   template <typename T>
   Evaluation<T> evaluate(T t, const T* state, const T* params, const InputSource<T>& inputs) const;
+  template <typename T>
+  void write_outputs(const Evaluation<T>& e, const T* state, T* out) const;
 
   // Building blocks shared with the seven-actuator `table` system (models/systems/table.h).
 
@@ -350,8 +356,20 @@ void ActuatorSystem::derivatives(T t, const T* s, const T* p, const InputSource<
 }
 
 template <typename T>
-void ActuatorSystem::outputs(T t, const T* s, const T* p, const InputSource<T>& in, T* y) const {
+void ActuatorSystem::outputs_and_derivatives(T t, const T* s, const T* p, const InputSource<T>& in, T* y,
+                                             T* ds) const {
   const Evaluation<T> e = evaluate(t, s, p, in);
+  write_outputs(e, s, y);
+  for (int i = 0; i < kStates; ++i) ds[i] = e.state_dot[i];
+}
+
+template <typename T>
+void ActuatorSystem::outputs(T t, const T* s, const T* p, const InputSource<T>& in, T* y) const {
+  write_outputs(evaluate(t, s, p, in), s, y);
+}
+
+template <typename T>
+void ActuatorSystem::write_outputs(const Evaluation<T>& e, const T* s, T* y) const {
   y[kOutY] = e.y_c;
   y[kOutV] = e.y_c_dot;
   y[kOutA] = e.state_dot[kYaDot];

@@ -71,6 +71,10 @@ class TableSystem {
   void derivatives(T t, const T* state, const T* params, const InputSource<T>& inputs, T* state_dot) const;
   template <typename T>
   void outputs(T t, const T* state, const T* params, const InputSource<T>& inputs, T* out) const;
+  /// Both from one evaluation (models/system/system.h: the optional member simulate_rk4 uses).
+  template <typename T>
+  void outputs_and_derivatives(T t, const T* state, const T* params, const InputSource<T>& inputs, T* out,
+                               T* state_dot) const;
   template <typename T>
   void initial_state(T t0, const T* params, const InputSource<T>& inputs, T* state) const;
 
@@ -272,11 +276,19 @@ void TableSystem::derivatives(T t, const T* s, const T* p, const InputSource<T>&
 
 template <typename T>
 void TableSystem::outputs(T t, const T* s, const T* p, const InputSource<T>& in, T* out) const {
+  T ds[kStates];
+  outputs_and_derivatives(t, s, p, in, out, ds);
+}
+
+template <typename T>
+void TableSystem::outputs_and_derivatives(T t, const T* s, const T* p, const InputSource<T>& in, T* out,
+                                          T* ds) const {
   std::array<T, kStates> d;
   std::array<T, kActuators> y_c, p1, p2, ft, acc;
   Vector6<T> pose_acc;
   T pa;
   evaluate(t, s, p, in, &d, &y_c, &p1, &p2, &ft, &acc, &pose_acc, &pa);
+  for (int i = 0; i < kStates; ++i) ds[i] = d[i];
   for (int i = 0; i < kActuators; ++i) {
     T* o = out + i * kPerActuatorOutputs;
     o[kOutY] = y_c[i];

@@ -186,8 +186,8 @@ ServovalveFlows<T> servovalve_flows(const T& x, const T& pa, const T& p1, const 
   const T b = xv_minus + x_n;  // lands 1->T and P->2
   T Ka = p.flow_coefficient * a;
   T Kb = p.flow_coefficient * b;
+  const T Kl = effects.pressure_losses ? loss_coefficient(p) : T(0.0);
   if (effects.pressure_losses) {
-    const T Kl = loss_coefficient(p);
     Ka = series_coefficient(Ka, Kl);
     Kb = series_coefficient(Kb, Kl);
   }
@@ -202,8 +202,8 @@ ServovalveFlows<T> servovalve_flows(const T& x, const T& pa, const T& p1, const 
   f.q_supply = q_p1 + q_p2;
   f.q_return = q_1t + q_2t;
   if (effects.pressure_losses) {
-    f.pv1 = p1 + loss_pressure_drop(f.q1, p);  // eq. (14)
-    f.pv2 = p2 - loss_pressure_drop(f.q2, p);  // eq. (15)
+    f.pv1 = p1 + orifice_pressure_drop(f.q1, Kl);  // eq. (14)
+    f.pv2 = p2 - orifice_pressure_drop(f.q2, Kl);  // eq. (15)
   } else {
     f.pv1 = p1;
     f.pv2 = p2;

@@ -148,6 +148,26 @@ TEST(ActuatorSystem, VelocityGainMatchesLinearisedValveFlow) {
 // 2 x 0.46 wnv ~ 870 1/s > Sr), i.e. each is wired to the physics. Differences are measured against the
 // all-effects run in the LVDT position, pressures, supply pressure and load-cell force, each relative
 // to its scale; a switched-off effect must change them by > 1e-4.
+// The combined outputs_and_derivatives (simulate_rk4 uses it at every sample and reuses the state
+// derivative as the next step's first stage) equals the two separate calls exactly, at a state in
+// motion with every effect on.
+TEST(ActuatorSystem, CombinedEvaluationEqualsSeparateCalls) {
+  const auto p = defaults();
+  const A sys(all_effects());
+  const SimRun run = make_run(0.3, 1e-3, [](double t) { return 0.6 * std::sin(2 * M_PI * 1.7 * t); });
+  const Trajectory<double> traj = simulate(sys, p, run);
+  const std::size_t k = 200;
+  const double* s = &traj.states[k * A::kStates];
+  const InputSource<double> in(run.table);
+  std::vector<double> y(A::kOutputs), ds(A::kStates), y2(A::kOutputs), ds2(A::kStates);
+  sys.outputs(0.2, s, p.data(), in, y.data());
+  sys.derivatives(0.2, s, p.data(), in, ds.data());
+  sys.outputs_and_derivatives(0.2, s, p.data(), in, y2.data(), ds2.data());
+  EXPECT_EQ(y, y2);
+  EXPECT_EQ(ds, ds2);
+  EXPECT_GT(std::abs(ds[A::kP1]), 1e3);  // in motion: the pressures change
+}
+
 TEST(ActuatorSystem, EveryEffectChangesTheResponse) {
   const auto p = defaults();
   const SimRun run = make_run(0.6, 1e-3, [](double t) {
