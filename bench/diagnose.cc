@@ -20,6 +20,7 @@ void run_diagnosis(benchmark::State& state, const hydroid::diagnosis::testing::C
     diagnosis::DiagnoseOptions o;
     o.threads = 2;
     o.max_accepted = 1;
+    o.progress = &std::cout;  // per-candidate wall times
     const auto t0 = std::chrono::steady_clock::now();
     const diagnosis::DiagnosisResult r = diagnosis::diagnose(c.setup, o);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -278,6 +278,11 @@ system_fit::SystemFitSetup extended_setup(const SystemDeclaration& d, const syst
 /// compliance did: one hose at its bound, a nominal flow 26 % off).
 bool shifts_a_resonance(Effect e) { return e == Effect::hose_compliance || e == Effect::mount_compliance; }
 
+/// At most this many segments per record in the segmented fit of a resonance-shifting candidate
+/// (each segment adds a state block: a 10 s actuator record at one 30 Hz period per segment would
+/// be a 300-block problem; the boom's 3 s at 9.4 Hz is 28).
+constexpr double kMaxResonanceSegments = 30.0;
+
 /// Score above which a residual spectral peak counts as a resonance (diagnostics.cc spectral_peak:
 /// ~3 units per white-noise spread above the white-noise expectation).
 constexpr double kResonanceScore = 9.0;
@@ -292,10 +297,25 @@ system_fit::SystemFitOutcome fit_candidate(const SystemDeclaration& d, Effect ef
                                            system_fit::SystemFitSetup* setup) {
   system_fit::SystemFitOutcome best = system_fit::fit_system<S>(*setup);
   if (!shifts_a_resonance(effect) || !(resonance_frequency > 0.0)) return best;
+  // Only when the direct refit shows the wrong basin: an effect parameter ended on a bound (the
+  // boom hose case: hose_B at 2e9). A refit inside its bounds stands (and costs no segmented fit:
+  // on a 10 s actuator record that is ~70 s).
+  bool on_bound = !best.result.success;
+  const std::vector<std::string>& names = d.effect_info(effect)->parameters;
+  for (const auto& spec : setup->parameters) {
+    const auto i = d.find_parameter(spec.name);
+    if (!i || !spec.lower || !spec.upper || std::find(names.begin(), names.end(), spec.name) == names.end()) continue;
+    const double v = best.result.estimate[*i], tol = 1e-3 * (*spec.upper - *spec.lower);
+    if (v <= *spec.lower + tol || v >= *spec.upper - tol) on_bound = true;
+  }
+  if (!on_bound) return best;
   try {
     system_fit::SystemFitSetup segmented = *setup;
     segmented.options.method = system_fit::Method::kMultipleShooting;
-    segmented.options.segment_duration = 1.0 / resonance_frequency;
+    double record = 0.0;
+    for (const auto& e : setup->estimation)
+      if (!e.time.empty()) record = std::max(record, e.time.back() - e.time.front());
+    segmented.options.segment_duration = std::max(1.0 / resonance_frequency, record / kMaxResonanceSegments);
     const system_fit::SystemFitOutcome rough = system_fit::fit_system<S>(segmented);
     if (!rough.result.success) return best;
     system_fit::SystemFitSetup polish = *setup;
@@ -391,13 +411,12 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
     for (const auto& f : r.findings)
       for (const auto& [name, v] : f.starts)
         if (!starts.count(name)) starts[name] = v;
-    // The strongest resonance in the residuals (findings are sorted by score), if any stands out.
+    // A resonance in the residuals when it is the strongest finding (findings are sorted by score):
+    // only then do the resonance-shifting candidates get the (costly) segmented second fit.
     double resonance_frequency = 0.0;
-    for (const auto& f : r.findings)
-      if (f.score > kResonanceScore && f.numbers.contains("peak_frequency")) {
-        resonance_frequency = f.numbers["peak_frequency"].get<double>();
-        break;
-      }
+    if (!r.findings.empty() && r.findings.front().score > kResonanceScore &&
+        r.findings.front().numbers.contains("peak_frequency"))
+      resonance_frequency = r.findings.front().numbers["peak_frequency"].get<double>();
 
     std::vector<Effect> todo;
     for (Effect e : library)
