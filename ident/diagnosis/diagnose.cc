@@ -280,8 +280,9 @@ bool shifts_a_resonance(Effect e) { return e == Effect::hose_compliance || e == 
 
 /// At most this many segments per record in the segmented fit of a resonance-shifting candidate
 /// (each segment adds a state block: a 10 s actuator record at one 30 Hz period per segment would
-/// be a 300-block problem; the boom's 3 s at 9.4 Hz is 28).
-constexpr double kMaxResonanceSegments = 30.0;
+/// be a 300-block problem). The boom's 3 s at 9.4 Hz then has 0.2 s segments, ~2 periods, which
+/// still reach the truth's basin (tests/diagnosis/diagnose_boom_test.cc HoseCompliance).
+constexpr double kMaxResonanceSegments = 15.0;
 
 /// Score above which a residual spectral peak counts as a resonance (diagnostics.cc spectral_peak:
 /// ~3 units per white-noise spread above the white-noise expectation).
