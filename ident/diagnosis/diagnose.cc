@@ -215,6 +215,13 @@ struct Evaluator {
 /// Search range of an effect parameter without configured bounds: [nominal / k, nominal x k].
 constexpr double kEffectRange = 10.0;
 
+/// `v` moved strictly inside [lo, hi], by 1e-3 of the width from either bound (a start on a bound
+/// can stall the solver there; a fitted value that this moves ended on a bound).
+double inside_bounds(double v, double lo, double hi) {
+  const double margin = 1e-3 * (hi - lo);
+  return std::min(std::max(v, lo + margin), hi - margin);
+}
+
 /// The setup of a model with `effects` on, the free parameters started at `current`'s estimate, the
 /// new effect's parameters free (started at `starts` or their current/table value).
 system_fit::SystemFitSetup extended_setup(const SystemDeclaration& d, const system_fit::SystemFitSetup& base,
@@ -231,9 +238,7 @@ system_fit::SystemFitSetup extended_setup(const SystemDeclaration& d, const syst
     double lo, hi;
     bounds_of(spec, &lo, &hi);
     if (!std::isfinite(v)) return;
-    // Keep a start strictly inside the bounds (a start on a bound can stall the solver there).
-    const double margin = 1e-3 * (hi - lo);
-    spec.start = std::min(std::max(v, lo + margin), hi - margin);
+    spec.start = inside_bounds(v, lo, hi);
   };
   for (auto& spec : s.parameters)
     if (spec.free) clamp_start(spec, current.value(spec.name));
@@ -306,8 +311,8 @@ system_fit::SystemFitOutcome fit_candidate(const SystemDeclaration& d, Effect ef
   for (const auto& spec : setup->parameters) {
     const auto i = d.find_parameter(spec.name);
     if (!i || !spec.lower || !spec.upper || std::find(names.begin(), names.end(), spec.name) == names.end()) continue;
-    const double v = best.result.estimate[*i], tol = 1e-3 * (*spec.upper - *spec.lower);
-    if (v <= *spec.lower + tol || v >= *spec.upper - tol) on_bound = true;
+    const double v = best.result.estimate[*i];
+    if (inside_bounds(v, *spec.lower, *spec.upper) != v) on_bound = true;
   }
   if (!on_bound) return best;
   try {
@@ -323,8 +328,7 @@ system_fit::SystemFitOutcome fit_candidate(const SystemDeclaration& d, Effect ef
     for (auto& spec : polish.parameters) {
       const auto i = d.find_parameter(spec.name);
       if (!spec.free || !i || !spec.lower || !spec.upper) continue;
-      const double margin = 1e-3 * (*spec.upper - *spec.lower);
-      spec.start = std::min(std::max(rough.result.estimate[*i], *spec.lower + margin), *spec.upper - margin);
+      spec.start = inside_bounds(rough.result.estimate[*i], *spec.lower, *spec.upper);
     }
     system_fit::SystemFitOutcome out = system_fit::fit_system<S>(polish);
     if (out.result.success && (!best.result.success || out.result.cost < best.result.cost)) {
