@@ -74,7 +74,31 @@ const Signal* Experiment::find(const std::string& name) const {
   return nullptr;
 }
 
+InputHold Experiment::hold_of(const std::string& name) const {
+  const Signal* signal = find(name);
+  return signal != nullptr ? signal->hold : InputHold::linear;
+}
+
+const Signal* Experiment::bind(const std::string& name, const std::string& needed_by) const {
+  const Signal* signal = find(name);
+  if (signal == nullptr) return nullptr;
+  const StandardSignal* standard = find_standard_signal(name);
+  if (standard == nullptr || signal->si_unit.empty() || signal->si_unit == standard->si_unit) return signal;
+  throw InputError({path, header_line, 0},
+                   "signal '" + name + "' (column '" + signal->source_column + "', unit '" +
+                       (signal->file_unit.empty() ? signal->si_unit : signal->file_unit) + "' = " + signal->si_unit +
+                       ") is read by " + needed_by + " as " + standard->description + " [" + standard->si_unit +
+                       "], which needs a unit of " + standard->si_unit +
+                       "; give the column's unit in " + standard->si_unit +
+                       " (sidecar \"units\" or --unit), or map another column to '" + name + "'");
+}
+
 const std::vector<double>& Experiment::require(const std::string& name, const std::string& needed_by) const {
+  if (const Signal* signal = bind(name, needed_by)) return signal->values;
+  return require_any_unit(name, needed_by);
+}
+
+const std::vector<double>& Experiment::require_any_unit(const std::string& name, const std::string& needed_by) const {
   if (const Signal* signal = find(name)) return signal->values;
   std::string available = "t";
   for (const auto& signal : signals) available += ", " + signal.name;
@@ -232,11 +256,13 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
         throw InputError(origin.where, origin.what + ": unknown unit '" + file_unit + "' for column '" +
                                            column.name + "'; known units: " + known_unit_names());
       }
-      if (standard && unit->si_unit != standard->si_unit) {
+      // A standard name reserves its unit only where a model reads the signal in that role
+      // (Experiment::bind): a level record's column `y` in volts loads as volts. The time is read
+      // here, so its unit is checked here.
+      if (j == time_index && unit->si_unit != "s") {
         throw InputError(origin.where, origin.what + ": unit '" + file_unit + "' (" + unit->si_unit +
-                                           ") does not fit column '" + column.name + "' = signal '" + names[j] +
-                                           "' (" + standard->description + "), which needs a unit of " +
-                                           standard->si_unit);
+                                           ") does not fit the time column '" + column.name +
+                                           "', which needs a unit of s");
       }
       si_unit = unit->si_unit;
       factor = unit->factor;

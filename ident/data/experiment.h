@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "models/system/input_hold.h"
+
 namespace hydroid {
 
 struct Signal {
@@ -29,6 +31,7 @@ struct Signal {
   std::vector<double> values; ///< SI, one per time sample
   std::string si_unit;        ///< SI unit of `values` ("1" dimensionless; "" unknown: a non-standard column without a unit)
   double noise_std = 0.0;     ///< sensor noise standard deviation in SI from the sidecar's "noise"; 0 = not stated
+  InputHold hold = InputHold::linear;  ///< between samples, when a model reads it as an input (input_hold.h)
 };
 
 struct Experiment {
@@ -49,8 +52,17 @@ struct Experiment {
 
   std::size_t size() const { return time.size(); }
   const Signal* find(const std::string& name) const;
-  /// The named signal's values; throws InputError naming this file, the signal, and `needed_by`.
+  /// The hold of the named signal as an input (linear for a signal the experiment lacks).
+  InputHold hold_of(const std::string& name) const;
+  /// The named signal as a model reads it in its standard role (README "Data contract": `y` a
+  /// position in m, `pA` a pressure in Pa, ...): nullptr when absent; throws InputError naming this
+  /// file, the column, its unit and `needed_by` when the signal's unit is not the role's. Columns
+  /// that are not standard names, or carry no unit, bind as they are.
+  const Signal* bind(const std::string& name, const std::string& needed_by) const;
+  /// bind(), and an InputError naming this file, the signal, and `needed_by` when it is absent.
   const std::vector<double>& require(const std::string& name, const std::string& needed_by) const;
+  /// Any signal in whatever unit it carries (an FRF's input and output); absent is an InputError.
+  const std::vector<double>& require_any_unit(const std::string& name, const std::string& needed_by) const;
   /// Throws InputError naming this file if sampling is not uniform and `method` needs it.
   void require_uniform_sampling(const std::string& method) const;
 };

@@ -375,6 +375,26 @@ void fill_statistics(const ModelEvaluation& cur, CandidateResult* c, const Diagn
   }
 }
 
+/// A fitted delay of about half a sample on a command read as linear is the signature of a held
+/// (zero-order-hold) command fitted as linear: linear interpolation leads the staircase by Ts/2.
+std::string half_sample_delay_note(const CandidateResult& delay, const system_fit::SystemFitSetup& setup) {
+  const EffectParameter* d = nullptr;
+  for (const auto& p : delay.parameters)
+    if (p.name.size() >= 6 && p.name.compare(p.name.size() - 6, 6, ".delay") == 0) d = &p;
+  if (d == nullptr) return "";
+  for (const Experiment& e : setup.estimation) {
+    if (e.find("u") == nullptr || e.hold_of("u") != InputHold::linear || !(e.sample_period > 0.0)) continue;
+    const double half = 0.5 * e.sample_period;
+    if (std::abs(d->value - half) > 0.3 * half) continue;
+    return fmt::format("{} = {:.3g} ms is about half the sample period of {} (Ts/2 = {:.3g} ms), where the command u "
+                       "is read as linear: half a sample of delay is what a command held by its controller "
+                       "(zero-order hold) looks like when it is fitted as linear. If the recorder held u, declare "
+                       "it (sidecar or experiment \"hold\": {{\"u\": \"zero_order\"}}) instead of adding a delay",
+                       d->name, d->value * 1e3, e.path, half * 1e3);
+  }
+  return "";
+}
+
 template <typename S>
 DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const DiagnoseOptions& options) {
   const auto t0 = Clock::now();
@@ -502,6 +522,9 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
                                               separating_experiment(top->effect, c.effect)));
       }
       r.accepted = top->effect;
+      if (top->effect == Effect::transport_delay) {
+        if (std::string note = half_sample_delay_note(*top, setup); !note.empty()) r.notes.push_back(std::move(note));
+      }
       result.accepted.push_back(top->effect);
       // The accepted model becomes the current one.
       const std::size_t idx = order.front();
@@ -578,6 +601,7 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
 
 std::string fmt_value(double v, const std::string& unit) { return fmt::format("{:.4g} {}", v, unit); }
 
+
 std::string candidate_line(const CandidateResult& c) {
   std::string params;
   for (const auto& p : c.parameters) {
@@ -635,6 +659,7 @@ std::string format_summary(const DiagnosisResult& r) {
                        candidate_line(c), round.current.mean_fit_percent(), c.model.mean_fit_percent(), c.delta_bic,
                        c.lr_p_value);
       for (const auto& a : round.ambiguities) s << "  note: " << a << "\n";
+      for (const auto& n : round.notes) s << "  note: " << n << "\n";
     } else {
       s << fmt::format("round {}: no candidate beats the noise", k + 1);
       if (!round.candidates.empty()) {
@@ -737,6 +762,7 @@ nlohmann::ordered_json to_json(const DiagnosisResult& r) {
     }
     jr["candidates"] = c;
     jr["ambiguities"] = round.ambiguities;
+    jr["notes"] = round.notes;
     jr["accepted"] = round.accepted ? nlohmann::ordered_json(effect_name(*round.accepted)) : nlohmann::ordered_json();
     rounds.push_back(jr);
   }

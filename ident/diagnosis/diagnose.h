@@ -131,6 +131,7 @@ struct Round {
   std::map<Effect, double> effect_scores;
   std::vector<CandidateResult> candidates; ///< ranked
   std::vector<std::string> ambiguities;    ///< "coulomb_friction and stribeck_friction ... a slow ramp ..."
+  std::vector<std::string> notes;          ///< what the accepted effect may stand for (half-sample delay ...)
   std::optional<Effect> accepted;
 };
 

@@ -116,13 +116,13 @@ struct Settings {
 
 InputTable input_table(const Experiment& e, const Settings& s) {
   auto column = [&](const std::string& name, bool needed, double constant) -> std::vector<double> {
-    if (const Signal* sig = e.find(name)) return sig->values;
+    if (const Signal* sig = e.bind(name, "the chamber-pressure fit")) return sig->values;
     if (needed) return e.require(name, "the chamber-pressure fit");
     return {constant};
   };
   const bool valve = s.layout.flows == Flows::kValve, measured = s.layout.flows == Flows::kMeasured;
   InputTable t({"y", "v", "qA", "qB", "x", "pS", "pT"}, e.time,
-               {column("y", true, 0.0), e.find("v") ? e.find("v")->values : differentiate(e.time, e.require("y", "the chamber-pressure fit")),
+               {column("y", true, 0.0), e.bind("v", "the chamber-pressure fit") ? e.find("v")->values : differentiate(e.time, e.require("y", "the chamber-pressure fit")),
                 column("qA", measured, 0.0), column("qB", measured, 0.0), column("x", valve, 0.0),
                 column("pS", valve, 0.0), column("pT", false, s.tank_pressure)});
   t.Finalize();

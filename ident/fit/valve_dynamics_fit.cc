@@ -68,6 +68,7 @@ class SpoolTrajectoryResidual {
         w_(weight_over_sigma), scaling_(scaling) {
     options_.max_step = settings.max_step;
     table_ = InputTable({"u"}, e.time, {e.require("u", "the valve-dynamics fit")});
+    table_.holds = {e.hold_of("u")};
     table_.Finalize();
   }
 

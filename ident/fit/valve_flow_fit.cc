@@ -83,7 +83,7 @@ struct Constants {
 };
 
 std::vector<double> signal_or(const Experiment& e, const std::string& name, double constant) {
-  if (const Signal* s = e.find(name)) return s->values;
+  if (const Signal* s = e.bind(name, "the valve flow fits")) return s->values;
   return std::vector<double>(e.size(), constant);
 }
 

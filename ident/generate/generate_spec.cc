@@ -258,7 +258,7 @@ GenerateSpec parse_generate_spec(const std::string& text, const std::string& pat
   r.require_object(j, "", "generate spec");
   r.check_keys(j, "",
                {"name", "description", "system", "mode", "parameters", "effects", "duration", "sample_rate", "seed",
-                "inputs", "sensors", "outputs", "simulation"},
+                "inputs", "hold", "sensors", "outputs", "simulation"},
                "generate spec");
 
   GenerateSpec spec;
@@ -344,6 +344,23 @@ GenerateSpec parse_generate_spec(const std::string& text, const std::string& pat
     spec.input_locations[item.key()] = r.key_at(member);
   }
   spec.input_locations[""] = r.at("/inputs");
+
+  if (j.contains("hold")) {
+    r.require_object(j.at("hold"), "/hold", "generate spec hold");
+    for (const auto& item : j.at("hold").items()) {
+      const std::string member = json_pointer_append("/hold", item.key());
+      bool input = false;
+      for (const auto& [name, signal] : spec.inputs) input = input || name == item.key();
+      if (!input) r.fail(member, "generate spec: hold names '" + item.key() + "', which is not one of the inputs");
+      const std::optional<InputHold> hold =
+          item.value().is_string() ? input_hold_from_name(item.value().get<std::string>()) : std::nullopt;
+      if (!hold) {
+        r.fail(member, "generate spec: hold of '" + item.key() + "' must be \"zero_order\" or \"linear\", found " +
+                           preview(item.value()));
+      }
+      spec.holds[item.key()] = *hold;
+    }
+  }
 
   if (j.contains("sensors")) {
     r.require_object(j.at("sensors"), "/sensors", "generate spec sensors");
@@ -476,16 +493,30 @@ GeneratedDataset generate_dataset(const GenerateSpec& spec) {
   std::vector<double> fine_time(fine_count);
   for (std::size_t i = 0; i < fine_count; ++i) fine_time[i] = static_cast<double>(i) / fine_rate;
 
+  // Inputs: a linear input is the signal on the fine grid, linear between its points; a
+  // zero_order input is the signal at the sample times held over each sample period (what a
+  // digital controller writes), laid on the fine grid as a staircase that is itself held.
+  std::vector<double> sample_time(samples);
+  for (std::size_t k = 0; k < samples; ++k) sample_time[k] = fine_time[k * m];
   InputTable table;
   table.time = fine_time;
   for (const PortInfo& port : d.inputs) {
     table.names.push_back(port.name);
     table.values.emplace_back();
+    table.holds.push_back(InputHold::linear);
   }
   for (std::size_t i = 0; i < mode.inputs.size(); ++i) {
     const std::size_t port = d.input_index(mode.inputs[i]);
-    table.values[port] =
-        generate_signal(*input_specs[i], fine_time, spec.duration, stream_seed(spec.seed, "input:" + mode.inputs[i]));
+    const std::uint64_t seed = stream_seed(spec.seed, "input:" + mode.inputs[i]);
+    if (spec.hold_of(mode.inputs[i]) == InputHold::zero_order) {
+      const std::vector<double> at_samples = generate_signal(*input_specs[i], sample_time, spec.duration, seed);
+      std::vector<double>& staircase = table.values[port];
+      staircase.resize(fine_count);
+      for (std::size_t j = 0; j < fine_count; ++j) staircase[j] = at_samples[j / m];
+      table.holds[port] = InputHold::zero_order;
+    } else {
+      table.values[port] = generate_signal(*input_specs[i], fine_time, spec.duration, seed);
+    }
   }
   if (const std::string problem = table.Finalize(); !problem.empty()) throw InputError(spec.root, problem);
 
@@ -514,8 +545,7 @@ GeneratedDataset generate_dataset(const GenerateSpec& spec) {
   e.path = spec.name + ".csv";
   e.rig = "simulated";
   e.description = spec.description;
-  e.time.resize(samples);
-  for (std::size_t k = 0; k < samples; ++k) e.time[k] = fine_time[k * m];
+  e.time = sample_time;
   e.uniform_sampling = true;
   e.sample_period = 1.0 / spec.sample_rate;
   auto add_channel = [&](const std::string& name, const std::string& unit, const std::vector<double>& fine) {
@@ -530,6 +560,7 @@ GeneratedDataset generate_dataset(const GenerateSpec& spec) {
   for (const auto& name : mode.inputs) {
     const std::size_t port = d.input_index(name);
     add_channel(name, d.inputs[port].unit, table.values[port]);
+    e.signals.back().hold = spec.hold_of(name);
   }
   for (std::size_t j : outputs) add_channel(d.outputs[j].name, d.outputs[j].unit, trajectory.output_signal(j));
 
@@ -555,6 +586,9 @@ GeneratedDataset generate_dataset(const GenerateSpec& spec) {
   }
   sidecar["units"] = units;
   sidecar["noise"] = noise;
+  ojson holds = ojson::object();
+  for (const auto& name : mode.inputs) holds[name] = input_hold_name(spec.hold_of(name));
+  sidecar["hold"] = holds;
   out.sidecar_text = sidecar.dump(2) + "\n";
 
   ParameterSet truth = make_parameter_set(d.name, d.parameters.data(), d.parameters.size());
@@ -573,6 +607,9 @@ GeneratedDataset generate_dataset(const GenerateSpec& spec) {
   generated["tolerance"] = spec.tolerance;
   generated["oversampling"] = spec.oversampling;
   generated["inputs"] = nlohmann::json::parse(spec.json.at("inputs").dump());
+  nlohmann::json generated_holds = nlohmann::json::object();
+  for (const auto& name : mode.inputs) generated_holds[name] = input_hold_name(spec.hold_of(name));
+  generated["hold"] = generated_holds;
   generated["sensors"] = spec.json.contains("sensors") ? nlohmann::json::parse(spec.json.at("sensors").dump())
                                                        : nlohmann::json::object();
   generated["parameter_file"] = spec.parameter_file;

@@ -14,6 +14,10 @@
 //    "seed": 42,                           required, integer in [0, 2^64)
 //    "inputs": {"u": {"type": "chirp", ...}, "pS": {"type": "constant", "value": 2e7}},
 //                                          required: one signal per input the mode reads (signals.h)
+//    "hold": {"u": "zero_order", "pS": "linear"},
+//                                          optional, per input: held over each sample period as a
+//                                          digital controller writes it, or linear; default
+//                                          models/system/input_hold.h (u, theta_ref held)
 //    "sensors": {"y": {"noise": 1e-5, "offset": 0, "quantisation": 1e-6, "sample_rate": 0}},
 //                                          optional, per written channel (output or input), sensor.h
 //    "outputs": ["y", "pA", "pB"],         optional: outputs to write (default: all)
@@ -65,6 +69,7 @@ struct GenerateSpec {
   std::uint64_t seed = 0;
   std::vector<std::pair<std::string, SignalSpec>> inputs;  ///< in spec order
   std::map<std::string, SourceLocation> input_locations;
+  std::map<std::string, InputHold> holds;  ///< input -> hold from "hold"; others: standard_input_hold
   std::vector<std::pair<std::string, SensorSpec>> sensors;
   std::map<std::string, SourceLocation> sensor_locations;
   std::vector<std::string> outputs;  ///< empty = all
@@ -75,6 +80,12 @@ struct GenerateSpec {
   double step = 0.0;
   nlohmann::ordered_json json;     ///< the spec as read, for the truth file
   SourceLocation root;             ///< the spec file (line 0) for file-level messages
+
+  /// The hold input `name` is generated with: the spec's "hold", else standard_input_hold(name).
+  InputHold hold_of(const std::string& name) const {
+    const auto it = holds.find(name);
+    return it != holds.end() ? it->second : standard_input_hold(name);
+  }
 };
 
 /// Parses and checks the spec's shape and values (not yet against a system). InputError at

@@ -56,6 +56,7 @@ InputTable input_table_from(const SystemDeclaration& declaration, const ModeInfo
   table.time = experiment.time;
   for (const PortInfo& port : declaration.inputs) {
     table.names.push_back(port.name);
+    table.holds.push_back(experiment.hold_of(port.name));
     bool read = false;
     for (const auto& name : mode.inputs) read = read || name == port.name;
     if (read) {

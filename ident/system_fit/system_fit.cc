@@ -250,10 +250,12 @@ PreparedExperiment prepare_experiment(const SystemDeclaration& d, const ModeInfo
   p.inputs.time = e.time;
   for (const auto& in : d.inputs) {
     p.inputs.names.push_back(in.name);
+    p.inputs.holds.push_back(e.hold_of(in.name));
     std::vector<double> column;
     const bool read = std::find(mode.inputs.begin(), mode.inputs.end(), in.name) != mode.inputs.end();
     if (read) {
-      if (const Signal* s = e.find(in.name)) {
+      if (const Signal* s = e.bind(in.name, "system " + d.name + " (input " + in.name + ": " + in.description +
+                                                 ", configuration " + locator.file() + " /options/system)")) {
         column = s->values;
       } else if (const auto c = options.constant_inputs.find(in.name); c != options.constant_inputs.end()) {
         column = {c->second};
@@ -276,7 +278,8 @@ PreparedExperiment prepare_experiment(const SystemDeclaration& d, const ModeInfo
     c.factor = s.weight / s.sigma;
     const auto it = offset_index.find(s.name);
     c.offset_parameter = it == offset_index.end() ? -1 : it->second;
-    const Signal* m = e.find(s.name);
+    const Signal* m = e.bind(s.name, "system " + d.name + " (fitted signal, configuration " + locator.file() +
+                                         " /signals/" + s.name + ")");
     if (m == nullptr) {
       std::string have;
       for (const auto& x : e.signals) have += " " + x.name;

@@ -6,11 +6,25 @@
 // constant input, e.g. a regulated supply pressure), or empty (an input the chosen mode does not
 // read; reading it is a programmer error and returns 0).
 //
-// InputSource<T> is the view a system's templated members receive. inputs(i, t) interpolates
-// column i LINEARLY between samples and holds the first/last value outside the grid. t is a T, so
-// a transport delay D that is a fitted parameter gets its derivative: inputs(i, t - D) has
-// d/dD = -(slope of the segment), exact for the piecewise-linear input (the derivative jumps at the
-// samples, where the one-sided slope of the segment containing t is used).
+// Each column has a hold (models/system/input_hold.h; InputTable::holds, linear when not given):
+//   linear      inputs(i, t) interpolates column i linearly between samples. t is a T, so a fitted
+//               transport delay D gets its derivative: inputs(i, t - D) has d/dD = -(slope of the
+//               segment containing t - D).
+//   zero_order  sample k's value holds over [t_k, t_k+1). Read from inside an integrator step
+//               (InputSource::within_step, which simulate_rk4 uses for every stage), the value is
+//               the AVERAGE over the step [a, b] of the held signal shifted by the read's delay
+//               D = stage time - t:  (1/(b-a)) * integral_{a-D}^{b-D} u_held(s) ds.
+//               Undelayed reads (D = 0) give exactly the held value of the step's sample interval,
+//               also at the step's end (k4 of RK4 sees the value held over the step, not the next
+//               sample's: the hold's jump sits on the step boundary, never inside a stage). A
+//               delayed read is exact in area per step and continuous in D, with
+//               d/dD = -(u_held(b-D) - u_held(a-D)) / (b-a), so a fitted delay keeps a gradient;
+//               its error against the exactly shifted staircase is the position of the jump
+//               inside the step: at most one step's share of one jump, O(h) per jump, and zero
+//               whenever D is a multiple of the step. Outside a step (outputs at a sample,
+//               initial_state, an adaptive integrator's stages) the read is the held value itself
+//               (right-continuous: at t_k the value of sample k).
+// Both holds keep the first/last value outside the grid.
 //
 //   template <typename T> void derivatives(T t, const T* x, const T* p, const InputSource<T>& in, T* xdot) const {
 //     const T u = in(kInputU, t - p[kDelay]);   // delayed valve command
@@ -28,6 +42,8 @@
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+#include "models/system/input_hold.h"
 
 namespace hydroid {
 
@@ -70,6 +86,10 @@ struct InputTable {
   std::vector<std::string> names;           ///< declared input names, declaration order
   std::vector<double> time;                 ///< t [s], strictly increasing, >= 1 sample
   std::vector<std::vector<double>> values;  ///< values[input]: time.size() values, or 1 (constant), or 0 (unused)
+  std::vector<InputHold> holds;             ///< holds[input]; empty (or shorter) = linear for the rest
+
+  /// The hold of column `index` (linear when `holds` does not reach it).
+  InputHold hold(std::size_t index) const { return index < holds.size() ? holds[index] : InputHold::linear; }
 
   /// Checks the shape and finds whether the grid is uniform (fast O(1) interval lookup then).
   /// Returns "" or the problem (column size, non-increasing time, non-finite value).
@@ -77,8 +97,11 @@ struct InputTable {
 
   bool uniform() const { return uniform_; }
   std::size_t size() const { return time.size(); }
-  /// Index of the interval [time[k], time[k+1]] containing t (clamped to [0, size-2]); size >= 2.
+  /// Index of the interval [time[k], time[k+1]) containing t (clamped to [0, size-2]); size >= 2.
   std::size_t interval(double t) const;
+  /// Index of the sample whose held value applies at t: the last k with time[k] <= t (0 before the
+  /// grid, size-1 from its last sample on); size >= 1.
+  std::size_t held_sample(double t) const;
 
  private:
   bool uniform_ = false;
@@ -94,11 +117,22 @@ class InputSource {
   std::size_t size() const { return table_->values.size(); }
   const InputTable& table() const { return *table_; }
 
-  /// Input `index` (declaration order) at time t: linear interpolation, held outside the grid.
+  /// The same inputs read by a stage at `stage_time` of the integrator step [step_begin, step_end]
+  /// (step_begin < step_end, inside one sample interval): zero-order-held columns are then averaged
+  /// over the step as described at the top. A step of zero length gives the plain view.
+  InputSource within_step(double step_begin, double step_end, double stage_time) const;
+
+  /// Input `index` (declaration order) at time t, by the column's hold; held outside the grid.
   T operator()(std::size_t index, const T& t) const;
 
  private:
+  T held_average(const std::vector<double>& column, const T& t) const;
+
   const InputTable* table_;
+  bool in_step_ = false;
+  double step_begin_ = 0.0;
+  double step_end_ = 0.0;
+  double stage_time_ = 0.0;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -114,6 +148,8 @@ inline std::string InputTable::Finalize() {
     if (k > 0 && !(time[k] > time[k - 1]))
       return "input table: time not strictly increasing at sample " + std::to_string(k);
   }
+  if (holds.size() > values.size()) return "input table: " + std::to_string(holds.size()) +
+                                           " holds for " + std::to_string(values.size()) + " columns";
   for (std::size_t i = 0; i < values.size(); ++i) {
     const auto& column = values[i];
     if (column.size() > 1 && column.size() != time.size()) {
@@ -158,6 +194,49 @@ inline std::size_t InputTable::interval(double t) const {
   return k;
 }
 
+inline std::size_t InputTable::held_sample(double t) const {
+  assert(!time.empty());
+  if (time.size() == 1 || t < time[1]) return 0;
+  if (t >= time.back()) return time.size() - 1;
+  return interval(t);
+}
+
+template <typename T>
+InputSource<T> InputSource<T>::within_step(double step_begin, double step_end, double stage_time) const {
+  InputSource view(*table_);
+  if (step_end > step_begin) {
+    view.in_step_ = true;
+    view.step_begin_ = step_begin;
+    view.step_end_ = step_end;
+    view.stage_time_ = stage_time;
+  }
+  return view;
+}
+
+template <typename T>
+T InputSource<T>::held_average(const std::vector<double>& column, const T& t) const {
+  const std::vector<double>& time = table_->time;
+  // The read's delay D = stage time - t; the step [a, b] seen through it is [a - D, b - D].
+  const T delay = T(stage_time_) - t;
+  const T lo = T(step_begin_) - delay;
+  const T hi = T(step_end_) - delay;
+  std::size_t first = table_->held_sample(scalar_value(lo));
+  std::size_t last = table_->held_sample(scalar_value(hi));
+  // The upper end sitting exactly on a sample adds nothing of that sample's value.
+  if (last > first && time[last] == scalar_value(hi)) --last;
+  // For a Jet, a lower end exactly on a sample (D = 0) also takes the zero-width piece of the
+  // sample before: its value is 0, its derivative the one for D -> 0+, so a delay fitted from 0
+  // has a gradient. Doubles skip it and return the held value bit for bit.
+  if constexpr (!std::is_arithmetic_v<T>) {
+    if (first > 0 && time[first] == scalar_value(lo)) --first;
+  }
+  if (first == last) return T(column[first]);
+  T integral = T(column[first]) * (T(time[first + 1]) - lo);
+  for (std::size_t j = first + 1; j < last; ++j) integral += T(column[j] * (time[j + 1] - time[j]));
+  integral += T(column[last]) * (hi - T(time[last]));
+  return integral / T(step_end_ - step_begin_);
+}
+
 template <typename T>
 T InputSource<T>::operator()(std::size_t index, const T& t) const {
   assert(index < table_->values.size());
@@ -166,6 +245,10 @@ T InputSource<T>::operator()(std::size_t index, const T& t) const {
   if (column.size() == 1 || table_->time.size() == 1) return T(column.front());
   const std::vector<double>& time = table_->time;
   const double ts = scalar_value(t);
+  if (table_->hold(index) == InputHold::zero_order) {
+    if (in_step_) return held_average(column, t);
+    return T(column[table_->held_sample(ts)]);
+  }
   if (ts <= time.front()) return T(column.front());
   if (ts >= time.back()) return T(column.back());
   const std::size_t k = table_->interval(ts);

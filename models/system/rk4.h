@@ -14,9 +14,12 @@
 // |x_i| > divergence_factor * scale_i -> the function returns a failed SimulationStatus naming the
 // time and the state; nothing after that is computed, no NaN reaches the caller.
 //
-// Accuracy: global error O(h^4) for smooth right-hand sides. The inputs are piecewise linear
+// Accuracy: global error O(h^4) for smooth right-hand sides. Linear inputs are piecewise linear
 // (InputSource), so the right-hand side has kinks at the samples; with substeps aligned to the
-// samples every kink falls on a step boundary and fourth order is kept.
+// samples every kink falls on a step boundary and fourth order is kept. Zero-order-held inputs jump
+// at the samples: every stage reads them through InputSource::within_step(step), so the whole step
+// sees the value held over it (the jump is a step boundary, exact), and a delayed read sees the
+// held signal's average over the delayed step (input_source.h).
 
 #include <cmath>
 #include <string>
@@ -96,9 +99,18 @@ SimulationStatus simulate_rk4(const S& system, const T* params, const InputSourc
   // With outputs_and_derivatives (system.h), a sample's evaluation also gives the next step's k1.
   constexpr bool combined = system_detail::has_outputs_and_derivatives<S, T>::value;
   bool k1_at_sample = false;
-  auto write_sample = [&](double t) -> bool {
+  // First substep after sample k: [times[k], first_step_end(k)].
+  auto first_step_end = [&](std::size_t k) {
+    if (k + 1 >= times.size()) return times[k];
+    const int m = rk4_substeps(times[k + 1] - times[k], options.max_step);
+    return m == 1 ? times[k + 1] : times[k] + (times[k + 1] - times[k]) / m;
+  };
+  auto write_sample = [&](std::size_t k) -> bool {
+    const double t = times[k];
     if constexpr (combined) {
-      system.outputs_and_derivatives(T(t), x.data(), params, inputs, y.data(), k1.data());
+      // The outputs at the sample and k1 of the step that starts there, read as that step's stage.
+      system.outputs_and_derivatives(T(t), x.data(), params, inputs.within_step(t, first_step_end(k), t), y.data(),
+                                     k1.data());
       k1_at_sample = true;
     } else {
       system.outputs(T(t), x.data(), params, inputs, y.data());
@@ -109,7 +121,7 @@ SimulationStatus simulate_rk4(const S& system, const T* params, const InputSourc
     if (options.record_states) out->states.insert(out->states.end(), x.begin(), x.end());
     return true;
   };
-  if (!write_sample(t0)) return status;
+  if (!write_sample(0)) return status;
 
   for (std::size_t k = 0; k + 1 < times.size(); ++k) {
     const double interval = times[k + 1] - times[k];
@@ -119,20 +131,23 @@ SimulationStatus simulate_rk4(const S& system, const T* params, const InputSourc
       const double t = times[k] + s * h;
       const double t_end = s + 1 == m ? times[k + 1] : times[k] + (s + 1) * h;
       const double half = 0.5 * h;
-      if (!(s == 0 && k1_at_sample)) system.derivatives(T(t), x.data(), params, inputs, k1.data());
+      const InputSource<T> at_begin = inputs.within_step(t, t_end, t);
+      const InputSource<T> at_middle = inputs.within_step(t, t_end, t + half);
+      const InputSource<T> at_end = inputs.within_step(t, t_end, t_end);
+      if (!(s == 0 && k1_at_sample)) system.derivatives(T(t), x.data(), params, at_begin, k1.data());
       k1_at_sample = false;
       for (std::size_t i = 0; i < n; ++i) stage[i] = x[i] + half * k1[i];
-      system.derivatives(T(t + half), stage.data(), params, inputs, k2.data());
+      system.derivatives(T(t + half), stage.data(), params, at_middle, k2.data());
       for (std::size_t i = 0; i < n; ++i) stage[i] = x[i] + half * k2[i];
-      system.derivatives(T(t + half), stage.data(), params, inputs, k3.data());
+      system.derivatives(T(t + half), stage.data(), params, at_middle, k3.data());
       for (std::size_t i = 0; i < n; ++i) stage[i] = x[i] + h * k3[i];
-      system.derivatives(T(t_end), stage.data(), params, inputs, k4.data());
+      system.derivatives(T(t_end), stage.data(), params, at_end, k4.data());
       const double sixth = h / 6.0;
       for (std::size_t i = 0; i < n; ++i) x[i] += sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
       ++status.steps;
       if (detect_divergence(declaration, x.data(), t_end, options.divergence_factor, &status)) return status;
     }
-    if (!write_sample(times[k + 1])) return status;
+    if (!write_sample(k + 1)) return status;
   }
   return status;
 }

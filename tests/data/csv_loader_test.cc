@@ -182,11 +182,8 @@ INSTANTIATE_TEST_SUITE_P(
                 {}, {}, ".json:3:5: ", {"unknown unit 'furlong'", "column 'p1'", "bar"}},
         BadCase{"unknown_unit_option", "t,p1\n0,1\n1,2\n", "", {}, {{"p1", "stone"}}, ".csv:1: ",
                 {"--unit p1=stone", "unknown unit 'stone'"}},
-        BadCase{"unit_wrong_dimension", "t,theta\n0,1\n1,2\n", "{\"units\": {\"theta\": \"bar\"}}", {}, {},
-                ".json:1:12: ", {"unit 'bar' (Pa) does not fit", "signal 'theta'", "needs a unit of rad"}},
-        BadCase{"mapped_wrong_dimension", "t,angle\n0,1\n1,2\n",
-                "{\"columns\": {\"angle\": \"theta\"},\n \"units\": {\"angle\": \"mm\"}}", {}, {}, ".json:2:12: ",
-                {"unit 'mm' (m) does not fit column 'angle' = signal 'theta'"}},
+        BadCase{"time_unit_wrong_dimension", "t,u\n0,1\n1,2\n", "{\"units\": {\"t\": \"bar\"}}", {}, {},
+                ".json:1:12: ", {"unit 'bar' (Pa) does not fit the time column 't'", "needs a unit of s"}},
         BadCase{"bad_json", "t,u\n0,1\n1,2\n", "{\n  \"units\": {\"u\": \"1\",}\n}", {}, {}, ".json:2:",
                 {"sidecar is not valid JSON", "parse error"}},
         BadCase{"sidecar_not_object", "t,u\n0,1\n1,2\n", "[1, 2]", {}, {}, ".json:1:1: ", {"expected a JSON object"}},
@@ -215,6 +212,30 @@ TEST(CsvLoader, RequireNamesFileSignalAndWhoNeedsIt) {
     EXPECT_THAT(error.what(), HasSubstr("the file has: t, u, pA"));
     EXPECT_THAT(error.what(), HasSubstr("--map COLUMN=pB"));
   }
+}
+
+TEST(CsvLoader, AStandardNameReservesItsUnitOnlyWhereAModelBindsIt) {
+  // A two-tank level record: `y` is a level sensor's voltage. It loads in volts; only a model that
+  // reads y as a position refuses it, naming the column, its unit and who reads it.
+  const std::string path = write_temp("level.csv", "t,y,theta\n0,1.5,2\n1,2.5,3\n");
+  write_temp("level.json", "{\"units\": {\"y\": \"V\", \"theta\": \"mm\"}}");
+  const Experiment e = load_experiment(path);
+  ASSERT_NE(e.find("y"), nullptr);
+  EXPECT_EQ(e.find("y")->si_unit, "V");
+  EXPECT_EQ(e.find("theta")->si_unit, "m");
+  EXPECT_DOUBLE_EQ(e.find("theta")->values[1], 3e-3);
+  EXPECT_EQ(e.require_any_unit("y", "an FRF").size(), 2u);
+  try {
+    e.require("y", "system actuator (fitted signal, configuration fit.json /signals/y)");
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("level.csv:1: "));
+    EXPECT_THAT(error.what(), HasSubstr("signal 'y' (column 'y', unit 'V' = V) is read by system actuator "
+                                        "(fitted signal, configuration fit.json /signals/y) as actuator (piston or "
+                                        "table) position [m], which needs a unit of m"));
+  }
+  EXPECT_THROW(e.bind("theta", "the boom"), InputError);
+  EXPECT_EQ(e.bind("missing", "the boom"), nullptr);
 }
 
 TEST(CsvLoader, ADirectoryIsNotADataFile) {
