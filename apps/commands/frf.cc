@@ -1,5 +1,6 @@
 // hydroid frf DATA --in u --out y [--ref r] [-o frf.csv] [--segment N] [--overlap 0.5]
-//             [--window hann|rect] [--periodic PERIOD_SAMPLES] [--skip-periods 1] [--force]
+//             [--window hann|rect] [--periodic PERIOD_SAMPLES] [--skip-periods 1]
+//             [--map COLUMN=NAME ...] [--unit COLUMN=UNIT ...] [--force]
 // Estimates the frequency response out/in of a uniformly sampled dataset (Welch H1 with coherence
 // and Bendat-Piersol error; periodic mode for multisines/periodic noise; with --ref, P_r,out/P_r,in
 // for an input that is itself noisy). Writes the FRF CSV of ident/frequency/frf_io.h to -o, or to
@@ -10,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "apps/column_flags.h"
 #include "apps/command_registry.h"
 #include "ident/core/input_error.h"
 #include "ident/data/experiment.h"
@@ -32,6 +34,7 @@ struct FrfArgs {
   std::size_t period = 0;
   std::size_t skip_periods = 1;
   bool force = false;
+  ColumnFlags columns;  ///< --map, --unit: as inspect, simulate
 };
 
 std::string num(double v) {
@@ -42,7 +45,7 @@ std::string num(double v) {
 
 int run(const FrfArgs& a) {
   if (!a.out_file.empty()) check_may_write(a.out_file, a.force);
-  const Experiment e = load_experiment(a.data);
+  const Experiment e = load_experiment(a.data, a.columns.load_options());
   frequency::FrfOptions o;
   o.segment_length = a.segment;
   o.overlap = a.overlap;
@@ -70,6 +73,7 @@ int run(const FrfArgs& a) {
              std::to_string(est.segment_length) + " samples, " + std::to_string(est.segments) +
              (est.periodic ? " periods" : " segments") + ", effective averages " + num(est.frf.averages) +
              ", sample period " + num(est.sample_period) + " s";
+  if (!est.periodic) comment += "; " + est.choice.describe(est.segments, est.overlap, est.frf.averages);
   if (a.out_file.empty()) {
     std::cout << frequency::format_frf_csv(est.frf, comment);
   } else {
@@ -100,6 +104,7 @@ std::function<int()> setup(CLI::App& app) {
                  "periodic excitation with this period in samples: synchronous averaging, rectangular window")
       ->check(CLI::Range(std::size_t(16), std::size_t(1) << 30));
   app.add_option("--skip-periods", args->skip_periods, "periodic mode: leading periods dropped (default 1)");
+  args->columns.add_to(app);
   app.add_flag("--force", args->force, "overwrite an existing output file");
   return [args]() { return run(*args); };
 }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/column_flags.h"
 #include "apps/command_registry.h"
 #include "ident/data/experiment.h"
 #include "ident/data/summary.h"
@@ -19,8 +20,7 @@ namespace {
 
 struct InspectArgs {
   std::string data;
-  std::vector<std::string> maps;
-  std::vector<std::string> units;
+  ColumnFlags columns;  ///< --map, --unit
   std::string mat_variable;
   bool json = false;
 };
@@ -177,18 +177,11 @@ void print_text(const Experiment& e, const ExperimentSummary& s, std::ostream& o
 std::function<int()> setup(CLI::App& app) {
   auto args = std::make_shared<InspectArgs>();
   app.add_option("DATA", args->data, "data file (.csv with optional NAME.json sidecar, or .mat)")->required();
-  app.add_option("--map", args->maps, "map a file column to a signal name, COLUMN=NAME (repeatable)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  app.add_option("--unit", args->units, "unit of a file column, COLUMN=UNIT, e.g. p1=bar (repeatable)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  args->columns.add_to(app);
   app.add_option("--mat-variable", args->mat_variable, ".mat only: the struct variable to read, e.g. data1");
   app.add_flag("--json", args->json, "print the summary as JSON");
   return [args]() {
-    LoadOptions options;
-    for (const auto& m : args->maps) parse_assignment("--map", m, options.column_map);
-    for (const auto& u : args->units) parse_assignment("--unit", u, options.units);
+    LoadOptions options = args->columns.load_options();
     options.mat_variable = args->mat_variable;
     const Experiment experiment = load_experiment(args->data, options);
     const ExperimentSummary summary = summarize(experiment);

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/column_flags.h"
 #include "apps/command_registry.h"
 #include "ident/core/run_failure.h"
 #include "ident/data/csv_writer.h"
@@ -33,8 +34,7 @@ struct SimulateArgs {
   double step = 0.0;
   std::string mode;
   bool defaults = false;
-  std::vector<std::string> maps;
-  std::vector<std::string> units;
+  ColumnFlags columns;  ///< --map, --unit
   bool force = false;
 };
 
@@ -70,12 +70,7 @@ std::function<int()> setup(CLI::App& app) {
   app.add_option("--mode", args->mode, "operating mode of the system (default: its first mode; see list below)");
   app.add_flag("--defaults", args->defaults,
                "take the parameter table's default for parameters the file does not give (else an error)");
-  app.add_option("--map", args->maps, "map an input file column to a signal name, COLUMN=NAME (repeatable)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  app.add_option("--unit", args->units, "unit of an input file column, COLUMN=UNIT (repeatable)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  args->columns.add_to(app, "input file");
   app.add_flag("--force", args->force, "replace OUT if it exists");
   app.footer([] { return systems_help(); });
 
@@ -87,10 +82,7 @@ std::function<int()> setup(CLI::App& app) {
     const std::unique_ptr<SimulatedSystem> system = system_for(set, args->mode);
     const std::vector<double> params = flat_parameters(system->declaration(), set, args->defaults);
 
-    LoadOptions load;
-    for (const auto& m : args->maps) parse_assignment("--map", m, load.column_map);
-    for (const auto& u : args->units) parse_assignment("--unit", u, load.units);
-    const Experiment input = load_experiment(args->input, load);
+    const Experiment input = load_experiment(args->input, args->columns.load_options());
 
     SimulationOptions options;
     options.integrator = integrator_from_name(args->integrator);

@@ -13,6 +13,7 @@
 #include "ident/fit/fit_model.h"
 #include "ident/frequency/frf_io.h"
 #include "ident/io/sha256.h"
+#include "models/linear/valve_lag.h"
 
 namespace hydroid::frequency {
 namespace {
@@ -24,7 +25,8 @@ constexpr double kPi = 3.14159265358979323846;
 const std::vector<std::string> kOptionKeys{"stage",    "input",         "output",       "reference",
                                            "segment",  "overlap",       "window",       "periodic",
                                            "skip_periods", "band",      "minimum_coherence", "max_delay",
-                                           "max_iterations", "valve_parameters", "mechanics_parameters"};
+                                           "max_iterations", "valve_parameters", "mechanics_parameters",
+                                           "dc_gain"};
 
 const ParameterInfo* find_row(const std::string& name) {
   for (const auto& r : linear::kValveDynamicsTable)
@@ -32,6 +34,8 @@ const ParameterInfo* find_row(const std::string& name) {
   for (const auto& r : linear::kMechanicalTable)
     if (name == r.name) return &r;
   for (const auto& r : linear::kHydraulicTable)
+    if (name == r.name) return &r;
+  for (const auto& r : linear::kValveLagTable)
     if (name == r.name) return &r;
   return nullptr;
 }
@@ -181,6 +185,29 @@ std::string what_is_fitted(Stage stage) {
   return "";
 }
 
+/// The valve candidates: parameters, cost, BIC, and the choice.
+std::string format_valve_selection(const ValveSelection& v) {
+  std::string out = fmt::format("\n  valve model candidates ({}; BIC = chi^2 + k ln n, n = {}):\n",
+                                v.candidates.front().free_gain ? "static gain K free" : "K = 1", v.residuals);
+  out += fmt::format("  {:<22} {:>3} {:>12} {:>12}  {}\n", "model", "k", "cost", "BIC", "parameters (1 sigma)");
+  for (std::size_t m = 0; m < v.candidates.size(); ++m) {
+    const ValveModelFit& c = v.candidates[m];
+    if (!c.ok) {
+      out += fmt::format("  {:<22} failed: {}\n", valve_model_name(c.model), c.reason);
+      continue;
+    }
+    std::string values;
+    for (std::size_t i = 0; i < c.names.size(); ++i)
+      values += fmt::format("{}{} = {:.6g} ({})", i == 0 ? "" : ", ", c.names[i], c.value[i],
+                            c.covariance_ok ? fmt::format("{:.3g}", c.sigma[i]) : std::string("-"));
+    out += fmt::format("{} {:<22} {:>3} {:>12.5g} {:>12.5g}  {}\n", m == v.chosen ? " *" : "  ",
+                       valve_model_name(c.model), c.names.size(), c.cost, c.criterion, values);
+  }
+  out += fmt::format("  chosen: {} = {}: {}\n", valve_model_name(v.chosen_fit().model),
+                     valve_model_formula(v.chosen_fit().model), v.why);
+  return out;
+}
+
 }  // namespace
 
 const char* stage_name(Stage stage) {
@@ -262,6 +289,16 @@ FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
   if (r.has("max_iterations"))
     s.fit.max_iterations = static_cast<int>(r.count("max_iterations", 1, "an integer >= 1"));
 
+  if (r.has("dc_gain")) {
+    const json& g = config.options.at("dc_gain");
+    if (!g.is_string() || (g.get<std::string>() != "free" && g.get<std::string>() != "fixed"))
+      throw loc.error(r.pointer("dc_gain"), "expected \"free\" (fit the valve's static gain K) or \"fixed\" "
+                                           "(K = 1, eq. 17), found " + g.dump());
+    s.fit.valve_free_gain = g.get<std::string>() == "free";
+    if (s.stage != Stage::kValve)
+      throw loc.error(r.pointer("dc_gain"), "\"dc_gain\" applies to the valve stage only");
+  }
+
   for (const auto& p : config.parameters)
     if (p.free)
       throw loc.error(p.pointer, "a frequency fit decides its free parameters by the stage; list known values in "
@@ -297,6 +334,9 @@ FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
     s.input_unit = si_unit_of(e, s.input);
     s.output_unit = si_unit_of(e, s.output);
     s.sha256 = e.sha256;
+    // The automatic segment length follows the band (frf.h, SegmentChoice).
+    s.frf.band_lower = s.fit.minimum_frequency;
+    s.frf.band_upper = s.fit.maximum_frequency;
     s.estimate = s.reference.empty()
                      ? estimate_frf(e, s.input, s.output, s.frf)
                      : estimate_frf_with_reference(e.require(s.reference, "reference"), e.require(s.input, "input"),
@@ -380,22 +420,50 @@ FrequencyFitOutcome run_frequency_fit(const FrequencyFitSetup& s) {
   };
 
   if (s.stage == Stage::kValve) {
-    const ValveFit f = fit_valve(s.measured, s.fit);
-    o.ok = f.ok;
-    o.reason = f.reason;
-    if (!f.ok) return o;
-    o.parameters = {row("valve_natural_frequency", f.scan.natural_frequency, f.refined.natural_frequency,
-                        f.refined_sigma.natural_frequency, true),
-                    row("valve_damping_ratio", f.scan.damping_ratio, f.refined.damping_ratio,
-                        f.refined_sigma.damping_ratio, true),
-                    row("valve_delay", f.scan.delay, f.refined.delay, f.refined_sigma.delay, true)};
-    o.linear_cost = f.scan_cost;
-    o.refined_cost = f.refined_cost;
-    o.linear_error = f.scan_error;
-    o.refined_error = f.refined_error;
+    const ValveSelection v = select_valve_model(s.measured, s.fit);
+    o.ok = v.ok;
+    o.reason = v.reason;
+    if (!v.ok) return o;
+    const ValveModelFit& f = v.chosen_fit();
+    for (std::size_t i = 0; i < f.names.size(); ++i) o.parameters.push_back(row(f.names[i], f.start[i], f.value[i], f.sigma[i], true));
+    if (f.model == ValveModel::kRealPolePair || f.model == ValveModel::kRealPolePairDelay) {
+      // The eq. (17) form of the pair, for stages that read V(s) as wnv, zeta_v, D.
+      const double p1 = f.value_of("valve_pole_1"), p2 = f.value_of("valve_pole_2");
+      const double q1 = f.start[0], q2 = f.start[1];
+      o.parameters.push_back(row("valve_natural_frequency", linear::real_pair_natural_frequency(q1, q2),
+                                 linear::real_pair_natural_frequency(p1, p2), 0.0, false));
+      o.parameters.push_back(row("valve_damping_ratio", linear::real_pair_damping_ratio(q1, q2),
+                                 linear::real_pair_damping_ratio(p1, p2), 0.0, false));
+      if (f.model == ValveModel::kRealPolePair) o.parameters.push_back(row("valve_delay", 0.0, 0.0, 0.0, false));
+    }
+    o.linear_cost = f.start_cost;
+    o.refined_cost = f.cost;
+    o.linear_error = f.start_error;
+    o.refined_error = f.error;
     o.lines = f.lines;
-    o.stage_details = {{"linear_method", "delay scan with one-parameter weighted least squares for 1/wnv^2 and 2 zeta/wnv"}};
-    model_on_lines([&](double w) { return to_std(linear::valve_response(w, f.refined)); });
+    o.warnings = v.warnings;
+    o.valve_selection = v;
+    json candidates = json::array();
+    for (const auto& c : v.candidates) {
+      json values = json::object(), sigmas = json::object();
+      for (std::size_t i = 0; i < c.names.size(); ++i) {
+        values[c.names[i]] = c.value[i];
+        sigmas[c.names[i]] = c.sigma[i];
+      }
+      candidates.push_back(c.ok ? json{{"model", valve_model_name(c.model)}, {"formula", valve_model_formula(c.model)},
+                                       {"parameters", values}, {"standard_errors", sigmas}, {"cost", c.cost},
+                                       {"free_parameters", c.names.size()}, {"bic", c.criterion}}
+                                : json{{"model", valve_model_name(c.model)}, {"failed", c.reason}});
+    }
+    o.stage_details = {{"linear_method", "delay scan with weighted least squares for e^{-jwD}/X = c0 + c1 jw - c2 w^2"},
+                       {"valve_model", {{"chosen", valve_model_name(f.model)},
+                                        {"formula", valve_model_formula(f.model)},
+                                        {"dc_gain", s.fit.valve_free_gain ? "free" : "fixed at 1"},
+                                        {"criterion", "BIC = chi^2 + k ln n, chi^2 = 2 cost"},
+                                        {"residuals", v.residuals},
+                                        {"why", v.why},
+                                        {"candidates", candidates}}}};
+    model_on_lines([&](double w) { return f.response(w); });
   } else if (s.stage == Stage::kMechanical) {
     const MechanicalFit f = fit_mechanical(s.measured, s.mechanics.table_mass, s.fit);
     o.ok = f.ok;
@@ -497,6 +565,13 @@ ParameterSet to_parameter_set(const FrequencyFitSetup& s, const FrequencyFitOutc
     frf["segments"] = s.estimate.segments;
     frf["effective_averages"] = s.measured.averages;
     frf["sample_period"] = s.estimate.sample_period;
+    const SegmentChoice& c = s.estimate.choice;
+    frf["overlap"] = s.estimate.overlap;
+    frf["segment_rule"] = c.automatic ? "automatic: " + c.rule : c.rule;
+    frf["resolution_hz"] = c.resolution;
+    frf["bias_1_percent_bandwidth_hz"] = c.bias_bandwidth;
+    if (c.median_coherence >= 0.0) frf["median_coherence"] = c.median_coherence;
+    if (c.random_error >= 0.0) frf["random_error"] = c.random_error;
   }
   set.fit_quality = {{"stage", stage_name(s.stage)},
                      {"fitted", what_is_fitted(s.stage)},
@@ -508,7 +583,8 @@ ParameterSet to_parameter_set(const FrequencyFitSetup& s, const FrequencyFitOutc
                      {"lines", o.lines},
                      {"linear", {{"parameters", linear_values}, {"cost", o.linear_cost}, {"error", error_json(o.linear_error)}}},
                      {"refined", {{"parameters", refined_values}, {"cost", o.refined_cost}, {"error", error_json(o.refined_error)}}},
-                     {"details", o.stage_details}};
+                     {"details", o.stage_details},
+                     {"warnings", o.warnings}};
   return set;
 }
 
@@ -525,6 +601,8 @@ std::string format_frequency_fit_summary(const FrequencyFitSetup& s, const Frequ
                        s.estimate.periodic ? "periodic" : std::string("Welch H1, ") + window_name(s.estimate.window),
                        s.estimate.segments, s.estimate.periodic ? "periods" : "segments", s.estimate.segment_length,
                        s.measured.averages);
+    if (!s.estimate.periodic)
+      out += "  " + s.estimate.choice.describe(s.estimate.segments, s.estimate.overlap, s.measured.averages) + "\n";
   }
   out += fmt::format("  band {:g} .. {:g} Hz, coherence >= {:g}: {} lines fitted\n", s.fit.minimum_frequency,
                      s.fit.maximum_frequency, s.fit.minimum_coherence, o.lines);
@@ -552,6 +630,8 @@ std::string format_frequency_fit_summary(const FrequencyFitSetup& s, const Frequ
   error_row("linear LS", o.linear_error, o.linear_cost);
   error_row("refined", o.refined_error, o.refined_cost);
   out += fmt::format("  (over the {} fitted lines; cost = 0.5 sum |(H_model - H)/(|H| sigma)|^2)\n", o.lines);
+  if (o.valve_selection) out += format_valve_selection(*o.valve_selection);
+  for (const auto& w : o.warnings) out += "  warning: " + w + "\n";
   return out;
 }
 

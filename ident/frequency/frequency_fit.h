@@ -11,6 +11,7 @@
 //                "periodic": 0, "skip_periods": 1,                        // periodic mode (time data)
 //                "band": [2, 400], "minimum_coherence": 0.9,              // lines fitted [Hz]
 //                "max_delay": 0.02, "max_iterations": 200,
+//                "dc_gain": "fixed",                // valve: "free" fits the static gain K of x/u
 //                "valve_parameters": "frf_valve.params.json",     // hydraulic: V(s) from a valve fit
 //                "mechanics_parameters": "frf_mech.params.json"}, // hydraulic: F(s) from a mechanical fit
 //    "experiments": ["../datasets/table_valve_chirp.csv"],            // exactly one
@@ -19,7 +20,10 @@
 //
 // Known values are looked up in "fixed", then valve_parameters, mechanics_parameters and the
 // "start" file, in that order. Stages and what they need:
-//   valve       V(s) eq. (17): wnv, zeta_v, D. Nothing known.
+//   valve       V(s) eq. (17): wnv, zeta_v, D (and K with "dc_gain": "free"), or the reduced lag
+//               the data support (valve_model_selection.h: first order + delay, real-pole pair),
+//               chosen by BIC, with a warning for each parameter the band does not constrain.
+//               Nothing known.
 //   mechanical  (A13)-(A15): Km, Cm, Kp, Cp from ÿa/yc. Known: table_mass.
 //   hydraulic   (A32)-(A38): Kv, B, Cb from yc/u. Known: valve_natural_frequency, valve_damping_ratio,
 //               valve_delay, table_mass, mount_stiffness, mount_damping, pushrod_stiffness,
@@ -43,6 +47,7 @@
 #include "ident/fit/fit_config.h"
 #include "ident/frequency/frf.h"
 #include "ident/frequency/frf_fit.h"
+#include "ident/frequency/valve_model_selection.h"
 #include "ident/params/parameter_set.h"
 #include "ident/report/report_data.h"
 
@@ -106,7 +111,11 @@ struct FrequencyFitOutcome {
   std::vector<double> frequency;
   std::vector<std::complex<double>> measured, model;
   std::vector<double> coherence;
-  nlohmann::json stage_details;  ///< linear coefficients (a, b, c / g, d, e) with 1σ
+  nlohmann::json stage_details;  ///< linear coefficients (a, b, c / g, d, e) with 1σ; valve: model choice
+  /// Parameters the data do not constrain, and why (valve stage: valve_model_selection.h).
+  std::vector<std::string> warnings;
+  /// Valve stage: every candidate model, the one chosen (whose parameters are `parameters`) and why.
+  std::optional<ValveSelection> valve_selection;
 };
 
 /// Runs the stage's fit (fit_valve, fit_mechanical or fit_hydraulic) on the setup's FRF.

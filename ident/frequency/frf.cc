@@ -15,6 +15,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kUnexcitedPowerFraction = 1e-14;
 /// Shortest segment accepted (8 lines): anything shorter cannot resolve a response.
 constexpr std::size_t kMinimumSegment = 16;
+/// Effective noise bandwidth of the Hann window in lines (1.5 df; rectangular: 1 df).
+constexpr double kHannNoiseBandwidth = 1.5;
 
 std::vector<double> make_window(Window w, std::size_t n) {
   std::vector<double> v(n, 1.0);
@@ -71,11 +73,142 @@ struct Spectra {
   double effective_averages = 0.0;
   Window window = Window::hann;
   bool periodic = false;
+  double overlap = 0.0;
+  SegmentChoice choice;
   std::vector<std::vector<std::vector<std::complex<double>>>> cross;
 };
 
 std::size_t count_segments(std::size_t n, std::size_t length, std::size_t step) {
   return n < length ? 0 : (n - length) / step + 1;
+}
+
+double relative_error(double coherence, double averages) {
+  // Bendat & Piersol eq. (9.90): eps[|H|] = sqrt(1 - γ²) / (|γ| sqrt(2 n_d)).
+  const double g2 = std::clamp(coherence, 1e-300, 1.0);
+  return std::sqrt(1.0 - g2) / (std::sqrt(g2) * std::sqrt(2.0 * averages));
+}
+
+/// Averages conj(X_i) X_j over the segments [first + k step, first + k step + length).
+void accumulate_spectra(const std::vector<const std::vector<double>*>& channels, std::size_t length, std::size_t step,
+                        std::size_t first, bool detrend, Spectra* out) {
+  Spectra& s = *out;
+  const std::size_t n = channels.front()->size();
+  const std::size_t available = n - first;
+  const std::size_t segments = count_segments(available, length, step);
+  const std::vector<double> window = make_window(s.window, length);
+  const std::size_t lines = length / 2 + 1;
+  const std::size_t m = channels.size();
+  s.cross.assign(m, std::vector<std::vector<std::complex<double>>>(m, std::vector<std::complex<double>>(lines)));
+
+  Eigen::FFT<double> fft;
+  std::vector<double> buffer(length);
+  std::vector<std::vector<std::complex<double>>> spectra(m);
+  for (std::size_t seg = 0; seg < segments; ++seg) {
+    const std::size_t start = first + seg * step;
+    for (std::size_t c = 0; c < m; ++c) {
+      std::copy(channels[c]->begin() + long(start), channels[c]->begin() + long(start + length), buffer.begin());
+      remove_trend(buffer, !s.periodic && detrend);
+      for (std::size_t i = 0; i < length; ++i) buffer[i] *= window[i];
+      fft.fwd(spectra[c], buffer);
+    }
+    for (std::size_t i = 0; i < m; ++i)
+      for (std::size_t j = 0; j < m; ++j)
+        for (std::size_t k = 0; k < lines; ++k) s.cross[i][j][k] += std::conj(spectra[i][k]) * spectra[j][k];
+  }
+  s.segment_length = length;
+  s.segments = segments;
+  s.effective_averages = s.periodic ? double(segments) : effective_averages(window, step, segments);
+  s.ok = true;
+}
+
+std::size_t step_of(std::size_t length, double overlap) {
+  return std::max<std::size_t>(1, std::size_t(std::llround(double(length) * (1.0 - overlap))));
+}
+
+/// Median γ² of the first and last channel over the lines in [lower, upper] Hz (-1 if none).
+double median_coherence(const Spectra& s, double sample_period, double lower, double upper) {
+  const std::size_t last = s.cross.size() - 1;
+  const double df = 1.0 / (double(s.segment_length) * sample_period);
+  std::vector<double> g2;
+  for (std::size_t k = 1; k < s.segment_length / 2 + 1; ++k) {
+    const double f = double(k) * df;
+    if (f < lower || f > upper) continue;
+    const double pxx = s.cross[0][0][k].real(), pyy = s.cross[last][last][k].real();
+    if (pxx > 0.0 && pyy > 0.0) g2.push_back(std::min(1.0, std::norm(s.cross[0][last][k]) / (pxx * pyy)));
+  }
+  if (g2.empty()) return -1.0;
+  std::nth_element(g2.begin(), g2.begin() + long(g2.size() / 2), g2.end());
+  return g2[g2.size() / 2];
+}
+
+/// SegmentChoice's rules (frf.h). Returns 0 with `reason` set if the record is too short.
+std::size_t automatic_segment(const std::vector<const std::vector<double>*>& channels, double sample_period,
+                              const FrfOptions& o, SegmentChoice* choice, std::string* reason) {
+  const std::size_t n = channels.front()->size();
+  auto averages_of = [&](std::size_t l) {
+    const std::size_t st = step_of(l, o.overlap);
+    return effective_averages(make_window(o.window, l), st, count_segments(n, l, st));
+  };
+  // Longest power of two with at least `segments` segments and `averages` effective averages.
+  auto longest = [&](std::size_t segments, double averages) {
+    std::size_t length = 0;
+    for (std::size_t l = kMinimumSegment; l <= n; l *= 2)
+      if (count_segments(n, l, step_of(l, o.overlap)) >= segments && averages_of(l) >= averages) length = l;
+    return length;
+  };
+  choice->automatic = true;
+  const std::size_t pilot = longest(o.minimum_averages, 0.0);
+  if (pilot == 0) {
+    std::ostringstream m;
+    m << "record of " << n << " samples is too short for " << o.minimum_averages << " averages of at least "
+      << kMinimumSegment << " samples";
+    *reason = m.str();
+    return 0;
+  }
+  std::size_t length = pilot;
+  choice->rule = "variance: the longest power of two with >= " + std::to_string(o.minimum_averages) + " segments";
+  const bool has_band = o.band_lower > 0.0 || std::isfinite(o.band_upper);
+  if (has_band) {
+    Spectra p;
+    p.window = o.window;
+    accumulate_spectra(channels, pilot, step_of(pilot, o.overlap), 0, o.detrend, &p);
+    choice->median_coherence = median_coherence(p, sample_period, o.band_lower, o.band_upper);
+    if (choice->median_coherence > 0.0) {
+      const double g2 = choice->median_coherence, eps = o.target_random_error;
+      choice->wanted_averages = (1.0 - g2) / (2.0 * g2 * eps * eps);  // eq. (9.90) solved for n_d
+      const std::size_t shorter = longest(o.minimum_averages, choice->wanted_averages);
+      if (shorter > 0 && shorter < pilot) {
+        length = shorter;
+        std::ostringstream m;
+        m << "variance: median coherence " << g2 << " over the band wants n_d >= " << choice->wanted_averages
+          << " for eps <= " << eps;
+        choice->rule = m.str();
+      }
+    }
+  }
+  choice->variance_length = length;
+  if (o.band_lower > 0.0) {
+    // df <= 9 f_low / lines_per_decade, df = 1/(L T).
+    const double wanted = o.lines_per_decade / (9.0 * o.band_lower * sample_period);
+    std::size_t l = kMinimumSegment;
+    while (double(l) < wanted) l *= 2;
+    choice->resolution_length = l;
+    if (l > length) {
+      const std::size_t two = longest(2, 0.0);
+      std::ostringstream m;
+      m << "resolution: >= " << o.lines_per_decade << " lines in " << o.band_lower << " .. " << 10.0 * o.band_lower
+        << " Hz";
+      if (l <= two) {
+        length = l;
+      } else {
+        length = two;
+        m << " wants " << l << " samples; the record holds 2 segments of " << two << " only";
+      }
+      m << " (the variance rule alone gives " << choice->variance_length << ")";
+      choice->rule = m.str();
+    }
+  }
+  return length;
 }
 
 Spectra averaged_spectra(const std::vector<const std::vector<double>*>& channels, double sample_period,
@@ -105,6 +238,7 @@ Spectra averaged_spectra(const std::vector<const std::vector<double>*>& channels
   }
 
   std::size_t length = 0, step = 0, first = 0;
+  SegmentChoice choice;
   if (options.period_samples > 0) {
     s.periodic = true;
     s.window = Window::rectangular;
@@ -124,20 +258,10 @@ Spectra averaged_spectra(const std::vector<const std::vector<double>*>& channels
     if (options.segment_length > 0) {
       length = options.segment_length;
     } else {
-      // Largest power of two with at least minimum_averages segments.
-      for (std::size_t l = kMinimumSegment; l <= n; l *= 2) {
-        const std::size_t st = std::max<std::size_t>(1, std::size_t(std::llround(double(l) * (1.0 - options.overlap))));
-        if (count_segments(n, l, st) >= options.minimum_averages) length = l;
-      }
-      if (length == 0) {
-        std::ostringstream m;
-        m << "record of " << n << " samples is too short for " << options.minimum_averages << " averages of at least "
-          << kMinimumSegment << " samples";
-        s.reason = m.str();
-        return s;
-      }
+      length = automatic_segment(channels, sample_period, options, &choice, &s.reason);
+      if (length == 0) return s;
     }
-    step = std::max<std::size_t>(1, std::size_t(std::llround(double(length) * (1.0 - options.overlap))));
+    step = step_of(length, options.overlap);
     if (count_segments(n, length, step) < 1) {
       std::ostringstream m;
       m << "segment length " << length << " exceeds the record (" << n << " samples)";
@@ -145,40 +269,20 @@ Spectra averaged_spectra(const std::vector<const std::vector<double>*>& channels
       return s;
     }
   }
-  const std::size_t available = n - first;
-  const std::size_t segments = count_segments(available, length, step);
-  const std::vector<double> window = make_window(s.window, length);
-  const std::size_t lines = length / 2 + 1;
-  const std::size_t m = channels.size();
-  s.cross.assign(m, std::vector<std::vector<std::complex<double>>>(m, std::vector<std::complex<double>>(lines)));
-
-  Eigen::FFT<double> fft;
-  std::vector<double> buffer(length);
-  std::vector<std::vector<std::complex<double>>> spectra(m);
-  for (std::size_t seg = 0; seg < segments; ++seg) {
-    const std::size_t start = first + seg * step;
-    for (std::size_t c = 0; c < m; ++c) {
-      std::copy(channels[c]->begin() + long(start), channels[c]->begin() + long(start + length), buffer.begin());
-      remove_trend(buffer, !s.periodic && options.detrend);
-      for (std::size_t i = 0; i < length; ++i) buffer[i] *= window[i];
-      fft.fwd(spectra[c], buffer);
-    }
-    for (std::size_t i = 0; i < m; ++i)
-      for (std::size_t j = 0; j < m; ++j)
-        for (std::size_t k = 0; k < lines; ++k) s.cross[i][j][k] += std::conj(spectra[i][k]) * spectra[j][k];
-  }
-  s.segment_length = length;
-  s.segments = segments;
-  s.effective_averages = s.periodic ? double(segments) : effective_averages(window, step, segments);
-  s.ok = true;
+  accumulate_spectra(channels, length, step, first, options.detrend, &s);
+  if (!choice.automatic) choice.rule = s.periodic ? "periodic: one period" : "given";
+  choice.resolution = 1.0 / (double(length) * sample_period);
+  // Bendat & Piersol eq. (8.141): peak bias -(1/3)(B_e/B_r)^2 = 1 % at B_r = B_e/sqrt(0.03).
+  const double noise_bandwidth = (s.window == Window::hann ? kHannNoiseBandwidth : 1.0) * choice.resolution;
+  choice.bias_bandwidth = noise_bandwidth / std::sqrt(0.03);
+  if (options.band_lower > 0.0 || std::isfinite(options.band_upper))
+    choice.median_coherence = median_coherence(s, sample_period, options.band_lower, options.band_upper);
+  if (choice.median_coherence > 0.0) choice.random_error = relative_error(choice.median_coherence, s.effective_averages);
+  s.choice = choice;
+  s.overlap = s.periodic ? 0.0 : options.overlap;
   return s;
 }
 
-double relative_error(double coherence, double averages) {
-  // Bendat & Piersol eq. (9.90): eps[|H|] = sqrt(1 - γ²) / (|γ| sqrt(2 n_d)).
-  const double g2 = std::clamp(coherence, 1e-300, 1.0);
-  return std::sqrt(1.0 - g2) / (std::sqrt(g2) * std::sqrt(2.0 * averages));
-}
 
 FrfEstimate from_spectra(const Spectra& s, double sample_period, std::size_t in, std::size_t out,
                          std::size_t reference) {
@@ -189,6 +293,8 @@ FrfEstimate from_spectra(const Spectra& s, double sample_period, std::size_t in,
   e.sample_period = sample_period;
   e.window = s.window;
   e.periodic = s.periodic;
+  e.overlap = s.overlap;
+  e.choice = s.choice;
   if (!s.ok) {
     e.reason = s.reason;
     return e;
@@ -239,11 +345,25 @@ FrfEstimate from_spectra(const Spectra& s, double sample_period, std::size_t in,
 
 const char* window_name(Window w) { return w == Window::hann ? "hann" : "rect"; }
 
+std::string SegmentChoice::describe(std::size_t segments, double overlap, double effective_averages) const {
+  std::ostringstream m;
+  m.precision(4);
+  m << (automatic ? "automatic segment (" + rule + ")" : "segment " + rule) << ": " << segments << " segments at "
+    << 100.0 * overlap << " % overlap, n_d " << effective_averages << ", df " << resolution
+    << " Hz; bias < 1 % for resonances wider than " << bias_bandwidth << " Hz (half power)";
+  if (random_error >= 0.0)
+    m << "; random error " << 100.0 * random_error << " % at the band's median coherence " << median_coherence;
+  return m.str();
+}
+
 std::string FrfOptions::Validate() const {
   if (!(overlap >= 0.0 && overlap <= 0.95)) return "overlap must be in [0, 0.95]";
   if (segment_length != 0 && segment_length < kMinimumSegment) return "segment length must be at least 16 samples";
   if (minimum_averages < 1) return "minimum_averages must be at least 1";
   if (period_samples != 0 && period_samples < kMinimumSegment) return "period must be at least 16 samples";
+  if (!(band_lower >= 0.0) || !(band_upper > band_lower)) return "band must satisfy 0 <= lower < upper";
+  if (!(target_random_error > 0.0)) return "target random error must be > 0";
+  if (!(lines_per_decade > 0.0)) return "lines per decade must be > 0";
   return {};
 }
 

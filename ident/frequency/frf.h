@@ -20,6 +20,7 @@
 
 #include <complex>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -34,9 +35,38 @@ enum class Window { hann, rectangular };
 /// "hann" / "rect" for messages and files.
 const char* window_name(Window w);
 
+/// Automatic segment length (FrfOptions::segment_length == 0, Welch mode), powers of two:
+///   variance    the longest segment that still gives `minimum_averages` segments and, when a band
+///               is given, enough effective averages n_d for the normalised random error
+///               eps = sqrt(1 - γ²)/(|γ| sqrt(2 n_d)) (Bendat & Piersol eq. 9.90) to stay below
+///               `target_random_error` at the band's median coherence γ² (from a pilot estimate with
+///               the minimum_averages segment): n_d >= (1 - γ²)/(2 γ² eps²). Low coherence, more
+///               averages, shorter segments.
+///   resolution  when the band has a lower edge f_low > 0: at least `lines_per_decade` lines in
+///               [f_low, 10 f_low], i.e. df <= 9 f_low / lines_per_decade. It wins over the variance
+///               rule (lines that do not exist cannot be fitted) as long as the record still holds
+///               2 segments; otherwise the longest 2-segment length is taken and the rule says so.
+/// The trade is reported: the resolution bias of a resonance of half-power bandwidth B_r is about
+/// -(1/3)(B_e/B_r)^2 at its peak (Bendat & Piersol eq. 8.141), B_e = 1.5 df for Hann (1 df rect),
+/// so `bias_bandwidth` = B_e/sqrt(0.03) is the narrowest B_r = 2 zeta f_n biased by less than 1 %;
+/// the variance is `random_error`, eps at the median coherence with the chosen n_d.
+struct SegmentChoice {
+  bool automatic = false;       ///< false: the length was given (or periodic mode)
+  std::string rule;             ///< which rule set the length, in words
+  std::size_t variance_length = 0;    ///< what the variance rule alone gives (0 = not applied)
+  std::size_t resolution_length = 0;  ///< what the resolution rule asks for (0 = not applied)
+  double median_coherence = -1.0;     ///< pilot's median γ² over the band (-1 = not measured)
+  double wanted_averages = 0.0;       ///< n_d the variance rule asks for
+  double resolution = 0.0;            ///< df [Hz] of the chosen length
+  double bias_bandwidth = 0.0;        ///< narrowest half-power bandwidth biased < 1 % [Hz]
+  double random_error = -1.0;         ///< eps at the median coherence with the chosen n_d (-1 = unknown)
+
+  /// One line for summaries and file comments.
+  std::string describe(std::size_t segments, double overlap, double effective_averages) const;
+};
+
 struct FrfOptions {
-  /// Samples per segment. 0 = automatic: the largest power of two that still gives at least
-  /// `minimum_averages` segments at the chosen overlap. Ignored in periodic mode.
+  /// Samples per segment. 0 = automatic (SegmentChoice). Ignored in periodic mode.
   std::size_t segment_length = 0;
   /// Fraction of a segment shared with the next, in [0, 0.95]. Ignored in periodic mode.
   double overlap = 0.5;
@@ -45,8 +75,16 @@ struct FrfOptions {
   /// Remove a least-squares straight line from each segment (Welch mode); periodic mode removes
   /// the mean of each period only.
   bool detrend = true;
-  /// Automatic segment length aims at this many averages (Welch mode).
+  /// Automatic segment length: at least this many segments (Welch mode).
   std::size_t minimum_averages = 8;
+  /// Automatic segment length: the band the FRF is for [Hz] (0, inf = none: no coherence or
+  /// resolution rule).
+  double band_lower = 0.0;
+  double band_upper = std::numeric_limits<double>::infinity();
+  /// Automatic segment length: eps wanted at the band's median coherence (0.1: 10 % of |H|, 5.7°).
+  double target_random_error = 0.1;
+  /// Automatic segment length: lines wanted in the band's first decade [f_low, 10 f_low].
+  double lines_per_decade = 5.0;
   /// > 0: periodic mode with this period in samples.
   std::size_t period_samples = 0;
   /// Periodic mode: leading periods dropped (transient of the system).
@@ -79,6 +117,8 @@ struct FrfEstimate {
   double sample_period = 0.0;      ///< [s]
   Window window = Window::hann;
   bool periodic = false;
+  double overlap = 0.0;            ///< Welch overlap used
+  SegmentChoice choice;            ///< how the segment length was chosen
 };
 
 /// H1 estimate of y/u from samples taken every `sample_period` seconds. Lines k = 1 .. L/2

@@ -7,71 +7,26 @@
 #include <cmath>
 #include <sstream>
 
+#include "ident/frequency/fit_lines.h"
+#include "ident/frequency/valve_model_selection.h"
+
 namespace hydroid::frequency {
 namespace {
 
+using detail::Line;
+using detail::measured_of;
+using detail::select_lines;
+using detail::solver_options;
+using detail::weighted_cost;
+using detail::covariance_diagonal;
 using linear::ComplexPair;
 constexpr double kPi = 3.14159265358979323846;
 /// Refinements move each log-scaled parameter at most this far from the linear answer
 /// (a factor e^7 ≈ 1100): keeps weakly identifiable ones (Cm) finite without biasing the others.
 constexpr double kLogBound = 7.0;
 
-struct Line {
-  double w;                  ///< [rad/s]
-  std::complex<double> h;    ///< measured response
-  double sigma;              ///< relative 1σ (floored)
-};
-
 std::complex<double> to_std(const ComplexPair<double>& z) { return {z.re, z.im}; }
 ComplexPair<double> to_pair(const std::complex<double>& z) { return {z.real(), z.imag()}; }
-
-/// The lines of `frf` inside the band with enough coherence, each with its relative 1σ.
-std::vector<Line> select_lines(const Frf& frf, const FitOptions& o, std::string* why) {
-  std::vector<Line> lines;
-  if (frf.response.size() != frf.frequency.size()) {
-    *why = "FRF has different numbers of frequencies and responses";
-    return lines;
-  }
-  const bool has_coherence = frf.coherence.size() == frf.size();
-  const bool has_sigma = frf.relative_sigma.size() == frf.size();
-  const double n = frf.averages > 0.0 ? frf.averages : 1.0;
-  for (std::size_t k = 0; k < frf.size(); ++k) {
-    const double f = frf.frequency[k];
-    if (!(f >= o.minimum_frequency && f <= o.maximum_frequency && f > 0.0)) continue;
-    if (has_coherence && frf.coherence[k] < o.minimum_coherence) continue;
-    if (!(std::abs(frf.response[k]) > 0.0) || !std::isfinite(std::abs(frf.response[k]))) continue;
-    double sigma = 1.0;
-    if (has_sigma) {
-      sigma = frf.relative_sigma[k];
-    } else if (has_coherence) {
-      const double g2 = std::clamp(frf.coherence[k], 1e-12, 1.0);
-      sigma = std::sqrt(1.0 - g2) / (std::sqrt(g2) * std::sqrt(2.0 * n));  // Bendat & Piersol (9.90)
-    }
-    lines.push_back({2.0 * kPi * f, frf.response[k], std::max(sigma, o.minimum_relative_sigma)});
-  }
-  if (lines.size() < 4) {
-    std::ostringstream m;
-    m << "only " << lines.size() << " FRF lines in the band [" << o.minimum_frequency << ", " << o.maximum_frequency
-      << "] Hz with coherence >= " << o.minimum_coherence << "; at least 4 are needed";
-    *why = m.str();
-    lines.clear();
-  }
-  return lines;
-}
-
-/// 0.5 sum |(model - h)/(|h| sigma)|^2.
-double weighted_cost(const std::vector<Line>& lines, const std::vector<std::complex<double>>& model) {
-  double cost = 0.0;
-  for (std::size_t k = 0; k < lines.size(); ++k)
-    cost += 0.5 * std::norm((model[k] - lines[k].h) / (std::abs(lines[k].h) * lines[k].sigma));
-  return cost;
-}
-
-std::vector<std::complex<double>> measured_of(const std::vector<Line>& lines) {
-  std::vector<std::complex<double>> h;
-  for (const auto& l : lines) h.push_back(l.h);
-  return h;
-}
 
 struct LsSolution {
   bool ok = false;
@@ -105,56 +60,7 @@ LsSolution solve_weighted(const std::vector<linear::LsRows>& rows, const std::ve
   return s;
 }
 
-ceres::Solver::Options solver_options(const FitOptions& o) {
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = o.max_iterations;
-  options.function_tolerance = 1e-14;
-  options.gradient_tolerance = 1e-14;
-  options.parameter_tolerance = 1e-12;
-  options.logging_type = ceres::SILENT;
-  options.minimizer_progress_to_stdout = false;
-  return options;
-}
-
-/// Diagonal of the covariance of one parameter block at the solution: (J^T J)^-1, the residuals
-/// being already divided by their 1σ. Bounds are ignored (none is active at an interior optimum).
-/// Empty if the Jacobian is rank deficient.
-std::vector<double> covariance_diagonal(ceres::Problem& problem, double* block, int size) {
-  ceres::Covariance::Options options;
-  options.algorithm_type = ceres::DENSE_SVD;
-  ceres::Covariance covariance(options);
-  std::vector<std::pair<const double*, const double*>> blocks{{block, block}};
-  if (!covariance.Compute(blocks, &problem)) return {};
-  std::vector<double> c(static_cast<std::size_t>(size * size));
-  if (!covariance.GetCovarianceBlock(block, block, c.data())) return {};
-  std::vector<double> d(static_cast<std::size_t>(size));
-  for (int i = 0; i < size; ++i) d[std::size_t(i)] = std::sqrt(std::max(0.0, c[std::size_t(i * size + i)]));
-  return d;
-}
-
 // ----------------------------------------------------------------------------------------- valve
-
-struct ValveResidual {
-  ValveResidual(const Line& l) : line(l) {}
-  template <typename T>
-  bool operator()(const T* const p, T* r) const {
-    const linear::ValveDynamicsParams<T> v{p[0], p[1], p[2]};
-    const ComplexPair<T> m = linear::valve_response(T(line.w), v);
-    const double scale = 1.0 / (std::abs(line.h) * line.sigma);
-    r[0] = (m.re - T(line.h.real())) * T(scale);
-    r[1] = (m.im - T(line.h.imag())) * T(scale);
-    return true;
-  }
-  Line line;
-};
-
-std::vector<std::complex<double>> valve_model(const std::vector<Line>& lines,
-                                              const linear::ValveDynamicsParams<double>& p) {
-  std::vector<std::complex<double>> m;
-  for (const auto& l : lines) m.push_back(to_std(linear::valve_response(l.w, p)));
-  return m;
-}
 
 // ------------------------------------------------------------------------------------ mechanical
 
@@ -264,62 +170,25 @@ ValveFit fit_valve(const Frf& x_over_u, const FitOptions& options) {
   const std::vector<Line> lines = select_lines(x_over_u, options, &fit.reason);
   if (lines.empty()) return fit;
   fit.lines = lines.size();
-
-  // Delay scan. For a trial D, e^{-jwD}/X = 1 - alpha w^2 + j beta w with alpha = 1/wnv^2 and
-  // beta = 2 zeta/wnv (eq. 17 inverted): the real part gives alpha, the imaginary part beta, each
-  // by a one-parameter weighted LS. The equation error propagates X's error as sigma/|X|, so rows
-  // are weighted by |X|/sigma. The phase term makes the cost multimodal in D, hence the grid.
-  double w_max = 0.0;
-  for (const auto& l : lines) w_max = std::max(w_max, l.w);
-  const std::size_t grid =
-      options.delay_grid > 0 ? options.delay_grid : std::size_t(std::ceil(options.max_delay * w_max / 0.05)) + 1;
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < grid; ++i) {
-    const double delay = options.max_delay * double(i) / double(std::max<std::size_t>(grid - 1, 1));
-    double saa = 0.0, sab = 0.0, sbb = 0.0, sbc = 0.0;
-    for (const auto& l : lines) {
-      const std::complex<double> z = std::polar(1.0, -l.w * delay) / l.h;
-      const double wt2 = std::norm(l.h) / (l.sigma * l.sigma);
-      saa += wt2 * std::pow(l.w, 4);
-      sab += wt2 * (-l.w * l.w) * (z.real() - 1.0);
-      sbb += wt2 * l.w * l.w;
-      sbc += wt2 * l.w * z.imag();
-    }
-    const double alpha = sab / saa, beta = sbc / sbb;
-    if (!(alpha > 0.0) || !(beta > 0.0)) continue;
-    const double wn = 1.0 / std::sqrt(alpha);
-    const linear::ValveDynamicsParams<double> trial{wn, 0.5 * beta * wn, delay};
-    const double cost = weighted_cost(lines, valve_model(lines, trial));
-    if (cost < best) {
-      best = cost;
-      fit.scan = trial;
-    }
-  }
-  if (!std::isfinite(best)) {
-    fit.reason = "no delay in [0, max_delay] gives a second-order lag with positive wnv and zeta_v";
+  // Delay scan with weighted linear LS, then Ceres (valve_model_selection.cc, second_order_delay).
+  const ValveModelFit f =
+      detail::fit_valve_model(lines, ValveModel::kSecondOrderDelay, options.valve_free_gain, options);
+  if (!f.ok) {
+    fit.reason = f.reason;
     return fit;
   }
-  fit.scan_cost = best;
-  fit.scan_error = compare_response(valve_model(lines, fit.scan), measured_of(lines));
-
-  double p[3] = {fit.scan.natural_frequency, fit.scan.damping_ratio, fit.scan.delay};
-  ceres::Problem problem;
-  for (const auto& l : lines)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ValveResidual, 2, 3>(new ValveResidual(l)), nullptr, p);
-  problem.SetParameterLowerBound(p, 0, 1e-3 * p[0]);
-  problem.SetParameterLowerBound(p, 1, 1e-4);
-  problem.SetParameterLowerBound(p, 2, 0.0);
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(options), &problem, &summary);
-  if (!summary.IsSolutionUsable()) {
-    fit.reason = "valve refinement failed: " + summary.message;
-    return fit;
+  fit.scan = {f.start[0], f.start[1], f.start[2]};
+  fit.refined = {f.value[0], f.value[1], f.value[2]};
+  fit.refined_sigma = {f.sigma[0], f.sigma[1], f.sigma[2]};
+  if (f.free_gain) {
+    fit.scan_gain = f.start[3];
+    fit.refined_gain = f.value[3];
+    fit.refined_gain_sigma = f.sigma[3];
   }
-  fit.refined = {p[0], p[1], p[2]};
-  const std::vector<double> sd = covariance_diagonal(problem, p, 3);
-  if (!sd.empty()) fit.refined_sigma = {sd[0], sd[1], sd[2]};
-  fit.refined_cost = weighted_cost(lines, valve_model(lines, fit.refined));
-  fit.refined_error = compare_response(valve_model(lines, fit.refined), measured_of(lines));
+  fit.scan_cost = f.start_cost;
+  fit.refined_cost = f.cost;
+  fit.scan_error = f.start_error;
+  fit.refined_error = f.error;
   fit.ok = true;
   return fit;
 }

@@ -42,6 +42,9 @@ struct FitOptions {
   int max_iterations = 200;             ///< Ceres iterations per refinement
   double max_delay = 0.02;              ///< valve: delay scan upper end [s]
   std::size_t delay_grid = 0;           ///< valve: scan points; 0 = step so w_max·dD = 0.05 rad
+  /// valve: fit the static gain K of x/u too (eq. 17 has K = 1, the default); a stage whose
+  /// command and spool scales differ needs it free.
+  bool valve_free_gain = false;
 
   /// Empty string if valid, else what is wrong.
   std::string Validate() const;
@@ -64,6 +67,7 @@ struct ValveFit {
   /// 1σ of the refined values from the chi-square's curvature (ceres::Covariance); 0 if the
   /// covariance could not be computed (rank-deficient Jacobian).
   linear::ValveDynamicsParams<double> refined_sigma{0.0, 0.0, 0.0};
+  double scan_gain = 1.0, refined_gain = 1.0, refined_gain_sigma = 0.0;  ///< K (1 unless free)
   double scan_cost = 0.0, refined_cost = 0.0;  ///< 0.5 sum |r_k|^2
   ResponseError scan_error, refined_error;
   std::size_t lines = 0;
@@ -106,7 +110,8 @@ struct HydraulicFit {
   std::size_t lines = 0;
 };
 
-/// (a) V(s) from the measured x/u FRF.
+/// (a) V(s) from the measured x/u FRF (K V(s) with FitOptions::valve_free_gain). Whether the band
+/// constrains wnv and zeta_v, and the reduced models, are in valve_model_selection.h.
 ValveFit fit_valve(const Frf& x_over_u, const FitOptions& options = {});
 
 /// (b)+(d) mechanical parameters from the measured ÿa/yc FRF (piston acceleration over relative

@@ -103,6 +103,33 @@ TEST_F(FrfCommand, StandardOutputAndPeriodicAndRect) {
   EXPECT_THAT(r.output, HasSubstr("periodic, period 2048 samples, 7 periods"));
 }
 
+TEST_F(FrfCommand, MapAndUnitRenameAndScaleColumnsAsOtherCommands) {
+  // --map u=cmd: the file's column u is the signal cmd; --unit y=mm: y is in mm, so in SI (m) the
+  // FRF is 1e-3 of the FIR's 0.5 (1 + e^{-jwT}) (the same tolerance as the unmapped test above).
+  const std::string out = (dir_ / "mapped.csv").string();
+  CommandRun r = run_hydroid("frf " + data_ + " --in cmd --out y --map u=cmd --unit y=mm --segment 1024 -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const frequency::Frf f = frequency::read_frf_csv(out);
+  ASSERT_EQ(f.size(), 512u);
+  for (std::size_t k = 0; k < f.size(); k += 50) {
+    const double w = 2.0 * M_PI * f.frequency[k] * 1e-3;
+    const std::complex<double> truth = 0.5e-3 * (1.0 + std::polar(1.0, -w));
+    if (std::abs(truth) < 0.1e-3) continue;
+    EXPECT_NEAR(std::abs(f.response[k] - truth), 0.0, 0.01e-3) << f.frequency[k] << " Hz";
+  }
+  // Without the map there is no signal cmd: exit 2 naming it.
+  r = run_hydroid("frf " + data_ + " --in cmd --out y");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("cmd"));
+  // A --map without '=' or an unknown --unit: exit 2 naming the flag or the unit.
+  r = run_hydroid("frf " + data_ + " --in u --out y --map ucmd");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--map"));
+  r = run_hydroid("frf " + data_ + " --in u --out y --unit y=furlong");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("furlong"));
+}
+
 TEST_F(FrfCommand, BadInputExitsTwo) {
   CommandRun r = run_hydroid("frf " + data_ + " --in u --out x");
   EXPECT_EQ(r.exit_code, 2) << r.output;
