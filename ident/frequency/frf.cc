@@ -172,9 +172,9 @@ std::size_t automatic_segment(const std::vector<const std::vector<double>*>& cha
     Spectra p;
     p.window = o.window;
     accumulate_spectra(channels, pilot, step_of(pilot, o.overlap), 0, o.detrend, &p);
-    choice->median_coherence = median_coherence(p, sample_period, o.band_lower, o.band_upper);
-    if (choice->median_coherence > 0.0) {
-      const double g2 = choice->median_coherence, eps = o.target_random_error;
+    choice->pilot_coherence = median_coherence(p, sample_period, o.band_lower, o.band_upper);
+    if (choice->pilot_coherence > 0.0) {
+      const double g2 = choice->pilot_coherence, eps = o.target_random_error;
       choice->wanted_averages = (1.0 - g2) / (2.0 * g2 * eps * eps);  // eq. (9.90) solved for n_d
       const std::size_t shorter = longest(o.minimum_averages, choice->wanted_averages);
       if (shorter > 0 && shorter < pilot) {

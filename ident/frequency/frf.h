@@ -55,7 +55,8 @@ struct SegmentChoice {
   std::string rule;             ///< which rule set the length, in words
   std::size_t variance_length = 0;    ///< what the variance rule alone gives (0 = not applied)
   std::size_t resolution_length = 0;  ///< what the resolution rule asks for (0 = not applied)
-  double median_coherence = -1.0;     ///< pilot's median γ² over the band (-1 = not measured)
+  double pilot_coherence = -1.0;      ///< pilot's median γ² over the band, the rule's input (-1 = none)
+  double median_coherence = -1.0;     ///< the estimate's median γ² over the band (-1 = not measured)
   double wanted_averages = 0.0;       ///< n_d the variance rule asks for
   double resolution = 0.0;            ///< df [Hz] of the chosen length
   double bias_bandwidth = 0.0;        ///< narrowest half-power bandwidth biased < 1 % [Hz]

@@ -266,6 +266,12 @@ void second_order_warnings(const ValveModelFit& f, double band_top, std::vector<
     wn_why = fmt::format("the band ends at {:.4g} rad/s ({:.4g} Hz), below wnv/{:g} = {:.4g} rad/s, so the "
                          "second-order corner is not in the data",
                          band_top, band_top / (2.0 * kPi), kIdentifiableCornerFactor, wn / kIdentifiableCornerFactor);
+  } else if (zeta > 1.0 && wn * (zeta + std::sqrt(zeta * zeta - 1.0)) > band_top) {
+    const double root = std::sqrt(zeta * zeta - 1.0);
+    wn_why = fmt::format("the fit is overdamped (zeta_v > 1: real poles {:.4g} and {:.4g} rad/s) and its upper pole "
+                         "lies above the band's top {:.4g} rad/s ({:.4g} Hz), so whether the valve has a real pole "
+                         "or a resonance there is not in the data",
+                         wn * (zeta - root), wn * (zeta + root), band_top, band_top / (2.0 * kPi));
   } else if (!f.covariance_ok) {
     wn_why = "the Jacobian is rank deficient (no covariance)";
   } else if (loose(f, 0)) {
@@ -276,7 +282,7 @@ void second_order_warnings(const ValveModelFit& f, double band_top, std::vector<
                                     wn, wn_why));
     warnings->push_back(fmt::format(
         "valve_damping_ratio not identified (second-order fit gave {:.6g}): with wnv not identified only "
-        "2 zeta_v/wnv = {:.4g} s is constrained",
+        "the low-frequency lag 2 zeta_v/wnv = {:.4g} s is constrained",
         zeta, 2.0 * zeta / wn));
   } else if (loose(f, 1)) {
     warnings->push_back(fmt::format("valve_damping_ratio not identified: {} (above {:.0f} %)", relative_sigma_text(f, 1),

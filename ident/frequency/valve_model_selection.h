@@ -22,7 +22,9 @@
 // Identifiability of the second-order fit (warnings, each naming the parameter and why):
 //   wnv    not identified if the band's top w_top < wnv/3 (below wnv/3 the lag differs from the
 //          first-order 1/(1 + 2 zeta_v s/wnv) by less than (w/wnv)^2 ≈ 11 % in |V|, so the
-//          curvature that separates wnv from zeta_v is not seen), or its relative 1σ exceeds
+//          curvature that separates wnv from zeta_v is not seen), or the fit is overdamped
+//          (zeta_v > 1) with its upper real pole wnv (zeta_v + sqrt(zeta_v^2 - 1)) above w_top (a real
+//          pole or a resonance beyond the band look alike inside it), or its relative 1σ exceeds
 //          kMaximumRelativeSigma, or the Jacobian is rank deficient (no covariance).
 //   zeta_v not identified if wnv is not (only the product 2 zeta_v/wnv is then constrained), or its
 //          relative 1σ exceeds kMaximumRelativeSigma.

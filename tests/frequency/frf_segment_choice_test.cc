@@ -83,7 +83,7 @@ TEST(FrfSegmentChoice, LowCoherenceTakesMoreAverages) {
   // Output noise of the signal's size: γ² around 0.5 over 1-200 Hz wants n_d ~ 50 for 10 %.
   const Record r = record(0.8);
   const frequency::FrfEstimate e = estimate(r, 1.0, 200.0);
-  const double g2 = e.choice.median_coherence;
+  const double g2 = e.choice.pilot_coherence;  // the rule reads the pilot (8-segment) estimate
   ASSERT_GT(g2, 0.3);
   ASSERT_LT(g2, 0.7);
   EXPECT_NEAR(e.choice.wanted_averages, (1.0 - g2) / (2.0 * g2 * 0.01), 1e-9);

@@ -9,9 +9,10 @@
 //
 // Tolerances. The poles and the gain are checked against 4σ of the fit's covariance
 // (ceres::Covariance on residuals weighted by the coherence-based 1σ of each line, Bendat &
-// Piersol eq. 9.90) plus the estimator's resolution bias, which is far below σ here: the chirp
-// moves by less than one line per segment at 20 Hz, and G has no resonance. That σ is the right
-// scale is checked first: chi^2/(n - k) of the chosen model lies in [0.5, 2].
+// Piersol eq. 9.90). For a deterministic chirp that σ overstates the scatter (B&P's formula is
+// for random data): chi^2/(n - k) is about 0.15 here, so the test first checks chi^2/(n - k) < 1
+// (σ is not too small, the 4σ bound is not too tight) and then that σ still resolves what matters
+// (p2 to 1 %, the gain's 1.3 % offset from 1 by more than 5σ).
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -89,11 +90,12 @@ const Record& record() {
   return r;
 }
 
-/// Welch H1 of x/u: 8192-sample segments (0.24 Hz lines, the band's 0.6 Hz is the third line)
-/// overlapped 75 % so each swept frequency is seen by several segments.
+/// Welch H1 of x/u: 4096-sample segments (0.49 Hz lines from 0.98 Hz) overlapped 75 % so each
+/// swept frequency is seen by several segments. Longer segments bias the poles on a chirp (at
+/// 16384 p2 comes out 0.7 % high against a 0.12 % 1σ): the sweep crosses many lines per segment.
 frequency::Frf measured_frf() {
   frequency::FrfOptions o;
-  o.segment_length = 8192;
+  o.segment_length = 4096;
   o.overlap = 0.75;
   const frequency::FrfEstimate e = frequency::estimate_frf(record().u, record().x, kSamplePeriod, o);
   if (!e.ok) throw std::runtime_error(e.reason);
@@ -102,7 +104,7 @@ frequency::Frf measured_frf() {
 
 frequency::FitOptions band(bool free_gain) {
   frequency::FitOptions o;
-  o.minimum_frequency = 0.6;
+  o.minimum_frequency = 0.9;
   o.maximum_frequency = 19.0;
   o.minimum_coherence = 0.9;
   o.valve_free_gain = free_gain;
@@ -131,19 +133,25 @@ TEST(ValveBandLimited, FreeGainChoosesTheRealPolePairWithTheTruePolesAndGain) {
   const frequency::ValveSelection s = frequency::select_valve_model(measured_frf(), band(true));
   ASSERT_TRUE(s.ok) << s.reason;
   print(s);
-  EXPECT_NEAR(s.band_top, 2.0 * kPi * 19.0, 2.0 * kPi * 0.25);
+  // The highest line at or below 19 Hz (lines every 2000/4096 Hz).
+  EXPECT_LE(s.band_top, 2.0 * kPi * 19.0);
+  EXPECT_GT(s.band_top, 2.0 * kPi * (19.0 - 2000.0 / 4096.0));
   const frequency::ValveModelFit& f = s.chosen_fit();
   ASSERT_EQ(f.model, frequency::ValveModel::kRealPolePair) << s.why;
   ASSERT_TRUE(f.covariance_ok);
   const double dof = double(s.residuals - f.names.size());
-  EXPECT_GT(2.0 * f.cost / dof, 0.5);
-  EXPECT_LT(2.0 * f.cost / dof, 2.0);
+  EXPECT_LT(2.0 * f.cost / dof, 1.0);
   EXPECT_NEAR(f.value_of("valve_pole_1"), kPole1, 4.0 * f.sigma[0]);
   EXPECT_NEAR(f.value_of("valve_pole_2"), kPole2, 4.0 * f.sigma[1]);
   EXPECT_NEAR(f.value_of("valve_dc_gain"), kDcGain, 4.0 * f.sigma[2]);
   // The noise resolves both poles and the 1.3 % gain offset from 1.
-  EXPECT_LT(f.sigma[1], 0.1 * kPole2);
-  EXPECT_LT(f.sigma[2], 0.003);
+  EXPECT_LT(f.sigma[1], 0.01 * kPole2);
+  EXPECT_LT(5.0 * f.sigma[2], kDcGain - 1.0);
+  // The second-order fit is overdamped with its upper pole above the band: wnv, zeta_v named.
+  ASSERT_GE(s.warnings.size(), 2u);
+  EXPECT_THAT(s.warnings[0], HasSubstr("valve_natural_frequency not identified"));
+  EXPECT_THAT(s.warnings[0], HasSubstr("upper pole lies above the band's top"));
+  EXPECT_THAT(s.warnings[1], HasSubstr("valve_damping_ratio not identified"));
   // The criterion's margin over each alternative is stated, not just the winner.
   for (const auto& c : s.candidates)
     if (c.model != f.model) EXPECT_GT(c.criterion, f.criterion) << frequency::valve_model_name(c.model);
@@ -159,7 +167,7 @@ TEST(ValveBandLimited, FixedGainWarnsThatTheSecondOrderIsNotIdentified) {
   ASSERT_GE(s.warnings.size(), 2u);
   EXPECT_THAT(s.warnings[0], HasSubstr("valve_natural_frequency not identified"));
   EXPECT_THAT(s.warnings[1], HasSubstr("valve_damping_ratio not identified"));
-  EXPECT_NE(s.chosen_fit().model, frequency::ValveModel::kSecondOrderDelay);
+  EXPECT_EQ(s.chosen_fit().model, frequency::ValveModel::kRealPolePair) << s.why;
 }
 
 TEST(ValveBandLimited, ServovalveChirpKeepsTheSecondOrderWithoutWarning) {
@@ -208,12 +216,12 @@ TEST_F(ValveBandLimitedCommand, FitCommandReportsTheCandidatesTheWarningAndRecor
     std::ofstream(dir_ / "chirp.json") << R"({"description": "G(s) = 9045.99/((s+183.83)(s+48.58)), log chirp 0.5-20 Hz",
       "units": {"u": "1", "x": "1"}, "noise": {"x": 0.001}})";
     std::ofstream(dir_ / "valve.json") << R"({"model": "frequency",
-      "options": {"stage": "valve", "input": "u", "output": "x", "segment": 8192, "overlap": 0.75,
-                  "band": [0.6, 19], "minimum_coherence": 0.9, "dc_gain": "free"},
+      "options": {"stage": "valve", "input": "u", "output": "x", "segment": 4096, "overlap": 0.75,
+                  "band": [0.9, 19], "minimum_coherence": 0.9, "dc_gain": "free"},
       "experiments": ["chirp.csv"]})";
     std::ofstream(dir_ / "fixed.json") << R"({"model": "frequency",
-      "options": {"stage": "valve", "input": "u", "output": "x", "segment": 8192, "overlap": 0.75,
-                  "band": [0.6, 19], "minimum_coherence": 0.9},
+      "options": {"stage": "valve", "input": "u", "output": "x", "segment": 4096, "overlap": 0.75,
+                  "band": [0.9, 19], "minimum_coherence": 0.9},
       "experiments": ["chirp.csv"]})";
   }
   const test_support::CommandRun r = test_support::run_hydroid("fit " + (dir_ / "valve.json").string());
@@ -239,7 +247,7 @@ TEST_F(ValveBandLimitedCommand, FitCommandReportsTheCandidatesTheWarningAndRecor
   ASSERT_EQ(fixed.code, 0) << fixed.output;
   std::cout << fixed.output;
   EXPECT_THAT(fixed.output, HasSubstr("warning: valve_natural_frequency not identified"));
-  EXPECT_THAT(fixed.output, HasSubstr("the band ends at 1"));
+  EXPECT_THAT(fixed.output, HasSubstr("overdamped"));
   EXPECT_THAT(fixed.output, HasSubstr("warning: valve_damping_ratio not identified"));
   const ParameterSet f = read_parameter_set((dir_ / "fixed.params.json").string());
   ASSERT_GE(f.fit_quality["warnings"].size(), 2u);
