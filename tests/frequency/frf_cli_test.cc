@@ -40,6 +40,13 @@ CommandRun run_hydroid(const std::string& arguments) {
   return result;
 }
 
+/// `hydroid ARGS` exits 2 (bad input) and its message contains `expected`.
+void expect_input_error(const std::string& arguments, const std::string& expected) {
+  const CommandRun r = run_hydroid(arguments);
+  EXPECT_EQ(r.exit_code, 2) << arguments << "\n" << r.output;
+  EXPECT_THAT(r.output, HasSubstr(expected)) << arguments;
+}
+
 class FrfCommand : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -118,16 +125,10 @@ TEST_F(FrfCommand, MapAndUnitRenameAndScaleColumnsAsOtherCommands) {
     EXPECT_NEAR(std::abs(f.response[k] - truth), 0.0, 0.01e-3) << f.frequency[k] << " Hz";
   }
   // Without the map there is no signal cmd: exit 2 naming it.
-  r = run_hydroid("frf " + data_ + " --in cmd --out y");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("cmd"));
+  expect_input_error("frf " + data_ + " --in cmd --out y", "cmd");
   // A --map without '=' or an unknown --unit: exit 2 naming the flag or the unit.
-  r = run_hydroid("frf " + data_ + " --in u --out y --map ucmd");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("--map"));
-  r = run_hydroid("frf " + data_ + " --in u --out y --unit y=furlong");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("furlong"));
+  expect_input_error("frf " + data_ + " --in u --out y --map ucmd", "--map");
+  expect_input_error("frf " + data_ + " --in u --out y --unit y=furlong", "furlong");
 }
 
 TEST_F(FrfCommand, BadInputExitsTwo) {
@@ -143,14 +144,10 @@ TEST_F(FrfCommand, BadInputExitsTwo) {
     out << "t,u,y\n";
     for (int i = 0; i < 4096; ++i) out << (i < 2000 ? i * 1e-3 : i * 1e-3 + 0.5) << "," << std::sin(0.1 * i) << "," << std::cos(0.1 * i) << "\n";
   }
-  r = run_hydroid("frf " + gappy + " --in u --out y");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("uniform"));
+  expect_input_error("frf " + gappy + " --in u --out y", "uniform");
 
   // Record too short for the requested segment.
-  r = run_hydroid("frf " + data_ + " --in u --out y --segment 32768");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("exceeds the record"));
+  expect_input_error("frf " + data_ + " --in u --out y --segment 32768", "exceeds the record");
 
   // A malformed data file: the loader's file:line:column message.
   const std::string bad = (dir_ / "bad.csv").string();
@@ -158,9 +155,7 @@ TEST_F(FrfCommand, BadInputExitsTwo) {
     std::ofstream out(bad);
     out << "t,u,y\n0,1,2\n0.001,abc,2\n";
   }
-  r = run_hydroid("frf " + bad + " --in u --out y");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("bad.csv:3:"));
+  expect_input_error("frf " + bad + " --in u --out y", "bad.csv:3:");
 
   // Usage error (unknown window): CLI11, exit 1.
   EXPECT_EQ(run_hydroid("frf " + data_ + " --in u --out y --window blackman").exit_code, 1);
