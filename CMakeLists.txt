@@ -23,6 +23,8 @@ find_package(fmt REQUIRED)
 find_package(OpenSSL REQUIRED)  # SHA-256 content hashes in provenance
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+find_package(Liquid REQUIRED)  # liquid-dsp: Butterworth design for derived signals and decimation
 
 # Warnings apply to hydroid's own sources only, not to consumers of the exported targets.
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -52,4 +54,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hydroidConfigVersio
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hydroidConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/hydroidConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/FindLiquid.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hydroid)

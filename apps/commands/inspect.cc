@@ -1,7 +1,8 @@
 // hydroid inspect DATA [--map col=name ...] [--unit col=unit ...] [--mat-variable NAME] [--json]
 // Loads a dataset through the data contract (ident/data/experiment.h) and prints what a fit would
 // see: file, sidecar metadata, sampling, per-signal statistics in SI, and findings (gaps, clipping,
-// constant signals; rules in ident/data/summary.h). Bad input exits 2 with file:line:column.
+// constant signals; rules in ident/data/summary.h), the hold of each signal, and signals derived by
+// the sidecar's "derive" block with how they were made. Bad input exits 2 with file:line:column.
 
 #include <cstdio>
 #include <iostream>
@@ -36,6 +37,9 @@ std::string unit_text(const SignalSummary& s) {
   if (s.file_unit.empty() || s.file_unit == s.si_unit) return si;
   return s.file_unit + " -> " + si;
 }
+
+/// The file column a signal was read from, or "(derived)".
+std::string column_text(const SignalSummary& s) { return s.derivation.empty() ? s.source_column : "(derived)"; }
 
 std::string pad(const std::string& text, std::size_t width) {
   return text.size() >= width ? text + " " : text + std::string(width - text.size(), ' ');
@@ -92,7 +96,9 @@ nlohmann::json to_json(const Experiment& e, const ExperimentSummary& s) {
     signals.push_back({{"name", sig.name}, {"column", sig.source_column}, {"file_unit", sig.file_unit},
                        {"si_unit", sig.si_unit}, {"min", sig.min}, {"max", sig.max}, {"mean", sig.mean},
                        {"std", sig.std}, {"constant", sig.constant}, {"clipping", clips},
-                       {"outside_range", sig.outside_range}, {"noise_std", sig.noise_std}});
+                       {"outside_range", sig.outside_range}, {"noise_std", sig.noise_std}, {"hold", sig.hold},
+                       {"hold_source", sig.hold_source}, {"derived", !sig.derivation.empty()},
+                       {"derivation", sig.derivation}});
   }
   out["signals"] = signals;
   nlohmann::json gaps = nlohmann::json::array();
@@ -100,6 +106,12 @@ nlohmann::json to_json(const Experiment& e, const ExperimentSummary& s) {
     gaps.push_back({{"index", g.index}, {"t_before", g.t_before}, {"t_after", g.t_after}, {"step", g.step}});
   }
   out["gaps"] = gaps;
+  nlohmann::json processing = nlohmann::json::array();
+  for (const auto& step : e.processing) {
+    processing.push_back({{"description", step.description}, {"dropped_start", step.dropped_start},
+                          {"dropped_end", step.dropped_end}});
+  }
+  out["processing"] = processing;
   return out;
 }
 
@@ -121,17 +133,36 @@ void print_text(const Experiment& e, const ExperimentSummary& s, std::ostream& o
         << " s, max " << num(s.max_step) << " s)\n";
   }
 
+  for (const auto& step : e.processing) {
+    out << "processing:  " << wrap(step.description, 87, indent);
+    if (step.dropped_start + step.dropped_end > 0) {
+      out << "; dropped " << step.dropped_start << " samples at the start, " << step.dropped_end << " at the end";
+    }
+    out << "\n";
+  }
+
   std::size_t name_w = 6, col_w = 8, unit_w = 6;
   for (const auto& sig : s.signals) {
     name_w = std::max(name_w, sig.name.size() + 2);
-    col_w = std::max(col_w, sig.source_column.size() + 2);
+    col_w = std::max(col_w, column_text(sig).size() + 2);
     unit_w = std::max(unit_w, unit_text(sig).size() + 2);
   }
-  out << "signals:\n  " << pad("name", name_w) << pad("column", col_w) << pad("unit", unit_w) << pad("min", 14)
-      << pad("max", 14) << pad("mean", 14) << "std\n";
+  out << "signals:\n  " << pad("name", name_w) << pad("column", col_w) << pad("unit", unit_w)
+      << pad("min", 14) << pad("max", 14) << pad("mean", 14) << pad("std", 14) << "hold\n";
   for (const auto& sig : s.signals) {
-    out << "  " << pad(sig.name, name_w) << pad(sig.source_column, col_w) << pad(unit_text(sig), unit_w)
-        << pad(num(sig.min), 14) << pad(num(sig.max), 14) << pad(num(sig.mean), 14) << num(sig.std) << "\n";
+    out << "  " << pad(sig.name, name_w) << pad(column_text(sig), col_w) << pad(unit_text(sig), unit_w)
+        << pad(num(sig.min), 14) << pad(num(sig.max), 14) << pad(num(sig.mean), 14) << pad(num(sig.std), 14)
+        << sig.hold << "\n";
+  }
+  bool any_derived = false;
+  for (const auto& sig : s.signals) {
+    if (sig.derivation.empty()) continue;
+    if (!any_derived) out << "derived signals:\n";
+    any_derived = true;
+    out << "  " << pad(sig.name, name_w) << wrap(sig.derivation + "; noise std " + num(sig.noise_std) +
+                                                      (sig.si_unit.empty() || sig.si_unit == "1" ? "" : " " + sig.si_unit),
+                                                  85 - name_w, std::string(2 + name_w, ' '))
+        << "\n";
   }
 
   out << "findings:\n";

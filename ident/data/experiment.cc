@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "ident/core/input_error.h"
+#include "ident/data/derive.h"
 #include "ident/data/raw_table.h"
 #include "ident/data/sidecar.h"
 #include "ident/data/units.h"
@@ -152,6 +153,7 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
   };
   const auto mapping = merge(sidecar.columns, "columns", options.column_map, "--map");
   const auto units = merge(sidecar.units, "units", options.units, "--unit");
+  const auto holds = merge(sidecar.hold, "hold", options.hold, "configuration \"hold\"");
   for (const auto& [key, value] : sidecar.noise) {
     if (find_column(table, key) == nullptr) {
       throw InputError(sidecar.locate("noise", key), "sidecar \"noise\": key '" + key + "' names no column of " +
@@ -259,6 +261,19 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
     if (const auto noise = sidecar.noise.find(column.name); noise != sidecar.noise.end()) {
       signal.noise_std = noise->second * factor;
     }
+    if (const auto hold = holds.find(column.name); hold != holds.end()) {
+      const auto declared = input_hold_from_name(hold->second.first);
+      if (!declared) {
+        throw InputError(hold->second.second.where, hold->second.second.what + ": hold '" + hold->second.first +
+                                                        "' for column '" + column.name +
+                                                        "'; expected zero_order (held until the next sample) or linear");
+      }
+      signal.hold = *declared;
+      signal.hold_source = options.hold.count(column.name) ? "configuration" : "sidecar";
+    } else {
+      signal.hold = standard_input_hold(signal.name);
+      signal.hold_source = "default for " + signal.name;
+    }
     experiment.signals.push_back(std::move(signal));
   }
 
@@ -284,6 +299,15 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
       break;
     }
   }
+
+  // The sidecar's resample / derive / decimate, then the configuration's. Rows keep their file
+  // lines only while the time base is the one read.
+  auto locate_row = [&](std::size_t row) {
+    if (!experiment.processing.empty() || row >= rows) return SourceLocation{path, 0, 0};
+    return table.at(row, time_column);
+  };
+  apply_signal_processing(experiment, sidecar.processing, locate_row);
+  apply_signal_processing(experiment, options.processing, locate_row);
   return experiment;
 }
 

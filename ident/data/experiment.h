@@ -10,15 +10,21 @@
 //      {"description": "...", "rig": "...", "reference": "...", "notes": "...",
 //       "units":   {"p_chamber_1": "bar", "y": "mm"},      // keys are FILE columns
 //       "columns": {"p_chamber_1": "pA"},                  // file column -> signal name
-//       "noise":   {"p_chamber_1": 0.05}}                  // sensor noise std, in the column's file unit
+//       "noise":   {"p_chamber_1": 0.05},                  // sensor noise std, in the column's file unit
+//       "hold":    {"u_cmd": "zero_order"},                // zero_order | linear (default: standard_input_hold)
+//       "resample": {...}, "derive": [...], "decimate": N} // derived signals (ident/data/derive_spec.h)
 //  - MATLAB .mat (v5, v7, v7.3 via libmatio): a struct variable whose fields are equal-length numeric
 //    vectors (e.g. data1.SpoolPOS, data1.QA), or plain top-level vector variables; time field `t`
 //    or `time`. The same sidecar NAME.json applies.
 // Units are converted to SI by the one table in ident/data/units.h.
 
+#include <cstddef>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "ident/data/derive_spec.h"
+#include "models/system/input_hold.h"
 
 namespace hydroid {
 
@@ -28,7 +34,17 @@ struct Signal {
   std::string file_unit;      ///< unit in the file before conversion ("" = none given: SI already, or unknown for non-standard names)
   std::vector<double> values; ///< SI, one per time sample
   std::string si_unit;        ///< SI unit of `values` ("1" dimensionless; "" unknown: a non-standard column without a unit)
-  double noise_std = 0.0;     ///< sensor noise standard deviation in SI from the sidecar's "noise"; 0 = not stated
+  double noise_std = 0.0;     ///< noise standard deviation in SI (sidecar "noise", propagated through derive/decimate); 0 = not stated
+  InputHold hold = InputHold::linear;  ///< between samples; load_experiment sets it for every loaded signal
+  std::string hold_source;    ///< "sidecar", "configuration", "default for u", "derived from y"; "" = built in code
+  std::string derivation;     ///< how a derived signal was made (ident/data/derive.h); "" = recorded
+};
+
+/// One step of the "resample" / "derive" / "decimate" processing, as inspect prints it.
+struct ProcessingStep {
+  std::string description;        ///< e.g. "decimated by 10: ..."
+  std::size_t dropped_start = 0;  ///< samples removed at the start (at the rate before the step)
+  std::size_t dropped_end = 0;    ///< samples removed at the end
 };
 
 struct Experiment {
@@ -46,6 +62,7 @@ struct Experiment {
   std::string time_column;    ///< column (or .mat field) the time was read from
   std::string time_unit;      ///< unit of that column in the file ("" = s)
   int header_line = 0;        ///< CSV: 1-based line of the header row; .mat: 0
+  std::vector<ProcessingStep> processing;  ///< resample / derive / decimate, in the order applied
 
   std::size_t size() const { return time.size(); }
   const Signal* find(const std::string& name) const;
@@ -60,6 +77,10 @@ struct LoadOptions {
   std::map<std::string, std::string> column_map;
   /// file column -> unit; overrides the sidecar's "units".
   std::map<std::string, std::string> units;
+  /// file column -> "zero_order" | "linear"; overrides the sidecar's "hold".
+  std::map<std::string, std::string> hold;
+  /// A configuration's "resample" / "derive" / "decimate", applied after the sidecar's.
+  SignalProcessing processing;
   /// .mat only: the struct variable to read (e.g. "data1"); empty = top-level variables or the only struct.
   std::string mat_variable;
 };

@@ -6,6 +6,8 @@
 #include <regex>
 
 #include "ident/data/raw_table.h"
+#include "ident/fit/json_locator.h"
+#include "models/system/input_hold.h"
 
 namespace hydroid {
 namespace {
@@ -130,11 +132,23 @@ Sidecar read_sidecar(const std::string& path) {
         }
         sidecar.noise[column] = entry.get<double>();
       }
+    } else if (key == "hold") {
+      read_string_map(key, value, sidecar.hold);
+      for (const auto& [column, hold] : sidecar.hold) {
+        if (!input_hold_from_name(hold)) {
+          throw InputError(sidecar.locate(key, column), "sidecar: \"hold\" entry \"" + column + "\" must be \"zero_order\" "
+                                                        "(held until the next sample) or \"linear\", found \"" + hold + "\"");
+        }
+      }
+    } else if (is_signal_processing_key(key)) {
+      continue;  // read below, with JSON-pointer locations
     } else {
       throw InputError(location_of(key), "sidecar: unknown key \"" + key +
-                                             "\"; expected description, rig, reference, notes, units, columns, noise");
+                                             "\"; expected description, rig, reference, notes, units, columns, noise, "
+                                             "hold, resample, derive, decimate");
     }
   }
+  sidecar.processing = parse_signal_processing(root, "", fit::JsonLocator(sidecar.text, path), "sidecar");
   return sidecar;
 }
 

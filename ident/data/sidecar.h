@@ -1,11 +1,13 @@
 #pragma once
 // The optional JSON sidecar NAME.json beside a data file NAME.csv / NAME.mat (README "Data
-// contract"). Keys under "units", "columns" and "noise" name FILE columns (or .mat fields).
+// contract"). Keys under "units", "columns", "noise" and "hold" name FILE columns (or .mat fields);
+// "derive" operands name signals after the column mapping.
 
 #include <map>
 #include <string>
 
 #include "ident/core/input_error.h"
+#include "ident/data/derive_spec.h"
 
 namespace hydroid {
 
@@ -18,9 +20,11 @@ struct Sidecar {
   std::map<std::string, std::string> units;     ///< file column -> unit name (ident/data/units.h)
   std::map<std::string, std::string> columns;   ///< file column -> signal name
   std::map<std::string, double> noise;          ///< file column -> noise std in the column's file unit
+  std::map<std::string, std::string> hold;      ///< file column -> "zero_order" | "linear" (checked)
+  SignalProcessing processing;                  ///< "resample", "derive", "decimate" (ident/data/derive_spec.h)
   std::string text;                             ///< raw JSON text, to locate keys in messages
 
-  /// file:line:column of `"key"` inside the `section` object ("units", "columns", "noise"); falls
+  /// file:line:column of `"key"` inside the `section` object ("units", "columns", "noise", "hold"); falls
   /// back to the section, then to the file.
   SourceLocation locate(const std::string& section, const std::string& key) const;
 };

@@ -73,6 +73,9 @@ ExperimentSummary summarize(const Experiment& experiment) {
     s.file_unit = signal.file_unit;
     s.si_unit = signal.si_unit;
     s.noise_std = signal.noise_std;
+    s.hold = input_hold_name(signal.hold);
+    s.hold_source = signal.hold_source;
+    s.derivation = signal.derivation;
     const auto& v = signal.values;
     if (!v.empty()) {
       const auto [lo, hi] = std::minmax_element(v.begin(), v.end());

@@ -36,7 +36,10 @@ struct SignalSummary {
   std::string source_column;
   std::string file_unit;   ///< "" = none given
   std::string si_unit;     ///< "" = unknown
-  double noise_std = 0.0;  ///< from the sidecar's "noise", SI; 0 = not stated
+  double noise_std = 0.0;  ///< from the sidecar's "noise" (propagated for derived signals), SI; 0 = not stated
+  std::string hold;         ///< "zero_order" | "linear"
+  std::string hold_source;  ///< why (Signal::hold_source)
+  std::string derivation;   ///< how a derived signal was made; "" = recorded
   double min = 0.0, max = 0.0, mean = 0.0;
   double std = 0.0;        ///< population standard deviation (divides by N)
   bool constant = false;   ///< min == max

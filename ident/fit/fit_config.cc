@@ -7,7 +7,9 @@
 #include <set>
 #include <sstream>
 
+#include "ident/data/derive_spec.h"
 #include "ident/fit/fit_model.h"
+#include "models/system/input_hold.h"
 
 namespace hydroid::fit {
 namespace {
@@ -84,11 +86,20 @@ std::vector<ExperimentSpec> read_experiments(const Reader& r, const JsonLocator&
     if (j[i].is_string()) {
       e.given_path = j[i].get<std::string>();
     } else {
-      r.keys(j[i], p, {"path", "columns", "units", "mat_variable", "label"});
+      r.keys(j[i], p, {"path", "columns", "units", "hold", "mat_variable", "label", "resample", "derive", "decimate"});
       if (!j[i].contains("path")) throw loc.error(p, "missing \"path\" (the data file, relative to this file)");
       e.given_path = r.string(j[i]["path"], json_pointer(p, "path"));
       if (j[i].contains("columns")) e.options.column_map = r.string_map(j[i]["columns"], json_pointer(p, "columns"));
       if (j[i].contains("units")) e.options.units = r.string_map(j[i]["units"], json_pointer(p, "units"));
+      if (j[i].contains("hold")) {
+        e.options.hold = r.string_map(j[i]["hold"], json_pointer(p, "hold"));
+        for (const auto& [column, hold] : e.options.hold) {
+          if (!input_hold_from_name(hold))
+            throw loc.error(json_pointer(json_pointer(p, "hold"), column),
+                            "expected \"zero_order\" (held until the next sample) or \"linear\", found \"" + hold + "\"");
+        }
+      }
+      e.options.processing = parse_signal_processing(j[i], p, loc, "configuration");
       if (j[i].contains("mat_variable"))
         e.options.mat_variable = r.string(j[i]["mat_variable"], json_pointer(p, "mat_variable"));
     }

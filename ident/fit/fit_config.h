@@ -8,6 +8,8 @@
 //     {"path": "../datasets/friction_1.csv",              // relative to this file
 //      "columns": {"Vel": "v", "Fcyl": "F"},              // file column -> signal (hydroid::LoadOptions)
 //      "units": {"Vel": "mm/s", "Fcyl": "kN"},
+//      "hold": {"u_cmd": "zero_order"},                   // zero_order | linear, per file column
+//      "derive": [...], "resample": {...}, "decimate": 10, // after the sidecar's (ident/data/derive_spec.h)
 //      "mat_variable": "data1"}
 //   ],
 //   "validation": [ {"path": "../datasets/friction_2.csv"} ],   // optional, same shape
