@@ -159,8 +159,10 @@ void print_text(const Experiment& e, const ExperimentSummary& s, std::ostream& o
     if (sig.derivation.empty()) continue;
     if (!any_derived) out << "derived signals:\n";
     any_derived = true;
-    out << "  " << pad(sig.name, name_w) << wrap(sig.derivation + "; noise std " + num(sig.noise_std) +
-                                                      (sig.si_unit.empty() || sig.si_unit == "1" ? "" : " " + sig.si_unit),
+    out << "  " << pad(sig.name, name_w) << wrap(sig.derivation + "; noise std " +
+                                                      (sig.noise_std > 0.0 ? num(sig.noise_std) +
+                                                           (sig.si_unit.empty() || sig.si_unit == "1" ? "" : " " + sig.si_unit)
+                                                                           : std::string("not stated")),
                                                   85 - name_w, std::string(2 + name_w, ' '))
         << "\n";
   }
