@@ -1,7 +1,7 @@
 #pragma once
-// --map COLUMN=NAME and --unit COLUMN=UNIT, repeatable, with the same meaning on every command
-// that reads data (fit configurations give the same as "map"/"units" per experiment): the
-// LoadOptions of ident/data/experiment.h.
+// --map COLUMN=NAME, --unit COLUMN=UNIT and --hold COLUMN=zero_order|linear, repeatable, with the
+// same meaning on every command that reads data (fit configurations give the same as "columns",
+// "units" and "hold" per experiment): the LoadOptions of ident/data/experiment.h.
 
 #include <CLI/CLI.hpp>
 
@@ -16,6 +16,7 @@ namespace hydroid {
 struct ColumnFlags {
   std::vector<std::string> maps;   ///< COLUMN=NAME
   std::vector<std::string> units;  ///< COLUMN=UNIT
+  std::vector<std::string> holds;  ///< COLUMN=zero_order|linear
 
   /// Registers both options on `app`; `what` names the file, e.g. "file" or "input file".
   void add_to(CLI::App& app, const std::string& what = "file") {
@@ -25,6 +26,11 @@ struct ColumnFlags {
     app.add_option("--unit", units, "unit of a" + prefix(what) + " column, COLUMN=UNIT, e.g. p1=bar (repeatable)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    app.add_option("--hold", holds,
+                   "how a" + prefix(what) + " column behaves between samples as a model input, COLUMN=zero_order "
+                   "(held, as a controller writes it) or COLUMN=linear (repeatable; default: u, theta_ref held)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   }
 
   /// The LoadOptions they give; throws InputError for an argument without '=' or with an empty side.
@@ -32,6 +38,7 @@ struct ColumnFlags {
     LoadOptions options;
     for (const auto& m : maps) parse_assignment("--map", m, options.column_map);
     for (const auto& u : units) parse_assignment("--unit", u, options.units);
+    for (const auto& h : holds) parse_assignment("--hold", h, options.hold);
     return options;
   }
 

@@ -63,7 +63,7 @@ void parse_assignment(const std::string& flag, const std::string& text,
   const std::size_t equals = text.find('=');
   if (equals == std::string::npos || equals == 0 || equals + 1 == text.size()) {
     throw InputError(flag + " '" + text + "': expected COLUMN=VALUE, e.g. " + flag +
-                     (flag == "--unit" ? " p_chamber_1=bar" : " p_chamber_1=pA"));
+                     (flag == "--unit" ? " p_chamber_1=bar" : flag == "--hold" ? " u=zero_order" : " p_chamber_1=pA"));
   }
   into[text.substr(0, equals)] = text.substr(equals + 1);
 }
