@@ -6,3 +6,11 @@ if(TARGET datasets_datasets)
   target_compile_definitions(datasets_datasets PRIVATE DATASETS_GENERATE_TOOL="$<TARGET_FILE:datasets_generate>")
   add_dependencies(datasets_datasets datasets_generate)
 endif()
+# datasets_drive_friction: the reference simulator of datasets/examples/drive_friction*.csv
+# (drive_friction_tool.cc; regenerated and compared byte for byte by datasets_datasets).
+add_executable(datasets_drive_friction drive_friction_tool.cc)
+target_link_libraries(datasets_drive_friction PRIVATE nlohmann_json::nlohmann_json)
+if(TARGET datasets_datasets)
+  target_compile_definitions(datasets_datasets PRIVATE DRIVE_FRICTION_TOOL="$<TARGET_FILE:datasets_drive_friction>")
+  add_dependencies(datasets_datasets datasets_drive_friction)
+endif()
