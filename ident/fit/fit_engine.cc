@@ -313,7 +313,9 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
   job.config_path = config.path;
   job.locator = config.locator;
   const JsonLocator& loc = job.locator;
-  job.model = make_fit_model(config.model, config.options, loc, "/model", "/options");
+  std::unique_ptr<FitModel> model = make_fit_model(config.model, config.options, loc, "/model", "/options");
+  model->adapt_to_data(estimation, &job.notes);
+  job.model = std::move(model);
   job.estimation = std::move(estimation);
   job.validation = std::move(validation);
   job.loss = config.loss;
@@ -344,7 +346,8 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
       std::string list;
       for (const auto& n : names) list += " " + n;
       throw loc.error(spec.pointer, "unknown parameter \"" + spec.name + "\" of model " + job.model->name() +
-                                        (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; known:" + list);
+                                        (near.empty() ? "" : " (did you mean \"" + near + "\"?)") +
+                                        job.model->unknown_parameter_hint(spec.name) + "; known:" + list);
     }
     ParameterState& p = job.parameters[static_cast<std::size_t>(i)];
     p.pointer = spec.pointer;
@@ -479,6 +482,7 @@ std::vector<quality::SignalQuality> evaluate_quality(const FitJob& job, const st
       const SignalComparison c = job.model->compare(e, s.name, theta);
       if (c.measured.size() < 2) continue;
       quality::SignalQuality q = quality::compute_signal_quality(c.measured, c.predicted, c.input);
+      if (!c.reference.empty()) quality::add_relative_error(&q, c.measured, c.predicted, c.reference, c.reference_name);
       q.experiment = e.path;
       q.signal = s.name;
       q.input = c.input_name;
@@ -744,6 +748,7 @@ ParameterSet to_parameter_set(const FitJob& job, const FitResult& result) {
   q["validation"] = nlohmann::json::array();
   for (const auto& row : result.validation_quality) q["validation"].push_back(quality::to_json(row));
   q["warnings"] = result.warnings;
+  if (const nlohmann::json options = job.model->resolved_options(); !options.is_null()) q["options"] = options;
   set.fit_quality = q;
   nlohmann::json matrix = nlohmann::json::array();
   for (Eigen::Index i = 0; i < result.correlation.rows(); ++i) {

@@ -58,6 +58,10 @@ struct SignalComparison {
   std::vector<double> predicted;
   std::string input_name;    ///< the input the residual should be independent of ("" = none)
   std::vector<double> input;
+  /// Optional: the quantity whose norm scales the relative error ||measured - predicted|| / ||reference||
+  /// (e.g. the measured actuator force of an inverse model); empty = no relative error.
+  std::string reference_name;
+  std::vector<double> reference;
 };
 
 /// Where residuals go: the problem, the engine's block, the loss (may be null; the problem owns it).
@@ -103,6 +107,20 @@ class FitModel {
   }
   /// Name of the model written to the parameter file ("friction", "valve_dynamics", ...).
   virtual std::string parameter_set_model() const { return name(); }
+  /// Called once with the estimation data before the parameters are resolved: options whose default
+  /// depends on the data are settled here, each decision appended to `notes` (printed in the summary).
+  virtual void adapt_to_data(const std::vector<Experiment>& estimation, std::vector<std::string>* notes) {
+    (void)estimation;
+    (void)notes;
+  }
+  /// The options as used (defaults and data-driven values included), stored in the parameter file's
+  /// fit_quality.options; null = nothing to store.
+  virtual nlohmann::json resolved_options() const { return nullptr; }
+  /// Appended to the "unknown parameter" error for `name` (e.g. why an option removed it).
+  virtual std::string unknown_parameter_hint(const std::string& name) const {
+    (void)name;
+    return "";
+  }
 };
 
 /// Builds the model `name` with its configuration `options` (the config's "options" object;

@@ -10,7 +10,13 @@
 // optional recorded load "F_load" and F_0 a constant force offset (sensor offset, gravity).
 // One residual per sample: r_k = w/sigma · (F_f,meas(t_k) - F_f(v_k)), signal "friction_force".
 //
-// Options: {"variant": "symmetric" | "asymmetric", "regularisation_velocity": 1e-3 [m/s]}.
+// F_f is the full Stribeck map, or with "stribeck": false F_c s(v) + b v (no static_force,
+// stribeck_velocity parameters). Samples with |v| < minimum_speed are left out. The quality rows also
+// carry the relative error ||tau - tau_hat|| / ||tau|| with tau = F_h (docs/fit.md, friction).
+//
+// Options: {"variant": "symmetric" | "asymmetric", "stribeck": true | false,
+//           "regularisation_velocity": eps [m/s] (default 1e-3 max|v| of the estimation data, >= 1e-6),
+//           "minimum_speed": 0 [m/s]}.
 
 #include <memory>
 

@@ -94,6 +94,18 @@ SignalQuality compute_signal_quality(const std::vector<double>& measured, const 
   return q;
 }
 
+void add_relative_error(SignalQuality* q, const std::vector<double>& measured, const std::vector<double>& predicted,
+                        const std::vector<double>& reference, const std::string& reference_name) {
+  assert(measured.size() == predicted.size() && measured.size() == reference.size());
+  double error = 0.0, norm = 0.0;
+  for (std::size_t i = 0; i < measured.size(); ++i) {
+    error += (measured[i] - predicted[i]) * (measured[i] - predicted[i]);
+    norm += reference[i] * reference[i];
+  }
+  q->relative_error_reference = reference_name;
+  q->relative_error = norm > 0.0 ? std::sqrt(error / norm) : std::nan("");
+}
+
 std::string format_quality_table(const std::vector<SignalQuality>& rows, const std::string& title) {
   std::string out = title + "\n";
   out += fmt::format("  {:<28} {:<16} {:>7} {:>8} {:>8} {:>8} {:>11} {:>11}  {:<14} {:<14}\n", "experiment", "signal",
@@ -109,6 +121,10 @@ std::string format_quality_table(const std::vector<SignalQuality>& rows, const s
                        q.signal + (q.unit.empty() ? "" : " [" + q.unit + "]"), q.samples, q.fit_percent, q.r_squared,
                        q.nrmse, q.rmse, q.max_abs_error, white, indep);
   }
+  for (const auto& q : rows)
+    if (!q.relative_error_reference.empty())
+      out += fmt::format("  relative error ||tau - tau_hat|| / ||tau|| (tau = {}) of {} in {}: {:.3f} %\n",
+                         q.relative_error_reference, q.signal, q.experiment, 100.0 * q.relative_error);
   return out;
 }
 
@@ -131,6 +147,8 @@ nlohmann::json to_json(const SignalQuality& q) {
                               {"max_abs_cross_correlation", num(q.max_cross_correlation)},
                               {"lags_outside_band", q.cross_correlation_outside},
                               {"independent", q.independent}};
+  if (!q.relative_error_reference.empty())
+    j["relative_error"] = {{"reference", q.relative_error_reference}, {"value", num(q.relative_error)}};
   return j;
 }
 

@@ -9,6 +9,8 @@
 //                                                               `compare`; 100 = perfect, can be < 0)
 //   R^2       = 1 - sum e^2 / sum (y - ybar)^2
 //   max |e|   = max_k |e_k|
+//   rel. error = ||e|| / ||tau||, when the model names a reference tau (an inverse model's measured
+//              force: the relative error figure of identification benchmarks such as EMPS)
 //   whiteness: r_e(k) = sum_t (e_t - ebar)(e_{t+k} - ebar) / sum_t (e_t - ebar)^2 for lags k = 1..25;
 //              each within the 99 % band +-2.576/sqrt(N) of a white sequence. The residual counts as
 //              white when at most one of the 25 lags lies outside (each lag leaves the band with 1 %
@@ -18,6 +20,7 @@
 // Residual tests only say something when samples are not oversampled far beyond the dynamics; they
 // are reported, never used to reject a fit.
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -50,11 +53,18 @@ struct SignalQuality {
   double max_cross_correlation = 0.0;  ///< max_k |r_eu(k)|
   int cross_correlation_outside = 0;
   bool independent = false;
+  // Relative error against a reference quantity (NaN = not computed).
+  std::string relative_error_reference;  ///< what tau is ("" = none)
+  double relative_error = std::nan("");  ///< ||e|| / ||tau|| [-]
 };
 
 /// Metrics of `predicted` against `measured` (same length >= 2); `input` may be empty.
 SignalQuality compute_signal_quality(const std::vector<double>& measured, const std::vector<double>& predicted,
                                      const std::vector<double>& input, const QualityOptions& options = {});
+
+/// Sets q's relative error ||measured - predicted|| / ||reference|| (same lengths; NaN if ||reference|| = 0).
+void add_relative_error(SignalQuality* q, const std::vector<double>& measured, const std::vector<double>& predicted,
+                        const std::vector<double>& reference, const std::string& reference_name);
 
 /// Normalised autocorrelation r(k), k = 0..max_lag, of x (mean removed).
 std::vector<double> autocorrelation(const std::vector<double>& x, int max_lag);

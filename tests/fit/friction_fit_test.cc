@@ -279,5 +279,105 @@ TEST(FrictionFitConfig, UnknownKeysAndModelsSuggestNearest) {
   }
 }
 
+// ---- options: stribeck, regularisation_velocity, minimum_speed; relative error --------------------
+
+TEST(FrictionFitConfig, StribeckOffRemovesItsParametersWithALocatedError) {
+  const std::string text = R"({"model": "friction_force_balance", "options": {"stribeck": false},
+    "experiments": ["e.csv"], "free": {"coulomb_force": {"start": 800}, "static_force": {}},
+    "signals": {"friction_force": {"sigma": 186.0}}})";
+  try {
+    prepare(text, small_experiment());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/free/static_force"));
+    EXPECT_THAT(e.what(), HasSubstr("belongs to the Stribeck term"));
+    EXPECT_THAT(e.what(), HasSubstr("/options/stribeck"));
+  }
+  try {
+    prepare(R"({"model": "friction_force_balance", "options": {"stribeck": "no"}, "experiments": ["e.csv"]})",
+            small_experiment());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/options/stribeck"));
+    EXPECT_THAT(e.what(), HasSubstr("expected true"));
+  }
+}
+
+TEST(FrictionFit, StribeckOffFitsCoulombAndViscousFriction) {
+  // Truth without a Stribeck drop (Fs = Fc): the reduced map is the exact law, so the fit recovers
+  // Fc and b within 4 sigma and reaches a cost no higher than the truth's.
+  FrictionTruth truth;
+  truth.Fs = truth.Fc;
+  const std::string text = R"({"model": "friction_force_balance", "options": {"stribeck": false,
+    "regularisation_velocity": 1e-3}, "experiments": ["e.csv"],
+    "free": {"coulomb_force": {"start": 500}, "viscous_coefficient": {"start": 1000}, "moving_mass": {"start": 100},
+             "force_offset": {"start": 0, "lower": -3000, "upper": 3000}},
+    "fixed": {"area_A": 7.854e-3, "area_B": 5.027e-3},
+    "signals": {"friction_force": {"sigma": )" + std::to_string(kForceSigma) + "}}}";
+  const FitJob job =
+      prepare(text, friction_experiment("e.csv", truth, false, 11, 0.12, 0.4, 0.04, 1.7));
+  EXPECT_EQ(job.index("static_force"), -1);
+  EXPECT_EQ(job.index("stribeck_velocity"), -1);
+  const FitResult r = run_fit(job);
+  ASSERT_TRUE(r.success) << r.message;
+  testing::expect_recovered(job, r, "coulomb_force", truth.Fc, 4.0, 0.03);
+  testing::expect_recovered(job, r, "viscous_coefficient", truth.b, 4.0, 0.10);
+  std::vector<double> at_truth = job.values();
+  at_truth[job.index("coulomb_force")] = truth.Fc;
+  at_truth[job.index("viscous_coefficient")] = truth.b;
+  at_truth[job.index("moving_mass")] = truth.m;
+  at_truth[job.index("force_offset")] = truth.F0;
+  EXPECT_LE(r.cost, evaluate_cost(job, at_truth));
+}
+
+TEST(FrictionFit, DefaultRegularisationVelocityFollowsTheDataAndAnExplicitValueWins) {
+  const Experiment e = small_experiment();
+  double top = 0.0;
+  for (const double v : e.require("v", "test")) top = std::max(top, std::abs(v));
+  const FitJob job = prepare(config_with(R"({"coulomb_force": {"start": 800}})"), e);
+  const nlohmann::json options = job.model->resolved_options();
+  EXPECT_DOUBLE_EQ(options["regularisation_velocity"].get<double>(), 1e-3 * top);
+  EXPECT_EQ(options["regularisation_velocity_source"], "data");
+  bool noted = false;
+  for (const auto& n : job.notes) noted = noted || n.find("regularisation_velocity = ") != std::string::npos;
+  EXPECT_TRUE(noted) << "the summary does not report the chosen width";
+  const FitJob given = prepare(config_with(R"({"coulomb_force": {"start": 800}})",
+                                           R"(, "options": {"regularisation_velocity": 2e-3})"),
+                               e);
+  EXPECT_DOUBLE_EQ(given.model->resolved_options()["regularisation_velocity"].get<double>(), 2e-3);
+  EXPECT_EQ(given.model->resolved_options()["regularisation_velocity_source"], "configured");
+}
+
+TEST(FrictionFit, RelativeErrorIsTheResidualNormOverTheActuatorForceNorm) {
+  // Computed here from the raw signals: F_h = pA A_A - pB A_B, residual = F_h - m a - F_0 - F_f(v).
+  const Experiment e = small_experiment();
+  const FitJob job = prepare(config_with(R"({"coulomb_force": {"start": 800}})",
+                                         R"(, "options": {"regularisation_velocity": 1e-3, "minimum_speed": 0.05})"),
+                             e);
+  std::vector<double> theta = job.values();
+  const auto& v = e.require("v", "test");
+  const auto& a = e.require("a", "test");
+  const auto& pa = e.require("pA", "test");
+  const auto& pb = e.require("pB", "test");
+  const FrictionParams<double> p = friction_params_from_array(&theta[0], 1e-3);
+  double error = 0.0, norm = 0.0;
+  std::size_t used = 0;
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    if (std::abs(v[k]) < 0.05) continue;
+    const double force = pa[k] * theta[job.index("area_A")] - pb[k] * theta[job.index("area_B")];
+    const double r = force - theta[job.index("moving_mass")] * a[k] - theta[job.index("force_offset")] - friction_force(v[k], p);
+    error += r * r;
+    norm += force * force;
+    ++used;
+  }
+  ASSERT_GT(used, 10u);
+  ASSERT_LT(used, e.size());
+  const auto rows = evaluate_quality(job, {e}, theta);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].samples, used);
+  EXPECT_EQ(rows[0].relative_error_reference, "F_h");
+  EXPECT_NEAR(rows[0].relative_error, std::sqrt(error / norm), 1e-12);
+}
+
 }  // namespace
 }  // namespace hydroid::fit
