@@ -124,4 +124,20 @@ TEST(Datasets, ValveStepDataRegeneratesByteForByte) { expect_regenerates("valve_
 TEST(Datasets, ValveFlowDataRegeneratesByteForByte) { expect_regenerates("valve_data1", "valve_bench"); }
 #endif
 
+#ifdef DRIVE_FRICTION_TOOL
+// The friction-benchmark drive: its own reference simulator (tests/datasets/drive_friction_tool.cc).
+TEST(Datasets, DriveFrictionRegeneratesByteForByte) {
+  const fs::path tmp = fs::temp_directory_path() / ("hydroid_datasets_drive_" + std::to_string(::getpid()));
+  const std::string cmd = "'" + std::string(DRIVE_FRICTION_TOOL) + "' -o '" + tmp.string() + "' --force > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  for (const char* name : {"drive_friction.csv", "drive_friction.json", "drive_friction_validation.csv",
+                           "drive_friction_validation.json"}) {
+    EXPECT_EQ(read_text(tmp / name), read_text(kDatasets / "examples" / name)) << name;
+    EXPECT_LT(fs::file_size(kDatasets / "examples" / name), 1500000u) << name;
+  }
+  EXPECT_EQ(read_text(tmp / "drive_friction.truth.json"), read_text(kDatasets / "truth" / "drive_friction.truth.json"));
+  fs::remove_all(tmp);
+}
+#endif
+
 }  // namespace

@@ -37,8 +37,9 @@ class FitCommand : public ::testing::Test {
     const testing::FrictionTruth truth;
     write_csv((dir_ / "est.csv").string(), testing::friction_experiment("est", truth, false, 11, 0.12, 0.4, 0.04, 1.7));
     write_csv((dir_ / "val.csv").string(), testing::friction_experiment("val", truth, false, 23, 0.08, 0.25, 0.06, 1.1));
+    // The data's friction law smooths sign(v) over 1 mm/s (friction.h's default): the fit uses that law.
     write_text(dir_ / "fit.json", R"({
-  "model": "friction_force_balance",
+  "model": "friction_force_balance", "options": {"regularisation_velocity": 1e-3},
   "experiments": [{"path": "est.csv"}],
   "validation": ["val.csv"],
   "free": {"static_force": {"start": 1000, "lower": 0, "upper": 5000},

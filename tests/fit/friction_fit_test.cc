@@ -26,8 +26,9 @@ using namespace hydroid::fit::testing;
 
 std::string symmetric_config(const std::string& global, const FrictionTruth& start_from, double factor) {
   (void)start_from;
+  // The data's friction law smooths sign(v) over 1 mm/s (friction.h's default): the fit uses that law.
   return R"({
-  "model": "friction_force_balance",
+  "model": "friction_force_balance", "options": {"regularisation_velocity": 1e-3},
   "experiments": [{"path": "friction_estimation.csv"}],
   "validation": [{"path": "friction_validation.csv"}],
   "free": {
@@ -115,7 +116,7 @@ TEST(FrictionFit, PoorStartConvergesWithNlopt) {
 
 std::string asymmetric_config(bool offset_free) {
   return R"({
-  "model": "friction_force_balance", "options": {"variant": "asymmetric"},
+  "model": "friction_force_balance", "options": {"variant": "asymmetric", "regularisation_velocity": 1e-3},
   "experiments": [{"path": "asym.csv"}],
   "free": {"static_force_positive": {"start": 1000}, "coulomb_force_positive": {"start": 700},
            "stribeck_velocity_positive": {"start": 0.015}, "viscous_coefficient_positive": {"start": 2500},
@@ -351,15 +352,18 @@ TEST(FrictionFit, DefaultRegularisationVelocityFollowsTheDataAndAnExplicitValueW
 TEST(FrictionFit, RelativeErrorIsTheResidualNormOverTheActuatorForceNorm) {
   // Computed here from the raw signals: F_h = pA A_A - pB A_B, residual = F_h - m a - F_0 - F_f(v).
   const Experiment e = small_experiment();
-  const FitJob job = prepare(config_with(R"({"coulomb_force": {"start": 800}})",
-                                         R"(, "options": {"regularisation_velocity": 1e-3, "minimum_speed": 0.05})"),
-                             e);
+  const FitJob job =
+      prepare(config_with(R"({"coulomb_force": {"start": 800}})",
+                          R"(, "options": {"stribeck": false, "regularisation_velocity": 1e-3, "minimum_speed": 0.05})"),
+              e);
   std::vector<double> theta = job.values();
   const auto& v = e.require("v", "test");
   const auto& a = e.require("a", "test");
   const auto& pa = e.require("pA", "test");
   const auto& pb = e.require("pB", "test");
-  const FrictionParams<double> p = friction_params_from_array(&theta[0], 1e-3);
+  const double fc = theta[job.index("coulomb_force")], b = theta[job.index("viscous_coefficient")];
+  const double coefficients[4] = {fc, fc, 1.0, b};  // F_s = F_c: no Stribeck drop
+  const FrictionParams<double> p = friction_params_from_array(coefficients, 1e-3);
   double error = 0.0, norm = 0.0;
   std::size_t used = 0;
   for (std::size_t k = 0; k < e.size(); ++k) {

@@ -35,6 +35,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -163,6 +165,60 @@ INSTANTIATE_TEST_SUITE_P(
                     {"offset.pB", "", 0.0, 0.0, -0.1e5 - 600.0, -0.1e5 + 600.0}},
                    95.0}),
     [](const ::testing::TestParamInfo<BundledFit>& info) { return info.param.config; });
+
+// The friction-benchmark drive (datasets/examples/drive_friction*.csv): position and voltage only;
+// `hydroid fit` derives v, a, F through the sidecar (gain, filtered derivatives, decimation).
+// Identifiable with separate Coulomb levels per direction are Fc+ + F0 and Fc- - F0 (a constant
+// offset and an asymmetry shift the two levels alike), so the fit fixes F0 = 0 and the test compares
+// those sums. 1 %: the systematic errors (zero-order hold of the voltage, half a period = 0.5 ms;
+// the 30 Hz filter; the unmodelled disturbance) stay below 0.7 % in the linear IDIM-LS check of
+// docs/fit.md. Relative error: an exact inverse model still leaves the disturbance d (truth file,
+// rms over the record) against tau = N vir, and the 20 Hz disturbance keeps ~80 % of its rms through
+// the 30 Hz filter: the figure must lie between 0.6 and 2.5 times rms(d)/rms(tau).
+TEST(BundledDriveFriction, RecoversTheBenchmarkParametersThroughHydroidFitAlone) {
+  const fs::path config = root() / "fits" / "drive_friction.json";
+  const fs::path out = fs::temp_directory_path() / ("hydroid_bundled_drive_" + std::to_string(::getpid()) + ".json");
+  const test_support::CommandRun fit = test_support::run_hydroid("fit " + config.string() + " -o " + out.string() + " --force");
+  ASSERT_EQ(fit.code, 0) << fit.output;
+  std::cout << fit.output;
+  EXPECT_NE(fit.output.find("relative error ||tau - tau_hat|| / ||tau||"), std::string::npos) << "not printed";
+  const ParameterSet fitted = read_parameter_set(out.string());
+  fs::remove(out);
+  std::ifstream truth_file(root() / "datasets/truth/drive_friction.truth.json");
+  const nlohmann::json truth = nlohmann::json::parse(truth_file);
+  const double offset = truth["force_offset"];
+  const std::vector<std::pair<std::string, double>> expected{
+      {"moving_mass", truth["moving_mass"]},
+      {"viscous_coefficient_positive", truth["viscous_coefficient"]},
+      {"viscous_coefficient_negative", truth["viscous_coefficient"]},
+      {"coulomb_force_positive", truth["coulomb_force_positive"].get<double>() + offset},
+      {"coulomb_force_negative", truth["coulomb_force_negative"].get<double>() - offset}};
+  for (const auto& [name, value] : expected) {
+    const Parameter* p = fitted.find(name);
+    ASSERT_NE(p, nullptr) << name;
+    std::printf("%-30s %10.4f  truth %10.4f  (%+.3f %%)\n", name.c_str(), p->value, value, 100.0 * (p->value / value - 1.0));
+    EXPECT_NEAR(p->value, value, 0.01 * std::abs(value)) << name;
+  }
+  // The data-driven smoothing width is reported with the options.
+  ASSERT_TRUE(fitted.fit_quality.contains("options"));
+  EXPECT_EQ(fitted.fit_quality["options"]["regularisation_velocity_source"], "data");
+  EXPECT_GT(fitted.fit_quality["options"]["regularisation_velocity"].get<double>(), 0.0);
+  for (const char* part : {"estimation", "validation"}) {
+    ASSERT_EQ(fitted.fit_quality[part].size(), 1u) << part;
+    const nlohmann::json& row = fitted.fit_quality[part][0];
+    ASSERT_TRUE(row.contains("relative_error")) << row.dump();
+    const std::string record = fs::path(row["experiment"].get<std::string>()).stem().string();
+    const nlohmann::json& stats = truth["records"][record];
+    const double floor = stats["disturbance_rms"].get<double>() / stats["force_rms"].get<double>();
+    const double relative = row["relative_error"]["value"];
+    std::printf("%s: relative error %.3f %% (disturbance alone %.3f %%)\n", part, 100.0 * relative, 100.0 * floor);
+    EXPECT_GT(relative, 0.6 * floor) << part;
+    EXPECT_LT(relative, 2.5 * floor) << part;
+  }
+  const ParameterSet stored = read_parameter_set((root() / "fits" / "drive_friction.params.json").string());
+  for (const auto& p : fitted.parameters)
+    if (p.free) EXPECT_NEAR(stored.value(p.name), p.value, 1e-4 * std::abs(p.value)) << p.name;
+}
 
 }  // namespace
 }  // namespace hydroid
