@@ -225,9 +225,9 @@ class FrictionForceBalanceModel final : public FitModel {
   Inputs inputs(const Experiment& e) const {
     Inputs in;
     in.v = &e.require("v", "the friction force balance");
-    const Signal* a = e.find("a");
+    const Signal* a = e.bind("a", "the friction force balance");
     in.a = a ? a->values : differentiate(e.time, *in.v);
-    if (const Signal* f = e.find("F")) {
+    if (const Signal* f = e.bind("F", "the friction force balance")) {
       in.force = &f->values;
     } else {
       in.p_a = &e.require("pA", "the friction force balance (no actuator force F recorded)");
