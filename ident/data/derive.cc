@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <stdexcept>
 
+#include "ident/data/message_number.h"
 #include "ident/data/resample.h"
 #include "ident/data/signal_filters.h"
 #include "ident/data/units.h"
@@ -13,11 +13,7 @@
 namespace hydroid {
 namespace {
 
-std::string number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", value);
-  return buffer;
-}
+using data_detail::message_number;
 
 std::string signal_list(const Experiment& e) {
   std::string out = "t";
@@ -34,7 +30,7 @@ struct Valid {
 std::string filter_text(const DerivativeFilter& f) {
   if (f.type == DerivativeFilterType::butterworth) {
     return "Butterworth order " + std::to_string(f.order) + " zero-phase (forward-backward), -3 dB at " +
-           number(f.cutoff) + " Hz";
+           message_number(f.cutoff) + " Hz";
   }
   return "Savitzky-Golay window " + std::to_string(f.window) + " order " + std::to_string(f.order);
 }
@@ -56,7 +52,7 @@ DerivativeOperator derivative_operator(const DeriveEntry& e, double sample_rate)
       filter = design_zero_phase_butterworth(e.filter.order, e.filter.cutoff, sample_rate);
     } catch (const std::invalid_argument& error) {
       throw InputError(e.filter.cutoff_where, e.origin + ": derived signal '" + e.name + "': " + error.what() +
-                                                  " (the data are sampled at " + number(sample_rate) + " Hz)");
+                                                  " (the data are sampled at " + message_number(sample_rate) + " Hz)");
     }
     op.lost = filter.transient_samples + central_difference_lost_per_order * static_cast<std::size_t>(order);
     op.impulse_half_length = 2 * op.lost + 8;
@@ -119,9 +115,9 @@ void derive_one(Experiment& experiment, const DeriveEntry& e, std::map<std::stri
     out.hold = x.hold;
     const std::string result_unit = e.unit.empty() ? (out.si_unit.empty() ? "SI" : out.si_unit) : e.unit;
     out.file_unit = e.unit;
-    out.derivation = "gain: " + number(e.factor) + " " + result_unit + " per " +
+    out.derivation = "gain: " + message_number(e.factor) + " " + result_unit + " per " +
                      (x.si_unit.empty() ? std::string("unit") : x.si_unit) + " of " + x.name +
-                     (e.offset != 0.0 ? " + " + number(e.offset) + " " + result_unit : std::string());
+                     (e.offset != 0.0 ? " + " + message_number(e.offset) + " " + result_unit : std::string());
   } else if (e.kind == DeriveKind::sum || e.kind == DeriveKind::difference) {
     out.si_unit = x.si_unit;
     for (std::size_t i = 1; i < operands.size(); ++i) {
@@ -207,8 +203,8 @@ void derive_all(Experiment& experiment, const std::vector<DeriveEntry>& entries)
   const double t_end = experiment.time[n - 1 - common.end];
   trim(experiment, common.start, common.end);
   ProcessingStep step;
-  step.description = "derived signals: every signal trimmed to the range where all are valid, t = " + number(t_start) +
-                     " .. " + number(t_end) + " s";
+  step.description = "derived signals: every signal trimmed to the range where all are valid, t = " + message_number(t_start) +
+                     " .. " + message_number(t_end) + " s";
   step.dropped_start = common.start;
   step.dropped_end = common.end;
   experiment.processing.push_back(std::move(step));
@@ -257,11 +253,11 @@ void decimate(Experiment& experiment, int factor, const SourceLocation& where) {
   experiment.time = pick(experiment.time);
   experiment.sample_period *= factor;
   ProcessingStep step;
-  step.description = "decimated by " + std::to_string(factor) + " to " + number(rate / factor) + " Hz (" +
+  step.description = "decimated by " + std::to_string(factor) + " to " + message_number(rate / factor) + " Hz (" +
                      std::to_string(experiment.size()) + " samples): anti-alias Butterworth order " +
-                     std::to_string(decimation_filter_order) + " zero-phase, -3 dB at " + number(cutoff) + " Hz (" +
-                     number(decimation_cutoff_fraction) + " of the new Nyquist " + number(rate / (2.0 * factor)) +
-                     " Hz), noise std x " + number(noise_gain) + "; zero_order signals picked unfiltered";
+                     std::to_string(decimation_filter_order) + " zero-phase, -3 dB at " + message_number(cutoff) + " Hz (" +
+                     message_number(decimation_cutoff_fraction) + " of the new Nyquist " + message_number(rate / (2.0 * factor)) +
+                     " Hz), noise std x " + message_number(noise_gain) + "; zero_order signals picked unfiltered";
   step.dropped_start = lost;
   step.dropped_end = dropped_end;
   experiment.processing.push_back(std::move(step));

@@ -36,8 +36,8 @@ struct Signal {
   std::string si_unit;        ///< SI unit of `values` ("1" dimensionless; "" unknown: a non-standard column without a unit)
   double noise_std = 0.0;     ///< noise standard deviation in SI (sidecar "noise", propagated through derive/decimate); 0 = not stated
   InputHold hold = InputHold::linear;  ///< between samples; load_experiment sets it for every loaded signal
-  std::string hold_source;    ///< "sidecar", "configuration", "default for u", "derived from y"; "" = built in code
-  std::string derivation;     ///< how a derived signal was made (ident/data/derive.h); "" = recorded
+  std::string hold_source{};  ///< "sidecar", "configuration", "default for u", "derived from y"; "" = built in code
+  std::string derivation{};   ///< how a derived signal was made (ident/data/derive.h); "" = recorded
 };
 
 /// One step of the "resample" / "derive" / "decimate" processing, as inspect prints it.

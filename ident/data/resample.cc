@@ -2,18 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+
+#include "ident/data/message_number.h"
 
 namespace hydroid {
-namespace {
 
-std::string number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", value);
-  return buffer;
-}
-
-}  // namespace
+using data_detail::message_number;
 
 double median_step(const std::vector<double>& time) {
   std::vector<double> steps;
@@ -43,11 +37,11 @@ void resample_uniform(Experiment& experiment, double tolerance, const SourceLoca
     const SourceLocation row = locate_row(worst_at);
     std::string set_at = format_location(where);  // "file:line:col: "
     while (!set_at.empty() && (set_at.back() == ' ' || set_at.back() == ':')) set_at.pop_back();
-    throw InputError(row, "time step from t = " + number(t[worst_at - 1]) + " s to t = " + number(t[worst_at]) +
+    throw InputError(row, "time step from t = " + message_number(t[worst_at - 1]) + " s to t = " + message_number(t[worst_at]) +
                               " s" + (row.line > 0 ? " (line " + std::to_string(row.line) + ")" : std::string()) +
-                              " is " + number(t[worst_at] - t[worst_at - 1]) + " s, " + number(100.0 * worst) +
-                              " % off the median step " + number(step) + " s; \"resample\" accepts at most " +
-                              number(100.0 * tolerance) + " % (tolerance set at " + set_at +
+                              " is " + message_number(t[worst_at] - t[worst_at - 1]) + " s, " + message_number(100.0 * worst) +
+                              " % off the median step " + message_number(step) + " s; \"resample\" accepts at most " +
+                              message_number(100.0 * tolerance) + " % (tolerance set at " + set_at +
                               "). A gap or a clock fault is not jitter: split the file or fix the time column");
   }
 
@@ -77,8 +71,8 @@ void resample_uniform(Experiment& experiment, double tolerance, const SourceLoca
   }
   ProcessingStep note;
   note.description = "resampled " + std::to_string(t.size()) + " samples onto a uniform grid of " +
-                     std::to_string(count) + " samples, step " + number(step) + " s (the median; largest step deviation " +
-                     number(100.0 * worst) + " %, tolerance " + number(100.0 * tolerance) +
+                     std::to_string(count) + " samples, step " + message_number(step) + " s (the median; largest step deviation " +
+                     message_number(100.0 * worst) + " %, tolerance " + message_number(100.0 * tolerance) +
                      " %); linear signals interpolated, zero_order signals held";
   experiment.time = std::move(grid);
   experiment.sample_period = step;

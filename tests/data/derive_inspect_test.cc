@@ -65,8 +65,12 @@ TEST(DeriveInspect, JsonCarriesDerivationHoldAndProcessing) {
   EXPECT_EQ(j["samples"].get<std::size_t>(), 1001u - 2 * start);
   bool saw_v = false;
   for (const auto& s : j["signals"]) {
-    if (s["name"] == "u") EXPECT_EQ(s["hold"], "zero_order");
-    if (s["name"] == "y") EXPECT_EQ(s["derived"], false);
+    if (s["name"] == "u") {
+      EXPECT_EQ(s["hold"], "zero_order");
+    }
+    if (s["name"] == "y") {
+      EXPECT_EQ(s["derived"], false);
+    }
     if (s["name"] != "v") continue;
     saw_v = true;
     EXPECT_EQ(s["derived"], true);

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <string>
 
 #include "ident/core/input_error.h"
@@ -46,33 +47,34 @@ TEST(HoldSidecar, SidecarDeclaresPerFileColumnAndTheConfigurationOverrides) {
   EXPECT_EQ(o.find("u2")->hold_source, "sidecar");
 }
 
+/// The message of the InputError `load` throws ("" and a test failure if it throws none).
+std::string error_of(const std::function<void()>& load) {
+  try {
+    load();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "expected InputError";
+  return "";
+}
+
 TEST(HoldSidecar, BadValueAndUnknownColumnAreLocated) {
   write_temp("hold_bad.json", "{\n  \"hold\": {\n    \"u\": \"first_order\"}}");
-  try {
-    load_experiment(write_temp("hold_bad.csv", csv));
-    FAIL() << "expected InputError";
-  } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("hold_bad.json:3:5"));
-    EXPECT_THAT(error.what(), HasSubstr("must be \"zero_order\""));
-    EXPECT_THAT(error.what(), HasSubstr("found \"first_order\""));
-  }
+  std::string message = error_of([] { load_experiment(write_temp("hold_bad.csv", csv)); });
+  EXPECT_THAT(message, HasSubstr("hold_bad.json:3:5"));
+  EXPECT_THAT(message, HasSubstr("must be \"zero_order\""));
+  EXPECT_THAT(message, HasSubstr("found \"first_order\""));
+
   write_temp("hold_nocol.json", "{\n  \"hold\": {\n    \"cmd\": \"zero_order\"}}");
-  try {
-    load_experiment(write_temp("hold_nocol.csv", csv));
-    FAIL() << "expected InputError";
-  } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("hold_nocol.json:3:5"));
-    EXPECT_THAT(error.what(), HasSubstr("key 'cmd' names no column"));
-  }
+  message = error_of([] { load_experiment(write_temp("hold_nocol.csv", csv)); });
+  EXPECT_THAT(message, HasSubstr("hold_nocol.json:3:5"));
+  EXPECT_THAT(message, HasSubstr("key 'cmd' names no column"));
+
   const std::string config = "{\"model\": \"friction_force_balance\", \"experiments\": [\n"
                              "  {\"path\": \"x.csv\", \"hold\": {\n \"u\": \"held\"}}]}";
-  try {
-    fit::parse_fit_config(config, "/tmp/hold_bad_config.json");
-    FAIL() << "expected InputError";
-  } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("/tmp/hold_bad_config.json:3:"));
-    EXPECT_THAT(error.what(), HasSubstr("/experiments/0/hold/u"));
-  }
+  message = error_of([&] { fit::parse_fit_config(config, "/tmp/hold_bad_config.json"); });
+  EXPECT_THAT(message, HasSubstr("/tmp/hold_bad_config.json:3:"));
+  EXPECT_THAT(message, HasSubstr("/experiments/0/hold/u"));
 }
 
 }  // namespace
