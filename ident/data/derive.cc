@@ -69,14 +69,6 @@ DerivativeOperator derivative_operator(const DeriveEntry& e, double sample_rate)
   return op;
 }
 
-/// Checks that a standard signal name gets its contract's SI unit.
-void check_standard_unit(const DeriveEntry& e, const std::string& si_unit, const SourceLocation& where) {
-  const StandardSignal* standard = find_standard_signal(e.name);
-  if (standard == nullptr || si_unit.empty() || si_unit == standard->si_unit) return;
-  throw InputError(where, e.origin + ": derived signal '" + e.name + "' (" + standard->description +
-                              ") needs a unit of " + standard->si_unit + ", but it comes out in " + si_unit);
-}
-
 void derive_one(Experiment& experiment, const DeriveEntry& e, std::map<std::string, Valid>& valid) {
   if (const Signal* existing = experiment.find(e.name)) {
     throw InputError(e.where, e.origin + ": derived signal '" + e.name + "' exists already" +
@@ -108,7 +100,6 @@ void derive_one(Experiment& experiment, const DeriveEntry& e, std::map<std::stri
     const UnitScale* unit = e.unit.empty() ? nullptr : find_unit(e.unit);
     const double scale = unit ? unit->factor : 1.0;
     out.si_unit = unit ? unit->si_unit : (standard ? standard->si_unit : "");
-    check_standard_unit(e, out.si_unit, e.unit_where.file.empty() ? e.where : e.unit_where);
     out.values.resize(x.values.size());
     for (std::size_t i = 0; i < x.values.size(); ++i) out.values[i] = scale * (e.factor * x.values[i] + e.offset);
     out.noise_std = std::abs(scale * e.factor) * x.noise_std;
@@ -129,7 +120,6 @@ void derive_one(Experiment& experiment, const DeriveEntry& e, std::map<std::stri
                                                  " (give the columns' units in \"units\")");
       }
     }
-    check_standard_unit(e, out.si_unit, e.where);
     out.values = x.values;
     const double sign = e.kind == DeriveKind::difference ? -1.0 : 1.0;
     double variance = 0.0;
@@ -156,7 +146,6 @@ void derive_one(Experiment& experiment, const DeriveEntry& e, std::map<std::stri
     const DerivativeOperator op = derivative_operator(e, 1.0 / experiment.sample_period);
     out.values = op.apply(x.values);
     out.si_unit = derivative_unit(x.si_unit, e.derivative_order);
-    check_standard_unit(e, out.si_unit, e.where);
     out.noise_std = x.noise_std * white_noise_gain(op.apply, op.impulse_half_length);
     out.hold = InputHold::linear;
     range.start += op.lost;

@@ -129,7 +129,8 @@ void Experiment::require_uniform_sampling(const std::string& method) const {
                    method + " needs uniformly sampled data, but the time steps of this file range from " +
                        number(min_step) + " s to " + number(max_step) + " s (largest after t = " +
                        number(max_at) + " s; uniform means every step within " + number(uniform_step_tolerance) +
-                       " relative of the mean step). Resample the data to a fixed step first.");
+                       " relative of the mean step). Resample the data to a fixed step first (a jittered clock: "
+                       "sidecar or configuration key \"resample\": {\"tolerance\": 0.05}, docs/data.md).");
 }
 
 Experiment load_experiment(const std::string& path, const LoadOptions& options) {

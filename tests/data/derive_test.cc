@@ -213,13 +213,14 @@ TEST(Derive, ErrorsNameTheSidecarLineOfTheOffendingKey) {
   EXPECT_THAT(message, HasSubstr("bad_cutoff.json:3:"));
   EXPECT_THAT(message, HasSubstr("below the Nyquist frequency"));
 
-  // A standard name with the wrong unit: v from a pressure.
-  message = expect_error([&] {
-    load_experiment(write_pair("bad_standard", csv,
-                               "{" + units_part + ", \"derive\": [{\"name\": \"v\", \"derivative\": {\"of\": \"pA\", \"order\": 1}, "
-                               "\"filter\": {\"type\": \"savitzky_golay\", \"window\": 5, \"order\": 2}}]}"));
-  });
-  EXPECT_THAT(message, HasSubstr("needs a unit of m/s, but it comes out in Pa/s"));
+  // A standard name in another unit loads (like a column), and is refused where a model reads it
+  // in its role (Experiment::bind): v from a pressure comes out in Pa/s.
+  const Experiment odd = load_experiment(write_pair("odd_standard", csv,
+      "{" + units_part + ", \"derive\": [{\"name\": \"v\", \"derivative\": {\"of\": \"pA\", \"order\": 1}, "
+      "\"filter\": {\"type\": \"savitzky_golay\", \"window\": 5, \"order\": 2}}]}"));
+  EXPECT_EQ(odd.find("v")->si_unit, "Pa/s");
+  message = expect_error([&] { odd.bind("v", "the friction fit"); });
+  EXPECT_THAT(message, HasSubstr("needs a unit of m/s"));
 
   // More samples lost than the file has.
   message = expect_error([&] {
