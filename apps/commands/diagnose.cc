@@ -91,7 +91,8 @@ std::function<int()> setup(CLI::App& app) {
   app.add_option("--report", args->report, "also write an HTML report into this directory");
   app.add_option("--threads", args->threads, "candidate refits in parallel (default 2)");
   app.add_option("--max-effects", args->max_accepted, "effects added at most (default 3)");
-  app.add_option("--candidates", args->candidates, "effects to try (default: every effect the system supports)");
+  app.add_option("--candidates", args->candidates, "effects to try, comma-separated (default: every effect the system supports)")
+      ->delimiter(',');
   app.add_flag("--quiet", args->quiet, "no progress lines on stderr");
   app.add_flag("--force", args->force, "replace existing output files / report directory");
   return [args] { return run_diagnose(*args); };

@@ -15,7 +15,10 @@
 //    error is ~1 us, the rest is the average lead of linear interpolation over a staircase, which
 //    is Ts/2 only on average over the spectrum) and the five parameters back within 1 %.
 // 3. hydroid diagnose on the linear reading names transport_delay with D ~ Ts/2 and says that half
-//    a sample of delay is what a held input fitted as linear looks like.
+//    a sample of delay is what a held input fitted as linear looks like. Candidates: the delay and
+//    the two other spool-timing effects it could be mistaken for (slew limit, overlap); the whole
+//    library gives the same answer (transport_delay dBIC -8.2e5, next coulomb_friction -2.6e4)
+//    but takes minutes.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -23,6 +26,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -128,6 +132,18 @@ class HeldCommandFit : public ::testing::Test {
   }
 };
 
+/// Prints each parameter's value and error against the truth (the figures README quotes).
+void print_errors(const std::string& what, const ParameterSet& set) {
+  std::printf("%s:", what.c_str());
+  for (const auto& [name, value] : truth()) {
+    if (const Parameter* p = set.find(name)) std::printf(" %s %+.3f %%", name.c_str(), 100.0 * (p->value - value) / value);
+  }
+  if (set.effects.count("transport_delay") && set.effects.at("transport_delay")) {
+    if (const Parameter* d = set.find("valve.delay")) std::printf(" valve.delay %.4g ms", d->value * 1e3);
+  }
+  std::printf("\n");
+}
+
 double relative_error(const ParameterSet& set, const std::string& name) {
   const Parameter* p = set.find(name);
   if (p == nullptr) return INFINITY;
@@ -136,6 +152,7 @@ double relative_error(const ParameterSet& set, const std::string& name) {
 
 TEST_F(HeldCommandFit, DeclaredZeroOrderRecoversTheFiveParametersWithoutADelay) {
   const ParameterSet set = fit("zoh", config("", false));
+  print_errors("zero_order", set);
   for (const auto& [name, value] : truth()) {
     EXPECT_LT(std::abs(relative_error(set, name)), 0.005) << name << " = " << set.find(name)->value << ", truth " << value;
   }
@@ -144,10 +161,12 @@ TEST_F(HeldCommandFit, DeclaredZeroOrderRecoversTheFiveParametersWithoutADelay) 
 TEST_F(HeldCommandFit, ReadAsLinearTheValveLooksHalfASampleLate) {
   // Without a delay parameter the linear reading biases the spool dynamics.
   const ParameterSet biased = fit("linear_nodelay", config("linear", false));
+  print_errors("linear, no delay", biased);
   EXPECT_GT(std::abs(relative_error(biased, "valve.natural_frequency")), 0.02)
       << "wn " << biased.find("valve.natural_frequency")->value;
   // With the delay free, D = Ts/2 and the rest recovers.
   const ParameterSet set = fit("linear_delay", config("linear", true));
+  print_errors("linear, delay free", set);
   ASSERT_NE(set.find("valve.delay"), nullptr);
   EXPECT_NEAR(set.find("valve.delay")->value, 0.5 * kSamplePeriod, 0.1 * kSamplePeriod);
   for (const auto& [name, value] : truth()) {
@@ -160,7 +179,8 @@ TEST_F(HeldCommandFit, DiagnoseNamesTheHalfSampleDelayOfALinearReading) {
   std::ofstream(c) << config("linear", false);
   const fs::path json = dir() / "diagnose.report.json";
   const auto run = run_hydroid("diagnose " + c.string() + " -o " + (dir() / "diagnose.params.json").string() +
-                               " --json " + json.string() + " --force --quiet --max-effects 1");
+                               " --json " + json.string() +
+                               " --force --quiet --max-effects 1 --candidates transport_delay,slew_rate_limit,valve_overlap");
   ASSERT_EQ(run.code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("verdict: missing: transport_delay"));
   EXPECT_THAT(run.output, HasSubstr("half a sample of delay is what a command held by its controller"));
