@@ -20,6 +20,7 @@ namespace hydroid {
 namespace {
 
 using ::testing::HasSubstr;
+using testing_data::input_error_message;
 using testing_data::write_temp;
 
 constexpr double pi = 3.14159265358979323846;
@@ -49,16 +50,6 @@ std::string write_pair(const std::string& name, const std::string& csv, const st
 const std::string units_part =
     R"("units": {"y_mm": "mm", "vir": "V", "pA": "bar", "pB": "bar"}, "columns": {"y_mm": "y"},
   "noise": {"y_mm": 0.01, "vir": 0.002, "pA": 0.05, "pB": 0.05})";
-
-std::string expect_error(const std::function<void()>& load) {
-  try {
-    load();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "expected InputError";
-  return "";
-}
 
 TEST(Derive, GainDifferenceAndDerivativesOfTheFrictionBenchFormat) {
   const std::string sidecar = "{" + units_part + R"(,
@@ -173,7 +164,7 @@ TEST(Derive, ConfigurationBlockIsAppliedAfterTheSidecarAndMayUseItsSignals) {
 TEST(Derive, ErrorsNameTheSidecarLineOfTheOffendingKey) {
   const std::string csv = bench_csv(50);
   // Unknown operand, on line 3 of the sidecar.
-  std::string message = expect_error([&] {
+  std::string message = input_error_message([&] {
     load_experiment(write_pair("bad_operand", csv, "{\n\"derive\": [\n {\"name\": \"F\", \"gain\": {\"of\": \"vvir\"}}]}"));
   });
   EXPECT_THAT(message, HasSubstr("bad_operand.json:3:"));
@@ -181,21 +172,21 @@ TEST(Derive, ErrorsNameTheSidecarLineOfTheOffendingKey) {
   EXPECT_THAT(message, HasSubstr("t, y_mm, vir, pA, pB"));
 
   // Unknown key inside an entry.
-  message = expect_error([&] {
+  message = input_error_message([&] {
     load_experiment(write_pair("bad_key", csv, "{\"derive\": [\n{\"name\": \"F\",\n \"gian\": {\"of\": \"vir\"}}]}"));
   });
   EXPECT_THAT(message, HasSubstr("bad_key.json:3:"));
   EXPECT_THAT(message, HasSubstr("unknown key \"gian\""));
 
   // Unit mismatch in a difference: pA [Pa] - y [m], located at the second operand.
-  message = expect_error([&] {
+  message = input_error_message([&] {
     load_experiment(write_pair("bad_units", csv, "{" + units_part + ",\n\"derive\": [{\"name\": \"d\",\n \"difference\": [\"pA\",\n \"y\"]}]}"));
   });
   EXPECT_THAT(message, HasSubstr("bad_units.json:5:"));
   EXPECT_THAT(message, HasSubstr("pA is in Pa and y in m"));
 
   // Even Savitzky-Golay window, located at "window".
-  message = expect_error([&] {
+  message = input_error_message([&] {
     load_experiment(write_pair("bad_window", csv,
                                "{\"derive\": [{\"name\": \"v\", \"derivative\": {\"of\": \"vir\", \"order\": 1},\n"
                                " \"filter\": {\"type\": \"savitzky_golay\",\n \"window\": 10, \"order\": 3}}]}"));
@@ -205,7 +196,7 @@ TEST(Derive, ErrorsNameTheSidecarLineOfTheOffendingKey) {
   EXPECT_THAT(message, HasSubstr("window must be odd"));
 
   // Cut-off above Nyquist (500 Hz at 1 kHz), found when applied, located at "cutoff".
-  message = expect_error([&] {
+  message = input_error_message([&] {
     load_experiment(write_pair("bad_cutoff", csv,
                                "{\"derive\": [{\"name\": \"v\", \"derivative\": {\"of\": \"vir\", \"order\": 1},\n"
                                " \"filter\": {\"type\": \"butterworth\", \"order\": 4,\n \"cutoff\": 600}}]}"));
@@ -219,11 +210,11 @@ TEST(Derive, ErrorsNameTheSidecarLineOfTheOffendingKey) {
       "{" + units_part + ", \"derive\": [{\"name\": \"v\", \"derivative\": {\"of\": \"pA\", \"order\": 1}, "
       "\"filter\": {\"type\": \"savitzky_golay\", \"window\": 5, \"order\": 2}}]}"));
   EXPECT_EQ(odd.find("v")->si_unit, "Pa/s");
-  message = expect_error([&] { odd.bind("v", "the friction fit"); });
+  message = input_error_message([&] { odd.bind("v", "the friction fit"); });
   EXPECT_THAT(message, HasSubstr("needs a unit of m/s"));
 
   // More samples lost than the file has.
-  message = expect_error([&] {
+  message = input_error_message([&] {
     load_experiment(write_pair("too_short", csv,
                                "{\"derive\": [{\"name\": \"v\", \"derivative\": {\"of\": \"vir\", \"order\": 1}, "
                                "\"filter\": {\"type\": \"savitzky_golay\", \"window\": 51, \"order\": 2}}]}"));
@@ -235,7 +226,7 @@ TEST(Derive, ConfigurationErrorsNameTheConfigurationKey) {
   const std::string text =
       "{\"model\": \"friction_force_balance\", \"experiments\": [\n"
       "  {\"path\": \"x.csv\",\n   \"derive\": [{\"name\": \"v\", \"derivative\": {\"of\": \"y\", \"order\": 1}}]}]}";
-  const std::string message = expect_error([&] { fit::parse_fit_config(text, "/tmp/derive_config.json"); });
+  const std::string message = input_error_message([&] { fit::parse_fit_config(text, "/tmp/derive_config.json"); });
   EXPECT_THAT(message, HasSubstr("/tmp/derive_config.json:3:"));
   EXPECT_THAT(message, HasSubstr("a derivative needs a \"filter\""));
 }

@@ -16,6 +16,7 @@ namespace hydroid {
 namespace {
 
 using ::testing::HasSubstr;
+using testing_data::input_error_message;
 using testing_data::write_temp;
 
 const std::string csv = "t,u,theta_ref,pS,valve_cmd\n0,0,0,1e7,0\n0.001,1,0.1,1e7,1\n";
@@ -47,32 +48,21 @@ TEST(HoldSidecar, SidecarDeclaresPerFileColumnAndTheConfigurationOverrides) {
   EXPECT_EQ(o.find("u2")->hold_source, "sidecar");
 }
 
-/// The message of the InputError `load` throws ("" and a test failure if it throws none).
-std::string error_of(const std::function<void()>& load) {
-  try {
-    load();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "expected InputError";
-  return "";
-}
-
 TEST(HoldSidecar, BadValueAndUnknownColumnAreLocated) {
   write_temp("hold_bad.json", "{\n  \"hold\": {\n    \"u\": \"first_order\"}}");
-  std::string message = error_of([] { load_experiment(write_temp("hold_bad.csv", csv)); });
+  std::string message = input_error_message([] { load_experiment(write_temp("hold_bad.csv", csv)); });
   EXPECT_THAT(message, HasSubstr("hold_bad.json:3:5"));
   EXPECT_THAT(message, HasSubstr("must be \"zero_order\""));
   EXPECT_THAT(message, HasSubstr("found \"first_order\""));
 
   write_temp("hold_nocol.json", "{\n  \"hold\": {\n    \"cmd\": \"zero_order\"}}");
-  message = error_of([] { load_experiment(write_temp("hold_nocol.csv", csv)); });
+  message = input_error_message([] { load_experiment(write_temp("hold_nocol.csv", csv)); });
   EXPECT_THAT(message, HasSubstr("hold_nocol.json:3:5"));
   EXPECT_THAT(message, HasSubstr("key 'cmd' names no column"));
 
   const std::string config = "{\"model\": \"friction_force_balance\", \"experiments\": [\n"
                              "  {\"path\": \"x.csv\", \"hold\": {\n \"u\": \"held\"}}]}";
-  message = error_of([&] { fit::parse_fit_config(config, "/tmp/hold_bad_config.json"); });
+  message = input_error_message([&] { fit::parse_fit_config(config, "/tmp/hold_bad_config.json"); });
   EXPECT_THAT(message, HasSubstr("/tmp/hold_bad_config.json:3:"));
   EXPECT_THAT(message, HasSubstr("/experiments/0/hold/u"));
 }

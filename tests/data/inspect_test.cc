@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -158,6 +159,23 @@ TEST(InspectCommand, MapAndUnitFlagsOverrideTheSidecar) {
   const nlohmann::json j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j["signals"][1]["name"], "pS");
   EXPECT_NEAR(j["signals"][1]["max"].get<double>(), 1e5, 1e-9);  // 100 kPa
+}
+
+TEST(InspectCommand, AnyColumnTakesAnyKnownUnitAndAnyHold) {
+  // A two-tank level record: `y` is a level sensor's voltage; no model binds it here, so it loads in V.
+  const std::string path = ::testing::TempDir() + "hydroid_inspect_level_" + std::to_string(::getpid()) + ".csv";
+  { std::FILE* f = std::fopen(path.c_str(), "w"); std::fputs("t,y,u\n0,1.5,0\n0.1,2.5,1\n0.2,2.0,0\n", f); std::fclose(f); }
+  const CommandRun r = run_hydroid("inspect --json --unit y=V --hold u=linear --hold y=zero_order " + path + " 2>&1");
+  std::remove(path.c_str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["signals"][0]["name"], "y");
+  EXPECT_EQ(j["signals"][0]["hold"], "zero_order");
+  EXPECT_EQ(j["signals"][0]["hold_source"], "configuration");
+  EXPECT_EQ(j["signals"][1]["hold"], "linear");
+  EXPECT_NEAR(j["signals"][0]["max"].get<double>(), 2.5, 1e-12);
+  const std::string dump = j["signals"][0].dump();
+  EXPECT_THAT(dump, HasSubstr("\"V\""));
 }
 
 TEST(InspectCommand, BadInputExitsWithCode2AndNamesFileLineColumn) {

@@ -1,11 +1,17 @@
 #pragma once
-// Test helper for tests/data: a private temporary folder per test executable and small file writers.
+// Test helper for tests/data: a private temporary folder per test executable, small file writers,
+// and the message of an expected InputError.
 
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
+
+#include "ident/core/input_error.h"
 
 namespace hydroid::testing_data {
 
@@ -23,6 +29,17 @@ inline std::string write_temp(const std::string& name, const std::string& text) 
   const auto path = temp_dir() / name;
   std::ofstream(path, std::ios::binary) << text;
   return path.string();
+}
+
+/// The message of the InputError `load` throws ("" and a test failure if it throws none).
+inline std::string input_error_message(const std::function<void()>& load) {
+  try {
+    load();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "expected InputError";
+  return "";
 }
 
 }  // namespace hydroid::testing_data
