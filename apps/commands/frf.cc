@@ -60,8 +60,9 @@ int run(const FrfArgs& a) {
     est = frequency::estimate_frf(e, a.input, a.output, o);
   } else {
     e.require_uniform_sampling("frequency response (FFT needs uniform sampling)");
-    est = frequency::estimate_frf_with_reference(e.require(a.reference, "frf --ref"), e.require(a.input, "frf --in"),
-                                                 e.require(a.output, "frf --out"), e.sample_period, o);
+    est = frequency::estimate_frf_with_reference(e.require_any_unit(a.reference, "frf --ref"),
+                                                 e.require_any_unit(a.input, "frf --in"),
+                                                 e.require_any_unit(a.output, "frf --out"), e.sample_period, o);
   }
   if (!est.ok) throw InputError(SourceLocation{a.data, 0, 0}, "cannot estimate the frequency response: " + est.reason);
 

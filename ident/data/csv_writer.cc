@@ -24,7 +24,7 @@ std::string format_csv(const Experiment& experiment, const CsvWriteOptions& opti
     for (const auto& signal : experiment.signals) columns.push_back(&signal);
   } else {
     for (const auto& name : options.signals) {
-      experiment.require(name, "the CSV writer");
+      experiment.require_any_unit(name, "the CSV writer");
       columns.push_back(experiment.find(name));
     }
   }

@@ -103,7 +103,9 @@ void derive_one(Experiment& experiment, const DeriveEntry& e, std::map<std::stri
     out.values.resize(x.values.size());
     for (std::size_t i = 0; i < x.values.size(); ++i) out.values[i] = scale * (e.factor * x.values[i] + e.offset);
     out.noise_std = std::abs(scale * e.factor) * x.noise_std;
-    out.hold = x.hold;
+    // A gain renames a signal into a role (a command logged in volts becomes u): an operand that
+    // only had its name's default hold gives the result its own name's default.
+    out.hold = x.hold_source.rfind("default", 0) == 0 ? standard_input_hold(e.name) : x.hold;
     const std::string result_unit = e.unit.empty() ? (out.si_unit.empty() ? "SI" : out.si_unit) : e.unit;
     out.file_unit = e.unit;
     out.derivation = "gain: " + message_number(e.factor) + " " + result_unit + " per " +

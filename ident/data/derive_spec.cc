@@ -44,9 +44,12 @@ class SpecReader {
     if (!j.is_number() || !std::isfinite(j.get<double>())) fail(pointer, "expected a finite number, found " + j.dump());
     return j.get<double>();
   }
+  /// Orders, windows and decimation factors: at most 1e6 (no record is longer than that is useful
+  /// for, and the check keeps get<int> from overflowing).
   int integer(const json& j, const std::string& pointer, int min) const {
-    if (!j.is_number_integer() || j.get<long>() < min)
-      fail(pointer, "expected an integer >= " + std::to_string(min) + ", found " + j.dump());
+    constexpr double max = 1e6;
+    if (!j.is_number_integer() || j.get<double>() < min || j.get<double>() > max)
+      fail(pointer, "expected an integer from " + std::to_string(min) + " to 1000000, found " + j.dump());
     return j.get<int>();
   }
   std::string name(const json& j, const std::string& pointer) const {

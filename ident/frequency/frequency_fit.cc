@@ -329,6 +329,10 @@ FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
     require_signal(e, s.input, loc, r.pointer("input"));
     require_signal(e, s.output, loc, r.pointer("output"));
     if (!s.reference.empty()) require_signal(e, s.reference, loc, r.pointer("reference"));
+    // A stage reads its signals in their model roles (u, x normalised; y in m; pA in Pa ...).
+    const std::string stage_reads = "the frequency fit's " + std::string(stage_name(s.stage)) + " stage (configuration ";
+    e.require(s.input, stage_reads + r.pointer("input") + ")");
+    e.require(s.output, stage_reads + r.pointer("output") + ")");
     if (!e.uniform_sampling)
       throw loc.error(spec.pointer, e.path + " is not uniformly sampled; an FRF needs uniform sampling");
     s.input_unit = si_unit_of(e, s.input);
@@ -339,8 +343,9 @@ FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
     s.frf.band_upper = s.fit.maximum_frequency;
     s.estimate = s.reference.empty()
                      ? estimate_frf(e, s.input, s.output, s.frf)
-                     : estimate_frf_with_reference(e.require(s.reference, "reference"), e.require(s.input, "input"),
-                                                   e.require(s.output, "output"), e.sample_period, s.frf);
+                     : estimate_frf_with_reference(e.require_any_unit(s.reference, "reference"),
+                                                   e.require_any_unit(s.input, "input"),
+                                                   e.require_any_unit(s.output, "output"), e.sample_period, s.frf);
     if (!s.estimate.ok) throw loc.error(spec.pointer, "cannot estimate the FRF from " + e.path + ": " + s.estimate.reason);
     s.measured = s.estimate.frf;
   }

@@ -200,7 +200,7 @@ std::size_t automatic_segment(const std::vector<const std::vector<double>*>& cha
         << " Hz";
       if (l <= two) {
         length = l;
-      } else {
+      } else if (two > length) {
         length = two;
         m << " wants " << l << " samples; the record holds 2 segments of " << two << " only";
       }

@@ -255,6 +255,8 @@ std::string relative_sigma_text(const ValveModelFit& f, std::size_t i) {
 }
 
 bool loose(const ValveModelFit& f, std::size_t i) {
+  // A value at 0 (a delay on its lower bound) has no relative error to judge.
+  if (f.value[i] == 0.0) return !f.covariance_ok;
   return !f.covariance_ok || f.sigma[i] > kMaximumRelativeSigma * std::abs(f.value[i]);
 }
 

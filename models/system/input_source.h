@@ -21,9 +21,11 @@
 //               d/dD = -(u_held(b-D) - u_held(a-D)) / (b-a), so a fitted delay keeps a gradient;
 //               its error against the exactly shifted staircase is the position of the jump
 //               inside the step: at most one step's share of one jump, O(h) per jump, and zero
-//               whenever D is a multiple of the step. Outside a step (outputs at a sample,
-//               initial_state, an adaptive integrator's stages) the read is the held value itself
-//               (right-continuous: at t_k the value of sample k).
+//               whenever D is a multiple of the step. Outside a step (initial_state, an adaptive
+//               integrator's stages, outputs() of a system without outputs_and_derivatives) the
+//               read is the held value itself (right-continuous: at t_k the value of sample k);
+//               simulate_rk4's combined outputs_and_derivatives reads as the first stage of the
+//               step that starts at the sample, which is the same value unless the read is delayed.
 // Both holds keep the first/last value outside the grid.
 //
 //   template <typename T> void derivatives(T t, const T* x, const T* p, const InputSource<T>& in, T* xdot) const {

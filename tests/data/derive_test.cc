@@ -139,6 +139,21 @@ TEST(Derive, SavitzkyGolayNoiseGainIsTheRootSumOfSquaredWeights) {
   EXPECT_EQ(e.size(), 196u);  // (5 - 1) / 2 = 2 per end
 }
 
+TEST(Derive, AGainIntoACommandRoleTakesTheRolesDefaultHold) {
+  // A command logged in volts becomes u through a gain: held like a recorded u, unless the
+  // operand's hold was declared.
+  const std::string csv = "t,cmd_V,p_V\n0,0,1\n0.001,1,2\n0.002,2,3\n";
+  const std::string derive =
+      R"("derive": [{"name": "u", "gain": {"of": "cmd_V", "factor": 0.1}},
+                    {"name": "theta_ref", "gain": {"of": "p_V", "factor": 0.1}, "unit": "rad"}])";
+  const Experiment defaulted = load_experiment(write_pair("gain_hold_default", csv, "{" + derive + "}"));
+  EXPECT_EQ(defaulted.find("u")->hold, InputHold::zero_order);
+  const Experiment declared =
+      load_experiment(write_pair("gain_hold_declared", csv, R"({"hold": {"cmd_V": "linear"}, )" + derive + "}"));
+  EXPECT_EQ(declared.find("u")->hold, InputHold::linear);
+  EXPECT_EQ(declared.find("theta_ref")->hold, InputHold::zero_order);
+}
+
 TEST(Derive, KiloNewtonGainIsConvertedToSI) {
   // factor in kN per V: F_SI = 1000 * (0.03515 * vir + 0.1).
   const std::string sidecar = "{" + units_part + R"(, "derive": [
