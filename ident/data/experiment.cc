@@ -80,22 +80,27 @@ InputHold Experiment::hold_of(const std::string& name) const {
   return signal != nullptr ? signal->hold : InputHold::linear;
 }
 
-const Signal* Experiment::bind(const std::string& name, const std::string& needed_by) const {
+const Signal* Experiment::bind(const std::string& name, const std::string& needed_by,
+                               const std::string& role_unit) const {
   const Signal* signal = find(name);
   if (signal == nullptr) return nullptr;
   const StandardSignal* standard = find_standard_signal(name);
-  if (standard == nullptr || signal->si_unit.empty() || signal->si_unit == standard->si_unit) return signal;
+  const std::string wanted = !role_unit.empty() ? role_unit : standard != nullptr ? standard->si_unit : "";
+  if (wanted.empty() || signal->si_unit.empty() || signal->si_unit == wanted) return signal;
+  const std::string role = standard != nullptr && wanted == standard->si_unit ? standard->description : "its input";
+  const std::string made = signal->derivation.empty() ? "column '" + signal->source_column + "'"
+                                                      : "derived: " + signal->derivation;
   throw InputError({path, header_line, 0},
-                   "signal '" + name + "' (column '" + signal->source_column + "', unit '" +
+                   "signal '" + name + "' (" + made + ", unit '" +
                        (signal->file_unit.empty() ? signal->si_unit : signal->file_unit) + "' = " + signal->si_unit +
-                       ") is read by " + needed_by + " as " + standard->description + " [" + standard->si_unit +
-                       "], which needs a unit of " + standard->si_unit +
-                       "; give the column's unit in " + standard->si_unit +
+                       ") is read by " + needed_by + " as " + role + " [" + wanted + "], which needs a unit of " +
+                       wanted + "; give the column's unit in " + wanted +
                        " (sidecar \"units\" or --unit), or map another column to '" + name + "'");
 }
 
-const std::vector<double>& Experiment::require(const std::string& name, const std::string& needed_by) const {
-  if (const Signal* signal = bind(name, needed_by)) return signal->values;
+const std::vector<double>& Experiment::require(const std::string& name, const std::string& needed_by,
+                                               const std::string& role_unit) const {
+  if (const Signal* signal = bind(name, needed_by, role_unit)) return signal->values;
   return require_any_unit(name, needed_by);
 }
 

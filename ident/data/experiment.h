@@ -71,10 +71,12 @@ struct Experiment {
   /// The named signal as a model reads it in its standard role (README "Data contract": `y` a
   /// position in m, `pA` a pressure in Pa, ...): nullptr when absent; throws InputError naming this
   /// file, the column, its unit and `needed_by` when the signal's unit is not the role's. Columns
-  /// that are not standard names, or carry no unit, bind as they are.
-  const Signal* bind(const std::string& name, const std::string& needed_by) const;
+  /// that are not standard names, or carry no unit, bind as they are. `role_unit` (SI) replaces
+  /// the standard name's unit where the reader declares its own (a system's input or output port).
+  const Signal* bind(const std::string& name, const std::string& needed_by, const std::string& role_unit = "") const;
   /// bind(), and an InputError naming this file, the signal, and `needed_by` when it is absent.
-  const std::vector<double>& require(const std::string& name, const std::string& needed_by) const;
+  const std::vector<double>& require(const std::string& name, const std::string& needed_by,
+                                     const std::string& role_unit = "") const;
   /// Any signal in whatever unit it carries (an FRF's input and output); absent is an InputError.
   const std::vector<double>& require_any_unit(const std::string& name, const std::string& needed_by) const;
   /// Throws InputError naming this file if sampling is not uniform and `method` needs it.

@@ -62,7 +62,7 @@ InputTable input_table_from(const SystemDeclaration& declaration, const ModeInfo
     if (read) {
       table.values.push_back(
           experiment.require(port.name, "system '" + declaration.name + "' (mode " + mode.name + ", input: " +
-                                            port.description + ")"));
+                                            port.description + ")", port.unit));
     } else {
       table.values.emplace_back();
     }

@@ -255,7 +255,8 @@ PreparedExperiment prepare_experiment(const SystemDeclaration& d, const ModeInfo
     const bool read = std::find(mode.inputs.begin(), mode.inputs.end(), in.name) != mode.inputs.end();
     if (read) {
       if (const Signal* s = e.bind(in.name, "system " + d.name + " (input " + in.name + ": " + in.description +
-                                                 ", configuration " + locator.file() + " /options/system)")) {
+                                                 ", configuration " + locator.file() + " /options/system)",
+                                     in.unit)) {
         column = s->values;
       } else if (const auto c = options.constant_inputs.find(in.name); c != options.constant_inputs.end()) {
         column = {c->second};
@@ -279,7 +280,8 @@ PreparedExperiment prepare_experiment(const SystemDeclaration& d, const ModeInfo
     const auto it = offset_index.find(s.name);
     c.offset_parameter = it == offset_index.end() ? -1 : it->second;
     const Signal* m = e.bind(s.name, "system " + d.name + " (fitted signal, configuration " + locator.file() +
-                                         " /signals/" + s.name + ")");
+                                         " /signals/" + s.name + ")",
+                             d.outputs[c.output].unit);
     if (m == nullptr) {
       std::string have;
       for (const auto& x : e.signals) have += " " + x.name;
