@@ -481,7 +481,9 @@ std::vector<quality::SignalQuality> evaluate_quality(const FitJob& job, const st
     for (const auto& s : job.signals) {
       const SignalComparison c = job.model->compare(e, s.name, theta);
       if (c.measured.size() < 2) continue;
-      quality::SignalQuality q = quality::compute_signal_quality(c.measured, c.predicted, c.input);
+      quality::QualityOptions qo;
+      qo.noise_sigma = s.sigma_given ? s.sigma : 0.0;  // a default sigma of 1 (SI) says nothing about the sensor
+      quality::SignalQuality q = quality::compute_signal_quality(c.measured, c.predicted, c.input, qo);
       if (!c.reference.empty()) quality::add_relative_error(&q, c.measured, c.predicted, c.reference, c.reference_name);
       q.experiment = e.path;
       q.signal = s.name;

@@ -52,6 +52,10 @@ std::vector<double> cross_correlation(const std::vector<double>& x, const std::v
   return r;
 }
 
+bool has_no_variance(double std_dev, double sigma) {
+  return !(std_dev > 0.0) || (sigma > 0.0 && std_dev <= kNoVarianceFactor * sigma);
+}
+
 SignalQuality compute_signal_quality(const std::vector<double>& measured, const std::vector<double>& predicted,
                                      const std::vector<double>& input, const QualityOptions& options) {
   assert(measured.size() == predicted.size() && measured.size() >= 2);
@@ -71,6 +75,8 @@ SignalQuality compute_signal_quality(const std::vector<double>& measured, const 
   }
   q.rmse = std::sqrt(sse / static_cast<double>(n));
   q.nrmse = ymax > ymin ? q.rmse / (ymax - ymin) : std::nan("");
+  q.without_variance = has_no_variance(std::sqrt(sst / static_cast<double>(n)), options.noise_sigma);
+  if (q.without_variance) sst = 0.0;  // fit % and R^2 of noise against noise say nothing
   q.fit_percent = sst > 0.0 ? 100.0 * (1.0 - std::sqrt(sse) / std::sqrt(sst)) : std::nan("");
   q.r_squared = sst > 0.0 ? 1.0 - sse / sst : std::nan("");
 
@@ -122,6 +128,10 @@ std::string format_quality_table(const std::vector<SignalQuality>& rows, const s
                        q.nrmse, q.rmse, q.max_abs_error, white, indep);
   }
   for (const auto& q : rows)
+    if (q.without_variance)
+      out += fmt::format("  {} in {}: no variance beyond its noise (std <= {:g} sigma): fit % and R^2 not meaningful\n",
+                         q.signal, q.experiment, kNoVarianceFactor);
+  for (const auto& q : rows)
     if (!q.relative_error_reference.empty())
       out += fmt::format("  relative error ||tau - tau_hat|| / ||tau|| (tau = {}) of {} in {}: {:.3f} %\n",
                          q.relative_error_reference, q.signal, q.experiment, 100.0 * q.relative_error);
@@ -138,6 +148,7 @@ nlohmann::json to_json(const SignalQuality& q) {
   j["rmse"] = num(q.rmse);
   j["nrmse"] = num(q.nrmse);
   j["fit_percent"] = num(q.fit_percent);
+  if (q.without_variance) j["without_variance"] = true;
   j["r_squared"] = num(q.r_squared);
   j["max_abs_error"] = num(q.max_abs_error);
   j["whiteness"] = {{"lags", 25}, {"band", q.band}, {"max_abs_autocorrelation", num(q.max_autocorrelation)},

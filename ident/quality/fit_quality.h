@@ -17,6 +17,10 @@
 //              probability for white noise, so 0 or 1 excursions are expected).
 //   independence of input u: r_eu(k) = sum_t (e_t - ebar)(u_{t-k} - ubar) / sqrt(sum (e-ebar)^2 sum (u-ubar)^2)
 //              for k = -25..25, same band; independent when at most one of the 51 lags lies outside.
+//   no variance: a signal whose measured standard deviation is at most kNoVarianceFactor x its sensor
+//              noise sigma (or exactly constant) carries no excursion beyond its noise: its fit % and
+//              R^2 compare noise with noise (a held supply pressure scores ~0 % under a perfect
+//              model). Such a row is flagged, its fit % and R^2 are NaN, and means over signals skip it.
 // Residual tests only say something when samples are not oversampled far beyond the dynamics; they
 // are reported, never used to reject a fit.
 
@@ -31,7 +35,18 @@ struct QualityOptions {
   int max_lag = 25;           ///< lags 1..max_lag for whiteness, -max_lag..max_lag for cross-correlation
   double band_z = 2.576;      ///< 99 % two-sided normal quantile
   int allowed_excursions = 1; ///< lags outside the band still accepted as "white"/"independent"
+  double noise_sigma = 0.0;   ///< the signal's sensor noise [unit]; 0 = unknown (only exact constants flagged)
 };
+
+/// Standard deviation of a signal, in its noise sigmas, up to which it has no variance beyond its
+/// noise: white noise alone gives 1; 2 leaves room for the scatter of a short record's estimate and
+/// for a slow drift of the size of the noise, while any channel the model is fitted to move lies
+/// far above (the diagnosis cases' pressures swing by 100 sigma and more).
+constexpr double kNoVarianceFactor = 2.0;
+
+/// True when a signal with standard deviation `std_dev` has no variance beyond its noise `sigma`
+/// (sigma <= 0: only when it is exactly constant).
+bool has_no_variance(double std_dev, double sigma);
 
 struct SignalQuality {
   std::string experiment;  ///< experiment path (or label)
@@ -40,7 +55,8 @@ struct SignalQuality {
   std::size_t samples = 0;
   double rmse = 0.0;           ///< [unit]
   double nrmse = 0.0;          ///< [-]
-  double fit_percent = 0.0;    ///< [%]
+  double fit_percent = 0.0;    ///< [%]; NaN when without_variance
+  bool without_variance = false;  ///< no variance beyond its noise (see above): fit % and R^2 not meaningful
   double r_squared = 0.0;      ///< [-]
   double max_abs_error = 0.0;  ///< [unit]
   // Residual whiteness.
