@@ -61,6 +61,7 @@ int run_diagnose(const DiagnoseArgs& args) {
     if (!e) throw InputError("--candidates: unknown effect '" + name + "'; effects: " + all_effect_names());
     options.candidates.push_back(*e);
   }
+  options.candidate_settings = diagnosis::candidate_settings_from_config(config.json, setup.options.system, config.locator);
   if (!args.quiet) options.progress = &std::cerr;
   const diagnosis::DiagnosisResult result = diagnosis::diagnose(setup, options);
 

@@ -126,7 +126,9 @@ FitConfig parse_fit_config(const std::string& text, const std::string& path) {
   const Reader r(loc);
   const json& j = c.json;
   r.keys(j, "", {"model", "options", "experiments", "validation", "start", "free", "fixed", "signals", "loss",
-                 "global", "solver", "profile", "description"});
+                 "global", "solver", "profile", "description",
+                 // read by hydroid diagnose (ident/diagnosis/candidate_settings.h)
+                 "diagnose"});
 
   if (!j.contains("model")) throw loc.error("", "missing \"model\" (what to fit, e.g. \"friction_force_balance\")");
   c.model = r.string(j["model"], "/model");
