@@ -17,6 +17,7 @@
 
 #include "ident/core/input_error.h"
 #include "ident/core/run_failure.h"
+#include "ident/quality/fit_quality.h"
 #include "ident/system_fit/system_fitter.h"
 #include "models/systems/actuator.h"
 #include "models/systems/boom.h"
@@ -28,6 +29,10 @@ std::string DiagnoseOptions::Validate() const {
   if (max_accepted < 0) return "max_accepted must be >= 0";
   if (!(bic_threshold >= 0.0)) return "bic_threshold must be >= 0";
   if (!(min_gain >= 0.0) || !(min_gap_closed >= 0.0)) return "min_gain and min_gap_closed must be >= 0";
+  if (!(restart_chi2 >= 0.0) || !(restart_share >= 0.0)) return "restart_chi2 and restart_share must be >= 0";
+  if (multistart_points < 0) return "multistart_points must be >= 0";
+  if (!(noise_floor_factor >= 1.0)) return "noise_floor_factor must be >= 1 (the noise floor is 1 sigma^2)";
+  if (!(missing_gap_share > 0.0 && missing_gap_share <= 1.0)) return "missing_gap_share must lie in (0, 1]";
   return "";
 }
 
@@ -44,12 +49,18 @@ std::optional<double> ModelEvaluation::error(const std::string& name) const {
 }
 
 namespace {
+/// Mean of f over the signals with variance beyond their noise (a held supply pressure's fit % is
+/// noise against noise and would drag the mean towards 0 %).
 template <typename F>
 double mean_over(const std::vector<SignalMetrics>& v, F f) {
-  if (v.empty()) return 0.0;
   double s = 0.0;
-  for (const auto& m : v) s += f(m);
-  return s / static_cast<double>(v.size());
+  int n = 0;
+  for (const auto& m : v)
+    if (!m.without_variance) {
+      s += f(m);
+      ++n;
+    }
+  return n > 0 ? s / n : 0.0;
 }
 }  // namespace
 
@@ -166,7 +177,9 @@ struct Evaluator {
           q.signal = ch.name;
           q.unit = d.outputs[ch.output].unit;
           q.nrmse = std::sqrt(se / n) / range;
-          q.fit_percent = sy > 0 ? 100.0 * (1.0 - std::sqrt(se / sy)) : 0.0;
+          q.without_variance = quality::has_no_variance(std::sqrt(sy / std::max<std::size_t>(1, n)), sigma);
+          q.fit_percent = q.without_variance ? std::numeric_limits<double>::quiet_NaN()
+                                             : 100.0 * (1.0 - std::sqrt(se / sy));
           q.noise_nrmse = sigma / range;
           q.mean_square = ms / n;
           m.validation.push_back(q);
@@ -226,7 +239,8 @@ double inside_bounds(double v, double lo, double hi) {
 /// new effect's parameters free (started at `starts` or their current/table value).
 system_fit::SystemFitSetup extended_setup(const SystemDeclaration& d, const system_fit::SystemFitSetup& base,
                                           const ModelEvaluation& current, std::optional<Effect> added,
-                                          const std::map<std::string, double>& starts) {
+                                          const std::map<std::string, double>& starts,
+                                          const CandidateSettings& configured) {
   system_fit::SystemFitSetup s = base;
   s.options.effects = current.effects;
   auto bounds_of = [&](const fit::ParameterSpec& spec, double* lo, double* hi) {
@@ -260,6 +274,12 @@ system_fit::SystemFitSetup extended_setup(const SystemDeclaration& d, const syst
       // the step rule at their corners would make every refit crawl). A table lower bound of 0 is
       // kept: there the effect vanishes (delay, leakage, friction force), so the extended model
       // nests the current one, as the likelihood-ratio and F statistics assume.
+      // Configured bounds (the "diagnose" block) replace any other.
+      const ParameterSearch* given_search = nullptr;
+      if (const auto ce = configured.find(*added); ce != configured.end())
+        if (const auto cp = ce->second.find(name); cp != ce->second.end()) given_search = &cp->second;
+      if (given_search && given_search->lower) it->lower = given_search->lower;
+      if (given_search && given_search->upper) it->upper = given_search->upper;
       if (!it->lower || !it->upper) {
         const ParameterInfo& row = d.parameters[d.parameter_index(name)];
         const double nominal = row.default_value > 0.0 ? row.default_value : row.scale;
@@ -267,7 +287,14 @@ system_fit::SystemFitSetup extended_setup(const SystemDeclaration& d, const syst
         if (!it->upper) it->upper = std::min(row.upper, nominal * kEffectRange);
       }
       const bool was_free = std::find(current.free.begin(), current.free.end(), name) != current.free.end();
-      const double given = was_free || !it->start ? current.value(name) : *it->start;
+      // Start: `starts` (the diagnostics' or a restart's), else the current estimate when the
+      // parameter is already free (the accepted model), else a configured start, else the
+      // configuration's/table's value.
+      const bool configured_start = given_search && given_search->start;
+      const double given = was_free ? current.value(name)
+                           : configured_start ? *given_search->start
+                           : !it->start       ? current.value(name)
+                                              : *it->start;
       it->free = true;
       double v = starts.count(name) ? starts.at(name) : given;
       if (!std::isfinite(v)) v = d.parameters[d.parameter_index(name)].default_value;
@@ -341,6 +368,49 @@ system_fit::SystemFitOutcome fit_candidate(const SystemDeclaration& d, Effect ef
   return best;
 }
 
+/// Starts of a restart: the point at share `q` in (0, 1) of each of `names`' search range in
+/// `setup` (geometric for a positive range, and from upper/1000 for a range from 0, so that the
+/// decades of a coefficient are sampled; linear for a range through 0).
+std::map<std::string, double> multistart_point(const system_fit::SystemFitSetup& setup,
+                                               const std::vector<std::string>& names, double q) {
+  std::map<std::string, double> out;
+  for (const auto& spec : setup.parameters) {
+    if (std::find(names.begin(), names.end(), spec.name) == names.end() || !spec.lower || !spec.upper) continue;
+    const double lo = *spec.lower, hi = *spec.upper;
+    if (hi > 0.0 && lo >= 0.0) {
+      const double from = std::max(lo, 1e-3 * hi);
+      out[spec.name] = from * std::pow(hi / from, q);
+    } else {
+      out[spec.name] = lo + q * (hi - lo);
+    }
+  }
+  return out;
+}
+
+/// Why a fitted candidate stands in for other model error rather than being found (empty: it
+/// does not): an effect parameter on its search bound (except a lower bound of 0, where the
+/// effect vanishes: an absent part of it), or outside its table's physical range (bounds
+/// configured wider than the table).
+std::string compensation(const SystemDeclaration& d, const CandidateResult& c, const system_fit::SystemFitSetup& used) {
+  for (const auto& p : c.parameters) {
+    const ParameterInfo& row = d.parameters[d.parameter_index(p.name)];
+    if (p.value < row.lower || p.value > row.upper)
+      return fmt::format("{} = {:.4g} {} lies outside its physical range [{:.4g}, {:.4g}]", p.name, p.value, p.unit,
+                         row.lower, row.upper);
+    for (const auto& spec : used.parameters) {
+      if (spec.name != p.name || !spec.lower || !spec.upper) continue;
+      const double lo = *spec.lower, hi = *spec.upper;
+      if (inside_bounds(p.value, lo, hi) == p.value) continue;
+      const bool at_lower = p.value < 0.5 * (lo + hi);
+      if (at_lower && lo == 0.0) continue;
+      return fmt::format("{} = {:.4g} {} ended on its search bound [{:.4g}, {:.4g}] (configure it in \"diagnose\": "
+                         "{{\"candidates\": ...}} if the rig may lie beyond)",
+                         p.name, p.value, p.unit, lo, hi);
+    }
+  }
+  return "";
+}
+
 void fill_statistics(const ModelEvaluation& cur, CandidateResult* c, const DiagnoseOptions& o) {
   const ModelEvaluation& m = c->model;
   c->delta_bic = m.bic - cur.bic;
@@ -393,6 +463,54 @@ std::string half_sample_delay_note(const CandidateResult& delay, const system_fi
                        d->name, d->value * 1e3, e.path, half * 1e3);
   }
   return "";
+}
+
+/// The verdict (diagnose.h step 6) and the lines that say why.
+void decide_verdict(const DiagnoseOptions& o, DiagnosisResult* r) {
+  const ModelEvaluation& base = r->rounds.empty() ? r->final_model : r->rounds.front().current;
+  const double ms = r->final_model.validation_mean_square;
+  const bool at_floor = ms <= o.noise_floor_factor;
+  const double gap = base.validation_mean_square - 1.0;
+  const double closed = gap > 0.0 ? (base.validation_mean_square - ms) / gap : 1.0;
+  r->verdict_details.push_back(fmt::format(
+      "validation mean square {:.3g} sigma^2 (baseline {:.3g}; noise floor 1, at the floor up to {:.3g})", ms,
+      base.validation_mean_square, o.noise_floor_factor));
+  std::string names;
+  for (Effect e : r->accepted) names += (names.empty() ? "" : ", ") + std::string(effect_name(e));
+  if (!r->accepted.empty() && (at_floor || closed > o.missing_gap_share)) {
+    r->verdict_kind = Verdict::missing;
+    r->verdict = "missing: " + names;
+    r->verdict_details.push_back(fmt::format("{} close {:.0f} % of the validation gap{}", names, 100.0 * closed,
+                                             at_floor ? "" : "; the rest is above the noise floor"));
+    return;
+  }
+  if (r->accepted.empty() && at_floor) {
+    r->verdict_kind = Verdict::no_significant_discrepancy;
+    r->verdict = "no significant discrepancy";
+    return;
+  }
+  r->verdict_kind = Verdict::unexplained_discrepancy;
+  r->verdict = "unexplained discrepancy";
+  if (!r->accepted.empty())
+    r->verdict_details.push_back(fmt::format("{} accepted but close only {:.0f} % of the validation gap (needed: {:.0f} %)",
+                                             names, 100.0 * closed, 100.0 * o.missing_gap_share));
+  if (r->rounds.empty()) return;
+  // What the residual of the last round's model shows: its strongest findings (signal, against
+  // which quantity, frequency where the finding is spectral).
+  const Round& last = r->rounds.back();
+  int shown = 0;
+  for (const Finding& f : last.findings) {
+    if (shown == 3) break;
+    if (f.text.empty()) continue;
+    r->verdict_details.push_back(fmt::format("residual: {} (score {:.1f}{}{})", f.text, f.score,
+                                             f.x_label.empty() ? "" : ", against ", f.x_label));
+    ++shown;
+  }
+  for (std::size_t k = 0; k < last.candidates.size() && k < 3; ++k) {
+    const CandidateResult& c = last.candidates[k];
+    r->verdict_details.push_back(fmt::format("best candidate {}: {} falls short: {}", k + 1, effect_name(c.effect),
+                                             c.reason));
+  }
 }
 
 template <typename S>
@@ -458,6 +576,42 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
     std::vector<std::vector<DiagnosticData>> cand_diag(todo.size());
     std::atomic<std::size_t> next{0};
     std::mutex log_mutex;
+    // One refit of a candidate from `effect_starts`: its model, parameters and statistics in *c, its
+    // diagnostics' data in *c_diag, the setup it used in *used.
+    auto attempt = [&](const std::map<std::string, double>& effect_starts, CandidateResult* c,
+                       std::vector<DiagnosticData>* c_diag, system_fit::SystemFitSetup* used) {
+      c->parameters.clear();
+      c_diag->clear();
+      try {
+        *used = extended_setup(d, current_setup, current, c->effect, effect_starts, options.candidate_settings);
+        // Restarts too (a resonance-shifting candidate needs the segmented fit from any start).
+        const system_fit::SystemFitOutcome out = fit_candidate<S>(d, c->effect, resonance_frequency, used);
+        EffectSet on = current.effects;
+        on.set(c->effect);
+        c->model = evaluator.evaluate(out, on, c_diag);
+        for (const auto& name : d.effect_info(c->effect)->parameters) {
+          EffectParameter p;
+          p.name = name;
+          p.unit = d.parameters[d.parameter_index(name)].unit;
+          for (const auto& spec : used->parameters)
+            if (spec.name == name && spec.start) p.start = *spec.start;
+          p.value = c->model.value(name);
+          p.standard_error = c->model.error(name);
+          c->parameters.push_back(p);
+        }
+      } catch (const std::exception& ex) {
+        c->model = ModelEvaluation{};
+        c->model.success = false;
+        c->model.message = ex.what();
+      }
+      fill_statistics(current, c, options);
+    };
+    // A refit that ends with less likelihood than the model it extends (started at its estimate)
+    // stopped short of its optimum: the extension contains the current model.
+    auto converged = [&](const CandidateResult& c) {
+      return c.model.success &&
+             c.model.chi2 <= current.chi2 + std::max(options.restart_chi2, options.restart_share * current.chi2);
+    };
     auto worker = [&] {
       for (;;) {
         const std::size_t i = next++;
@@ -466,31 +620,59 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
         c.effect = todo[i];
         c.diagnostic_score = r.effect_scores.count(c.effect) ? r.effect_scores.at(c.effect) : 0.0;
         const auto tc = Clock::now();
-        try {
-          system_fit::SystemFitSetup cs = extended_setup(d, current_setup, current, c.effect, starts);
-          const system_fit::SystemFitOutcome out = fit_candidate<S>(d, c.effect, resonance_frequency, &cs);
-          EffectSet on = current.effects;
-          on.set(c.effect);
-          c.model = evaluator.evaluate(out, on, &cand_diag[i]);
-          for (const auto& name : d.effect_info(c.effect)->parameters) {
-            EffectParameter p;
-            p.name = name;
-            p.unit = d.parameters[d.parameter_index(name)].unit;
-            for (const auto& spec : cs.parameters)
-              if (spec.name == name && spec.start) p.start = *spec.start;
-            p.value = c.model.value(name);
-            p.standard_error = c.model.error(name);
-            c.parameters.push_back(p);
+        // A configured start takes precedence over the diagnostics' one.
+        std::map<std::string, double> first = starts;
+        if (const auto ce = options.candidate_settings.find(c.effect); ce != options.candidate_settings.end())
+          for (const auto& [name, search] : ce->second)
+            if (search.start) first.erase(name);
+        system_fit::SystemFitSetup cs;
+        attempt(first, &c, &cand_diag[i], &cs);
+        c.first_delta_bic = c.delta_bic;
+        if (!converged(c)) {
+          // Restarts: the diagnostics' starts (when they differ from the first), then a short
+          // multistart of the effect parameters over their search range, until one converges; the
+          // lowest chi^2 is kept.
+          const std::vector<std::string>& own = d.effect_info(c.effect)->parameters;
+          std::vector<std::pair<std::string, std::map<std::string, double>>> plan;
+          std::map<std::string, double> from_diagnostics;
+          for (const auto& name : own)
+            if (starts.count(name) && !first.count(name)) from_diagnostics[name] = starts.at(name);
+          if (!from_diagnostics.empty()) plan.emplace_back("diagnostics' start", from_diagnostics);
+          for (int k = 0; k < options.multistart_points; ++k)
+            plan.emplace_back(fmt::format("multistart {}/{}", k + 1, options.multistart_points),
+                              multistart_point(cs, own, (k + 0.5) / options.multistart_points));
+          for (const auto& [from, restart_starts] : plan) {
+            CandidateResult t;
+            t.effect = c.effect;
+            t.diagnostic_score = c.diagnostic_score;
+            std::vector<DiagnosticData> t_diag;
+            system_fit::SystemFitSetup t_setup;
+            attempt(restart_starts, &t, &t_diag, &t_setup);
+            c.restarts.push_back({from, restart_starts, t.model.success, t.delta_bic});
+            if (t.model.success && (!c.model.success || t.model.chi2 < c.model.chi2)) {
+              t.first_delta_bic = c.first_delta_bic;
+              t.restarts = std::move(c.restarts);
+              c = std::move(t);
+              cand_diag[i] = std::move(t_diag);
+              cs = std::move(t_setup);
+            }
+            if (converged(c)) break;  // a short multistart: until one converges
           }
-        } catch (const std::exception& ex) {
-          c.model.success = false;
-          c.model.message = ex.what();
         }
-        fill_statistics(current, &c, options);
+        if (c.significant) {
+          if (const std::string why = compensation(d, c, cs); !why.empty()) {
+            c.significant = false;
+            c.compensating = true;
+            c.reason = "compensating: " + why + " (otherwise significant: " + c.reason + ")";
+          }
+        }
         std::lock_guard<std::mutex> lock(log_mutex);
-        log(fmt::format("  round {}: {} ({:.1f} s): dBIC {:+.1f}, validation MS {:.3g} -> {:.3g}{}", round + 1,
+        log(fmt::format("  round {}: {} ({:.1f} s): dBIC {:+.1f}, validation MS {:.3g} -> {:.3g}{}{}", round + 1,
                         effect_name(c.effect), seconds_since(tc), c.delta_bic, current.validation_mean_square,
-                        c.model.validation_mean_square, c.significant ? " significant" : ""));
+                        c.model.validation_mean_square, c.significant ? " significant" : "",
+                        c.restarts.empty() ? std::string()
+                                           : fmt::format(" ({} restarts; first refit dBIC {:+.3g})", c.restarts.size(),
+                                                         c.first_delta_bic)));
       }
     };
     std::vector<std::thread> pool;
@@ -533,7 +715,7 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
       std::map<std::string, double> none;
       ModelEvaluation for_setup = current;
       for_setup.effects.set(top->effect, false);  // extended_setup adds it back with its parameters free
-      current_setup = extended_setup(d, current_setup, for_setup, top->effect, none);
+      current_setup = extended_setup(d, current_setup, for_setup, top->effect, none, options.candidate_settings);
       log(fmt::format("round {}: accepted {}", round + 1, effect_name(top->effect)));
       result.rounds.push_back(std::move(r));
       if (static_cast<int>(result.accepted.size()) >= options.max_accepted) break;
@@ -588,13 +770,7 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
     }
   }
   result.final_model = current;
-  if (result.accepted.empty()) {
-    result.verdict = "no significant discrepancy";
-  } else {
-    result.verdict = "missing:";
-    for (std::size_t k = 0; k < result.accepted.size(); ++k)
-      result.verdict += std::string(k ? ", " : " ") + effect_name(result.accepted[k]);
-  }
+  decide_verdict(options, &result);
   result.wall_seconds = seconds_since(t0);
   return result;
 }
@@ -627,6 +803,15 @@ DiagnosisResult diagnose(const system_fit::SystemFitSetup& setup, const Diagnose
   throw setup.locator.error("/options/system", msg);
 }
 
+CandidateSettings candidate_settings_from_config(const nlohmann::json& config, const std::string& system,
+                                                 const fit::JsonLocator& locator) {
+  if (!config.is_object() || !config.contains("diagnose")) return {};
+  const nlohmann::json& block = config["diagnose"];
+  if (system == "boom") return read_candidate_settings(block, BoomSystem::declaration(), locator);
+  if (system == "actuator") return read_candidate_settings(block, ActuatorSystem::declaration(), locator);
+  return {};  // diagnose() names the unsupported system
+}
+
 std::string format_summary(const DiagnosisResult& r) {
   std::ostringstream s;
   const ModelEvaluation& base = r.rounds.empty() ? r.final_model : r.rounds.front().current;
@@ -638,7 +823,11 @@ std::string format_summary(const DiagnosisResult& r) {
                    }());
   s << "baseline validation:";
   for (const auto& m : base.validation)
-    s << fmt::format(" {} fit {:.1f} % (NRMSE {:.3g}, noise floor {:.3g})", m.signal, m.fit_percent, m.nrmse, m.noise_nrmse);
+    s << (m.without_variance
+              ? fmt::format(" {} no variance beyond its noise (NRMSE {:.3g}, noise floor {:.3g})", m.signal, m.nrmse,
+                            m.noise_nrmse)
+              : fmt::format(" {} fit {:.1f} % (NRMSE {:.3g}, noise floor {:.3g})", m.signal, m.fit_percent, m.nrmse,
+                            m.noise_nrmse));
   s << "\n";
   for (std::size_t k = 0; k < r.rounds.size(); ++k) {
     const Round& round = r.rounds[k];
@@ -675,12 +864,28 @@ std::string format_summary(const DiagnosisResult& r) {
     s << "\n";
   }
   for (const auto& reason : r.dropped_reasons) s << "dropped by the backward check: " << reason << "\n";
+  for (const auto& round : r.rounds)
+    for (const auto& c : round.candidates) {
+      if (c.restarts.empty()) continue;
+      s << fmt::format("restarted {} (first refit dBIC {:+.3g}: not converged):", effect_name(c.effect), c.first_delta_bic);
+      for (const auto& x : c.restarts)
+        s << fmt::format(" {} {};", x.from, x.success ? fmt::format("dBIC {:+.3g}", x.delta_bic) : std::string("failed"));
+      s << fmt::format(" kept dBIC {:+.3g}\n", c.delta_bic);
+    }
+  for (const auto& round : r.rounds)
+    for (const auto& c : round.candidates)
+      if (c.compensating) s << "compensating (not accepted): " << effect_name(c.effect) << ": " << c.reason << "\n";
+  for (const auto& m : r.final_model.validation)
+    if (m.without_variance)
+      s << fmt::format("note: {} in {} has no variance beyond its noise; its fit % is left out of the means\n", m.signal,
+                       m.experiment);
   s << "verdict: " << r.verdict;
   if (!r.accepted.empty())
     s << fmt::format("; extended model validation fit {:.1f} % (NRMSE {:.3g} -> {:.3g}, noise floor {:.3g})",
                      r.final_model.mean_fit_percent(), base.mean_nrmse(), r.final_model.mean_nrmse(),
                      r.final_model.mean_noise_nrmse());
   s << fmt::format(" [{:.1f} s]\n", r.wall_seconds);
+  for (const auto& line : r.verdict_details) s << "  " << line << "\n";
   return s.str();
 }
 
@@ -700,7 +905,8 @@ nlohmann::ordered_json metrics_json(const ModelEvaluation& m) {
   nlohmann::ordered_json sig = nlohmann::ordered_json::array();
   for (const auto& q : m.validation)
     sig.push_back({{"experiment", q.experiment}, {"signal", q.signal}, {"nrmse", q.nrmse}, {"fit_percent", q.fit_percent},
-                   {"noise_nrmse", q.noise_nrmse}, {"mean_square", q.mean_square}});
+                   {"noise_nrmse", q.noise_nrmse}, {"mean_square", q.mean_square},
+                   {"without_variance", q.without_variance}});
   j["validation"] = sig;
   nlohmann::ordered_json par = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < m.free.size(); ++i) {
@@ -718,6 +924,10 @@ nlohmann::ordered_json to_json(const DiagnosisResult& r) {
   nlohmann::ordered_json j;
   j["system"] = r.system;
   j["verdict"] = r.verdict;
+  j["verdict_kind"] = r.verdict_kind == Verdict::missing                      ? "missing"
+                      : r.verdict_kind == Verdict::unexplained_discrepancy    ? "unexplained_discrepancy"
+                                                                              : "no_significant_discrepancy";
+  j["verdict_details"] = r.verdict_details;
   nlohmann::ordered_json acc = nlohmann::ordered_json::array();
   for (Effect e : r.accepted) acc.push_back(effect_name(e));
   j["accepted"] = acc;
@@ -741,6 +951,7 @@ nlohmann::ordered_json to_json(const DiagnosisResult& r) {
       jc["effect"] = effect_name(x.effect);
       jc["diagnostic_score"] = x.diagnostic_score;
       jc["significant"] = x.significant;
+      jc["compensating"] = x.compensating;
       jc["reason"] = x.reason;
       nlohmann::ordered_json ps = nlohmann::ordered_json::array();
       for (const auto& p : x.parameters) {
@@ -756,6 +967,13 @@ nlohmann::ordered_json to_json(const DiagnosisResult& r) {
       jc["validation_gain"] = x.validation_gain;
       jc["gap_closed"] = x.gap_closed;
       jc["fit_seconds"] = x.model.seconds;
+      if (!x.restarts.empty()) {
+        nlohmann::ordered_json rs = nlohmann::ordered_json::array();
+        for (const auto& q : x.restarts)
+          rs.push_back({{"from", q.from}, {"starts", q.starts}, {"success", q.success}, {"delta_bic", q.delta_bic}});
+        jc["first_delta_bic"] = x.first_delta_bic;
+        jc["restarts"] = rs;
+      }
       jc["model"] = metrics_json(x.model);
       if (!x.model.success) jc["message"] = x.model.message;
       c.push_back(jc);

@@ -23,18 +23,29 @@
 //      two candidates whose dBIC differ by less than indistinguishable_bic, or whose validation
 //      gains are within indistinguishable_gain of each other, are reported as not separable by these
 //      data, with the experiment that would separate them;
+//      a candidate whose refit ends with chi^2 above the current model's by more than
+//      max(restart_chi2, restart_share chi^2_current) has not converged (a nested extension started at the current estimate cannot
+//      lose likelihood at its optimum): it is restarted from the diagnostics' start values and a
+//      short multistart of its effect parameters within their bounds before it is ranked;
+//      a significant candidate with an effect parameter on its search bound (other than a lower
+//      bound of 0, where the effect vanishes) or outside its table's physical range is COMPENSATING
+//      other model-form error: reported, never accepted;
 //   5. the best significant candidate is accepted and the search repeats from the extended model
-//      until no candidate is significant ("no significant discrepancy" when none was accepted at
-//      all) or max_accepted effects were added.
+//      until no candidate is significant or max_accepted effects were added;
+//   6. the verdict (three, see Verdict): "no significant discrepancy" only at the noise floor,
+//      "missing: X" when the accepted effects close most of the validation gap, otherwise
+//      "unexplained discrepancy" with what the residual shows and why the best candidates fall short.
 //
 // Supported systems: boom and actuator (models/systems/).
 
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "ident/diagnosis/candidate_settings.h"
 #include "ident/diagnosis/diagnostics.h"
 #include "ident/params/parameter_set.h"
 #include "ident/report/report_data.h"
@@ -50,8 +61,29 @@ struct DiagnoseOptions {
   double min_gap_closed = 0.1;            ///< significant: gain > this share of (MS_current - 1)
   double indistinguishable_bic = 10.0;    ///< |dBIC_a - dBIC_b| below: not separable
   double indistinguishable_gain = 0.05;   ///< relative difference of validation gains below: not separable
+  /// Restart a candidate whose refit ends with chi^2 above the current model's chi^2_c by more
+  /// than max(restart_chi2, restart_share chi^2_c): far worse than the model it extends and
+  /// started from, i.e. not converged (the overlap refits of issue 14 ended at dBIC +1e6..+1e8). A
+  /// smaller loss is ranked as it is: restarting it would cost more than it can change (the
+  /// actuator's mount_compliance, +2.5e3 on chi^2_c 2.5e4, took 100 s in three restarts that all
+  /// ended higher).
+  double restart_chi2 = 10.0;
+  double restart_share = 0.5;
+  int multistart_points = 3;              ///< multistart starts of a restarted candidate's effect parameters
+  /// At the noise floor: validation mean square <= this [sigma^2]. Control baselines sit at 0.95
+  /// sigma^2 (tests/diagnosis, both systems) and extended fits of found effects at 0.96-1.27 (the
+  /// boom's flow effects highest: RK4 on sampled inputs); 1.5 keeps them at the floor, above the
+  /// ~0.03 scatter of the mean square of a few thousand samples, while a misfit of half the noise
+  /// variance on top counts (issue 14 saw 1.3-2.1 where other simulators' data left a misfit).
+  double noise_floor_factor = 1.5;
+  /// "missing: X": the accepted effects close more than this share of the baseline's validation gap
+  /// (MS_baseline - 1); less is "unexplained discrepancy".
+  double missing_gap_share = 0.5;
   /// Effects to try; empty = every effect the system supports.
   std::vector<Effect> candidates;
+  /// Configured bounds and start values of candidates' parameters (the "diagnose" block of the
+  /// configuration, candidate_settings.h); unlisted parameters: the default search range.
+  CandidateSettings candidate_settings;
   /// Progress lines ("round 1: coulomb_friction done (12 s)"); null = silent.
   std::ostream* progress = nullptr;
 
@@ -67,6 +99,9 @@ struct SignalMetrics {
   double fit_percent = 0.0;  ///< 100 (1 - ||e|| / ||y - ybar||)
   double noise_nrmse = 0.0;  ///< sigma / range(y): what a perfect model reaches
   double mean_square = 0.0;  ///< mean (e / sigma)^2 (noise floor 1)
+  /// No variance beyond its noise (quality::has_no_variance): fit % not meaningful (NaN), skipped
+  /// by the means over signals.
+  bool without_variance = false;
 };
 
 /// One validation signal's time series under a model.
@@ -97,7 +132,7 @@ struct ModelEvaluation {
 
   double value(const std::string& name) const;  ///< NaN if absent
   std::optional<double> error(const std::string& name) const;
-  double mean_fit_percent() const;
+  double mean_fit_percent() const;  ///< over the signals with variance
   double mean_nrmse() const;
   double mean_noise_nrmse() const;
 };
@@ -108,6 +143,14 @@ struct EffectParameter {
   double start = 0.0;
   double value = 0.0;
   std::optional<double> standard_error;
+};
+
+/// One restart of a candidate whose first refit did not converge.
+struct Restart {
+  std::string from;                       ///< "diagnostics' start" / "multistart 2/3"
+  std::map<std::string, double> starts;   ///< effect parameter starts
+  bool success = false;
+  double delta_bic = 0.0;                 ///< of this restart's fit against the current model
 };
 
 struct CandidateResult {
@@ -123,7 +166,14 @@ struct CandidateResult {
   double gap_closed = 0.0;         ///< gain / (MS_current - 1)
   bool significant = false;
   std::string reason;              ///< why (not) significant
+  /// Significant, but an effect parameter ended on its search bound or outside its physical range:
+  /// the effect stands in for other model error; not accepted. `reason` says which parameter.
+  bool compensating = false;
+  double first_delta_bic = 0.0;    ///< of the first refit (differs from delta_bic after restarts)
+  std::vector<Restart> restarts;   ///< empty: the first refit converged
 };
+
+enum class Verdict { no_significant_discrepancy, missing, unexplained_discrepancy };
 
 struct Round {
   ModelEvaluation current;                 ///< the model this round starts from
@@ -143,7 +193,13 @@ struct DiagnosisResult {
   /// effects were in (one line each: effect and the statistic).
   std::vector<Effect> dropped;
   std::vector<std::string> dropped_reasons;
-  std::string verdict;              ///< "no significant discrepancy" or "missing: a, b"
+  Verdict verdict_kind = Verdict::no_significant_discrepancy;
+  /// "no significant discrepancy", "missing: a, b" or "unexplained discrepancy"
+  std::string verdict;
+  /// Why the verdict: the final validation mean square against the floor, and for an unexplained
+  /// discrepancy what the residual shows (strongest findings) and why the best candidates fall
+  /// short (one line each).
+  std::vector<std::string> verdict_details;
   ModelEvaluation final_model;
   double wall_seconds = 0.0;
 };
@@ -151,6 +207,11 @@ struct DiagnosisResult {
 /// Runs the diagnosis. Throws InputError for configuration problems (as run_system_fit); a baseline
 /// fit that fails gives RunFailure.
 DiagnosisResult diagnose(const system_fit::SystemFitSetup& setup, const DiagnoseOptions& options = {});
+
+/// The "diagnose" block of a configuration's JSON `config` (absent: none) read against the system
+/// `system` (boom or actuator; candidate_settings.h). Throws InputError located by `locator`.
+CandidateSettings candidate_settings_from_config(const nlohmann::json& config, const std::string& system,
+                                                 const fit::JsonLocator& locator);
 
 /// The experiment that separates two candidate effects (a sentence).
 std::string separating_experiment(Effect a, Effect b);

@@ -99,5 +99,31 @@ TEST(DiagnoseBoom, ControlWithoutHiddenEffect) {
   EXPECT_TRUE(r.accepted.empty());
 }
 
+// Issue 14 item 3: a candidate whose refit ends far worse than the model it extends has not
+// converged; it is restarted (the diagnostics' start, then a short multistart over its search
+// range) before it is ranked. In the internal-leakage case the hose_compliance refit from the
+// table's modulus (7e8 Pa, started at the baseline's estimate) rings out of phase with the data
+// and stops at dBIC ~ +3.6e6; the restarts find a fit no worse than the baseline (dBIC <= 0). The
+// full library still names internal_leakage here (InternalLeakage above).
+TEST(DiagnoseBoom, FailedRefitIsRestarted) {
+  const auto c = boom_case("boom internal leakage, hose candidate only", {Effect::internal_leakage},
+                           {{"cylinder.internal_leakage", draw(119, 4e-13, 8e-13)}}, kDuration, kRate, 119);
+  DiagnoseOptions o;
+  o.max_accepted = 1;
+  o.candidates = {Effect::hose_compliance};
+  for (const char* hose : {"hose_A.bulk_modulus", "hose_B.bulk_modulus"})
+    o.candidate_settings[Effect::hose_compliance][hose].start = 7e8;
+  o.progress = &std::cout;
+  const DiagnosisResult r = diagnose(c.setup, o);
+  std::cout << format_summary(r);
+  ASSERT_EQ(r.rounds.front().candidates.size(), 1u);
+  const CandidateResult& cand = r.rounds.front().candidates.front();
+  ASSERT_FALSE(cand.restarts.empty()) << "first refit dBIC " << cand.first_delta_bic;
+  EXPECT_GT(cand.first_delta_bic, o.restart_share * r.rounds.front().current.chi2);  // far worse: restarted
+  EXPECT_LE(cand.delta_bic, 0.0);
+  EXPECT_NE(format_summary(r).find("restarted hose_compliance"), std::string::npos);
+  EXPECT_EQ(to_json(r)["rounds"][0]["candidates"][0]["restarts"].size(), cand.restarts.size());
+}
+
 }  // namespace
 }  // namespace hydroid::diagnosis

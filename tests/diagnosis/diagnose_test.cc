@@ -68,5 +68,56 @@ TEST(DiagnoseActuator, ControlWithoutHiddenEffect) {
   EXPECT_TRUE(r.accepted.empty());
 }
 
+// Issue 14 items 2 and 6: the delay's search range configured to end at 2 ms, below the hidden
+// 4-8 ms. The delay still gains most (a delay of 2 ms is better than none), but ends on its bound:
+// it compensates, is not accepted, and the large misfit left is an "unexplained discrepancy".
+TEST(DiagnoseActuator, CandidateOnItsConfiguredBoundIsCompensating) {
+  const auto c = actuator_case("actuator delay, narrow range", {Effect::transport_delay},
+                               {{"valve.delay", draw(102, 4e-3, 8e-3)}}, kDuration, kRate, 102);
+  DiagnoseOptions o;
+  o.max_accepted = 1;
+  o.candidates = {Effect::transport_delay};
+  o.candidate_settings[Effect::transport_delay]["valve.delay"].upper = 2e-3;
+  o.progress = &std::cout;
+  const DiagnosisResult r = diagnose(c.setup, o);
+  std::cout << format_summary(r);
+  ASSERT_EQ(r.rounds.front().candidates.size(), 1u);
+  const CandidateResult& cand = r.rounds.front().candidates.front();
+  EXPECT_TRUE(cand.compensating) << cand.reason;
+  EXPECT_FALSE(cand.significant);
+  EXPECT_NEAR(cand.parameters.front().value, 2e-3, 1e-5);
+  EXPECT_TRUE(r.accepted.empty());
+  EXPECT_EQ(r.verdict, "unexplained discrepancy");
+  EXPECT_EQ(r.verdict_kind, Verdict::unexplained_discrepancy);
+  EXPECT_GT(r.final_model.validation_mean_square, o.noise_floor_factor);
+  const std::string summary = format_summary(r);
+  EXPECT_NE(summary.find("compensating (not accepted): transport_delay: compensating: valve.delay = 0.002 s ended on "
+                         "its search bound"),
+            std::string::npos);
+  EXPECT_NE(summary.find("best candidate 1: transport_delay falls short: compensating"), std::string::npos);
+  EXPECT_NE(summary.find("residual: "), std::string::npos);
+  EXPECT_EQ(to_json(r)["verdict_kind"], "unexplained_discrepancy");
+}
+
+// Issue 14 item 2: hidden Coulomb friction with only the leakage candidates tried. Nothing is
+// accepted, but the validation residual is far above the noise floor: "unexplained discrepancy",
+// not "no significant discrepancy", with the strongest finding of the diagnostics.
+TEST(DiagnoseActuator, LargeMisfitWithoutACandidateIsUnexplained) {
+  const auto c = actuator_case("actuator coulomb, no friction candidate", {Effect::coulomb_friction},
+                               {{"friction.coulomb_force", draw(101, 1500.0, 3000.0)}}, kDuration, kRate, 101);
+  DiagnoseOptions o;
+  o.max_accepted = 1;
+  o.candidates = {Effect::internal_leakage, Effect::cross_port_bleed};
+  o.progress = &std::cout;
+  const DiagnosisResult r = diagnose(c.setup, o);
+  const std::string summary = format_summary(r);
+  std::cout << summary;
+  EXPECT_EQ(r.verdict, "unexplained discrepancy");
+  EXPECT_GT(r.final_model.validation_mean_square, 5.0);  // baseline fit ~80 %: tens of sigma^2
+  ASSERT_FALSE(r.rounds.back().findings.empty());
+  EXPECT_NE(summary.find("residual: " + r.rounds.back().findings.front().text), std::string::npos);
+  EXPECT_NE(summary.find("best candidate 1: "), std::string::npos);
+}
+
 }  // namespace
 }  // namespace hydroid::diagnosis
