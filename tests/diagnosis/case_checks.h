@@ -41,6 +41,20 @@ inline DiagnosisResult run_case(const Case& c, int max_accepted) {
   return r;
 }
 
+/// One round with only `candidates` tried and `settings` configured (issue 14's verdict, restart
+/// and configuration cases), its summary printed.
+inline DiagnosisResult run_candidates(const Case& c, const std::vector<Effect>& candidates,
+                                      const CandidateSettings& settings = {}) {
+  DiagnoseOptions o;
+  o.max_accepted = 1;
+  o.candidates = candidates;
+  o.candidate_settings = settings;
+  o.progress = &std::cout;
+  DiagnosisResult r = diagnose(c.setup, o);
+  std::cout << format_summary(r);
+  return r;
+}
+
 /// The checks of expect_found without the parameter values (for effects whose parameters are only
 /// identifiable in combination: the caller asserts the combination).
 inline void expect_found_effect(const Case& c, const DiagnosisResult& r) {

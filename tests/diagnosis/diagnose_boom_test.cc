@@ -108,14 +108,10 @@ TEST(DiagnoseBoom, ControlWithoutHiddenEffect) {
 TEST(DiagnoseBoom, FailedRefitIsRestarted) {
   const auto c = boom_case("boom internal leakage, hose candidate only", {Effect::internal_leakage},
                            {{"cylinder.internal_leakage", draw(119, 4e-13, 8e-13)}}, kDuration, kRate, 119);
-  DiagnoseOptions o;
-  o.max_accepted = 1;
-  o.candidates = {Effect::hose_compliance};
-  for (const char* hose : {"hose_A.bulk_modulus", "hose_B.bulk_modulus"})
-    o.candidate_settings[Effect::hose_compliance][hose].start = 7e8;
-  o.progress = &std::cout;
-  const DiagnosisResult r = diagnose(c.setup, o);
-  std::cout << format_summary(r);
+  CandidateSettings settings;
+  for (const char* hose : {"hose_A.bulk_modulus", "hose_B.bulk_modulus"}) settings[Effect::hose_compliance][hose].start = 7e8;
+  const DiagnosisResult r = testing::run_candidates(c, {Effect::hose_compliance}, settings);
+  const DiagnoseOptions o;  // the default restart rule
   ASSERT_EQ(r.rounds.front().candidates.size(), 1u);
   const CandidateResult& cand = r.rounds.front().candidates.front();
   ASSERT_FALSE(cand.restarts.empty()) << "first refit dBIC " << cand.first_delta_bic;

@@ -74,13 +74,10 @@ TEST(DiagnoseActuator, ControlWithoutHiddenEffect) {
 TEST(DiagnoseActuator, CandidateOnItsConfiguredBoundIsCompensating) {
   const auto c = actuator_case("actuator delay, narrow range", {Effect::transport_delay},
                                {{"valve.delay", draw(102, 4e-3, 8e-3)}}, kDuration, kRate, 102);
-  DiagnoseOptions o;
-  o.max_accepted = 1;
-  o.candidates = {Effect::transport_delay};
-  o.candidate_settings[Effect::transport_delay]["valve.delay"].upper = 2e-3;
-  o.progress = &std::cout;
-  const DiagnosisResult r = diagnose(c.setup, o);
-  std::cout << format_summary(r);
+  CandidateSettings settings;
+  settings[Effect::transport_delay]["valve.delay"].upper = 2e-3;
+  const DiagnosisResult r = testing::run_candidates(c, {Effect::transport_delay}, settings);
+  const DiagnoseOptions o;  // the default noise floor
   ASSERT_EQ(r.rounds.front().candidates.size(), 1u);
   const CandidateResult& cand = r.rounds.front().candidates.front();
   EXPECT_TRUE(cand.compensating) << cand.reason;
@@ -105,13 +102,8 @@ TEST(DiagnoseActuator, CandidateOnItsConfiguredBoundIsCompensating) {
 TEST(DiagnoseActuator, LargeMisfitWithoutACandidateIsUnexplained) {
   const auto c = actuator_case("actuator coulomb, no friction candidate", {Effect::coulomb_friction},
                                {{"friction.coulomb_force", draw(101, 1500.0, 3000.0)}}, kDuration, kRate, 101);
-  DiagnoseOptions o;
-  o.max_accepted = 1;
-  o.candidates = {Effect::internal_leakage, Effect::cross_port_bleed};
-  o.progress = &std::cout;
-  const DiagnosisResult r = diagnose(c.setup, o);
+  const DiagnosisResult r = testing::run_candidates(c, {Effect::internal_leakage, Effect::cross_port_bleed});
   const std::string summary = format_summary(r);
-  std::cout << summary;
   EXPECT_EQ(r.verdict, "unexplained discrepancy");
   EXPECT_GT(r.final_model.validation_mean_square, 5.0);  // baseline fit ~80 %: tens of sigma^2
   ASSERT_FALSE(r.rounds.back().findings.empty());
