@@ -16,9 +16,10 @@
 //    is Ts/2 only on average over the spectrum) and the five parameters back within 1 %.
 // 3. hydroid diagnose on the linear reading names transport_delay with D ~ Ts/2 and says that half
 //    a sample of delay is what a held input fitted as linear looks like. Candidates: the delay and
-//    the two other spool-timing effects it could be mistaken for (slew limit, overlap); the whole
-//    library gives the same answer (transport_delay dBIC -8.2e5, next coulomb_friction -2.6e4)
-//    but takes minutes.
+//    the other spool-timing effect it could be mistaken for (the slew limit). The whole library
+//    gives the same answer (transport_delay dBIC -8.2e5, next coulomb_friction -2.6e4) but takes
+//    minutes: with valve_overlap as well this test took 147 s instead of 16 s (its refit ends above
+//    the baseline and is restarted; docs/diagnose.md lists it among the restarts that do not recover).
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -180,7 +181,7 @@ TEST_F(HeldCommandFit, DiagnoseNamesTheHalfSampleDelayOfALinearReading) {
   const fs::path json = dir() / "diagnose.report.json";
   const auto run = run_hydroid("diagnose " + c.string() + " -o " + (dir() / "diagnose.params.json").string() +
                                " --json " + json.string() +
-                               " --force --quiet --max-effects 1 --candidates transport_delay,slew_rate_limit,valve_overlap");
+                               " --force --quiet --max-effects 1 --candidates transport_delay,slew_rate_limit");
   ASSERT_EQ(run.code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("verdict: missing: transport_delay"));
   EXPECT_THAT(run.output, HasSubstr("half a sample of delay is what a command held by its controller"));
