@@ -22,7 +22,7 @@
 //       xv = x - sgn(x) L / 2          for |x| >  L
 //   Value (L/2) and slope (1) agree at |x| = L, and so do the derivatives with respect to L (-1/2):
 //   the law is C^1 in x and in L. The quadratic x|x|/(2L) is evaluated exactly (x|x| is C^1 at 0, so
-//   no regularisation is needed). With the overlap effect off, xv = x.
+//   no regularisation is needed). With the overlap effect off, or L = 0, xv = x.
 //
 //   Orifices (paper eqs. (10)-(13)), phi(p) = sgn(p) sqrt(|p|) (eq. 3):
 //       xv >= 0:  q1 = Kv xv phi(pa - pv1),     q2 = Kv xv phi(pv2 - Pr)
@@ -97,7 +97,7 @@ struct ServovalveSmoothing {
 inline constexpr ParameterInfo kServovalveParameters[] = {
     {"valve_flow_coefficient", "Kv", "m^3/(s Pa^0.5)", 4.0e-6, 1.0e-7, 1.0e-4, 4.0e-6,
      "paper eqs. (10)-(13); value assumed (paper value unreadable)", "servovalve land flow coefficient"},
-    {"valve_overlap", "L", "-", 0.02, 1.0e-4, 0.2, 0.02, "paper eqs. (7)-(9), Fig. 5; value assumed",
+    {"valve_overlap", "L", "-", 0.02, 0.0, 0.2, 0.02, "paper eqs. (7)-(9), Fig. 5; value assumed",
      "width of the spool overlap region (normalised stroke)"},
     {"valve_null_opening", "x_n", "-", 1.0e-3, 0.0, 0.05, 1.0e-3, "assumed (null leakage, not in paper)",
      "equivalent opening of every land at null (valve_null_leakage effect)"},
@@ -159,6 +159,9 @@ template <typename T>
 T overlap_opening(const T& x, const T& L) {
   using std::abs;
   // Branches compare state with a parameter; both sides agree in value, d/dx and d/dL at |x| = L.
+  // L = 0 (no overlap) is the identity, the limit of both branches: the overlap effect nests the
+  // model without it, as diagnosis' likelihood-ratio test assumes.
+  if (!(L > T(0.0))) return x;
   if (x > L) return x - T(0.5) * L;
   if (x < -L) return x + T(0.5) * L;
   return x * abs(x) / (T(2.0) * L);

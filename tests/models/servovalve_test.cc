@@ -43,6 +43,18 @@ TEST(Servovalve, OverlapIsExactlyQuadraticInsideAndContinuousAtL) {
   EXPECT_NEAR(overlap_opening(h, L) / h, 0.0, 1e-5);
 }
 
+// L = 0 is no overlap (xv = x, finite at x = 0), and L -> 0+ approaches it continuously: |xv - x|
+// <= L/2 everywhere, so a diagnosis refit of the overlap effect can reach the model without it.
+TEST(Servovalve, ZeroOverlapIsTheIdentityAndTheLimitOfSmallOverlaps) {
+  for (double x : {-1.0, -0.01, 0.0, 1e-9, 0.3}) EXPECT_EQ(overlap_opening(x, 0.0), x) << x;
+  for (double small : {1e-3, 1e-6, 1e-9})
+    for (double x : {-0.5, -1e-4, 0.0, 2e-10, 1e-4, 0.5}) {
+      const double xv = overlap_opening(x, small);
+      ASSERT_TRUE(std::isfinite(xv));
+      EXPECT_LE(std::abs(xv - x), 0.5 * small * (1.0 + 1e-12) + 1e-16 * std::abs(x)) << x << " " << small;  // + rounding of x - L/2
+    }
+}
+
 // Known orifice flow, no losses: q1 = Kv xv sqrt(pa - p1). The regularised phi deviates by
 // < 0.25 (dp_t/dp)^2 = 8e-6 relative at dp = 175 bar; the smooth xv^+ by eps^2/(4 xv^2) ~ 1e-8.
 TEST(Servovalve, OrificeFlowAtKnownPressureDrop) {
