@@ -23,10 +23,15 @@ T signed_sqrt(const T& dp, double transition_pressure) {
 }
 
 /// max(x, 0) ~ (x + sqrt(x^2 + eps^2)) / 2; error <= eps/2 (at x = 0), < eps^2/(4|x|) away from it.
+/// For x < 0 evaluated as eps^2 / (2 (sqrt(x^2 + eps^2) - x)), the same value without the
+/// cancellation of x + sqrt(x^2 + eps^2) (which left ~1e-16 |x| of rounding, times an end stop's
+/// 1e9 N/m a force noise that finite-difference checks of the boom saw).
 template <typename T>
 T smooth_positive(const T& x, double eps) {
   using std::sqrt;
-  return T(0.5) * (x + sqrt(x * x + T(eps * eps)));
+  const T root = sqrt(x * x + T(eps * eps));
+  if (x < T(0.0)) return T(0.5 * eps * eps) / (root - x);
+  return T(0.5) * (x + root);
 }
 
 /// |x| ~ sqrt(x^2 + eps^2); error <= eps.
