@@ -36,7 +36,8 @@
 //   transport_delay       valve command delayed by valve.delay: exactly, u(t - D), in open loop; in
 //                         closed loop (the command is a state function) by a 2nd-order Pade
 //                         approximant e^{-sD} ~ (1 - sD/2 + (sD)^2/12)/(1 + sD/2 + (sD)^2/12) (states
-//                         delay.z1, z2; phase error < 1 deg up to wD = 1.6, i.e. 53 rad/s for 30 ms).
+//                         delay.z1, z2; phase error < 1 deg up to wD = 1.6, i.e. 53 rad/s for 30 ms;
+//                         regularised by kPadeMinimumDelay below).
 //                         Off: no delay (and the delay states stay at rest).
 //   valve_null_leakage    the four null-leakage openings valve.null_leakage_* (directional_valve.h);
 //                         off: tight closure.
@@ -111,7 +112,13 @@ class BoomSystem {
 
   /// Numerical constants of the system (not parameters; see the component headers for their effect).
   static constexpr double kCommandCornerWidth = 1e-3;  ///< valve command saturation corner [-]: error <= 5e-4
-  static constexpr double kPadeMinimumDelay = 1e-4;    ///< [s] keeps the Pade states finite as D -> 0
+  /// [s] D_min of the Pade's b = (D^2 + D_min^2)/12: keeps its states finite as D -> 0 and its
+  /// poles (|lambda| <= sqrt(12)/D_min = 1.7e3 1/s) within one RK4 step per sample at 1 kHz (at
+  /// 1e-4 s a closed-loop delay refit needed 18 steps per sample: its corner D = 0 set the step).
+  /// The filter stays an all-pass (b s^2 - a s + 1)/(b s^2 + a s + 1) for any D >= 0, exactly 1 at
+  /// D = 0 (so the delayed model nests the undelayed one); D_min adds a phase error of
+  /// D D_min^2 w^3 / 12, relative D_min^2 w^2 / 12: 0.13 % at 10 Hz (the valve's band is 6.4 Hz).
+  static constexpr double kPadeMinimumDelay = 2e-3;
 
   static const SystemDeclaration& declaration();
 
