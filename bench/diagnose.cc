@@ -1,7 +1,8 @@
-// hydroid diagnose on one 10 s experiment of each system: the actuator (200 Hz, hidden Coulomb
-// friction, 11 candidate effects) and the boom (250 Hz, hidden Coulomb friction, 9 candidates). The
-// baseline fit plus the full candidate library refitted on both cores, one round. Prints the wall
-// time (target < 2 min on 2 cores) and the summary.
+// hydroid diagnose, the baseline fit plus the full candidate library refitted on both cores, one
+// round, hidden Coulomb friction: the issue-14 full-length records (a 10 s, 2 kHz actuator record,
+// 11 candidates; a 15 s, 1 kHz closed-loop boom staircase, 9 candidates; target < 60 s each on 2
+// cores) and the earlier 10 s records (actuator 200 Hz, boom 250 Hz open loop; target < 2 min).
+// Prints per-candidate wall times and fit costs, and the summary.
 //
 //   build-xxx/bench/bench_diagnose [--benchmark_...]
 
@@ -44,6 +45,22 @@ void BM_DiagnoseBoom10s(benchmark::State& state) {
                                                      {{"friction.coulomb_force", 6000.0}}, 10.0, 250.0, 8));
 }
 
+// The issue-14 targets: full-length records (< 60 s each on 2 cores).
+void BM_DiagnoseActuator10s2kHz(benchmark::State& state) {
+  using namespace hydroid;
+  run_diagnosis(state, diagnosis::testing::actuator_case("bench actuator coulomb 10 s 2 kHz", {Effect::coulomb_friction},
+                                                         {{"friction.coulomb_force", 2200.0}}, 10.0, 2000.0, 7));
+}
+
+void BM_DiagnoseBoomClosedLoop15s1kHz(benchmark::State& state) {
+  using namespace hydroid;
+  run_diagnosis(state, diagnosis::testing::boom_closed_loop_case("bench boom closed loop coulomb 15 s 1 kHz",
+                                                                 {Effect::coulomb_friction},
+                                                                 {{"friction.coulomb_force", 6000.0}}, 15.0, 1000.0, 8));
+}
+
+BENCHMARK(BM_DiagnoseActuator10s2kHz)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_DiagnoseBoomClosedLoop15s1kHz)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_DiagnoseActuator10s)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_DiagnoseBoom10s)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <fmt/format.h>
+
 #include "ident/core/input_error.h"
 #include "ident/data/derive.h"
 #include "ident/data/raw_table.h"
@@ -66,6 +68,16 @@ void parse_assignment(const std::string& flag, const std::string& text,
                      (flag == "--unit" ? " p_chamber_1=bar" : flag == "--hold" ? " u=zero_order" : " p_chamber_1=pA"));
   }
   into[text.substr(0, equals)] = text.substr(equals + 1);
+}
+
+Experiment Experiment::leading(std::size_t samples) const {
+  Experiment part = *this;
+  if (samples >= time.size()) return part;
+  part.time.resize(samples);
+  for (auto& s : part.signals)
+    if (s.values.size() > samples) s.values.resize(samples);
+  part.processing.push_back({fmt::format("leading {} of {} samples", samples, time.size()), 0, time.size() - samples});
+  return part;
 }
 
 const Signal* Experiment::find(const std::string& name) const {

@@ -65,6 +65,8 @@ struct Experiment {
   std::vector<ProcessingStep> processing;  ///< resample / derive / decimate, in the order applied
 
   std::size_t size() const { return time.size(); }
+  /// The first `samples` samples (all if fewer): every signal cut alike, provenance kept.
+  Experiment leading(std::size_t samples) const;
   const Signal* find(const std::string& name) const;
   /// The hold of the named signal as an input (linear for a signal the experiment lacks).
   InputHold hold_of(const std::string& name) const;

@@ -130,6 +130,11 @@ struct Evaluator {
     m.bic = m.chi2 + m.parameters * std::log(std::max(1, m.residuals));
     m.warnings = out.result.warnings;
     m.seconds = out.report.wall_seconds;
+    m.fit_cost = fmt::format("{} it, {}, {} RK4 steps/sample{}, {} Jet runs {:.1f} s, {} double runs {:.1f} s",
+                             out.report.iterations, system_fit::method_name(out.report.method), out.report.substeps,
+                             out.report.segments > 0 ? fmt::format(", {} segments", out.report.segments) : "",
+                             out.report.jet_simulations, out.report.jet_seconds, out.report.double_simulations,
+                             out.report.double_seconds);
     try {
       m.parameter_set = system_fit::to_parameter_set(out);
     } catch (const std::exception&) {
@@ -235,6 +240,14 @@ double inside_bounds(double v, double lo, double hi) {
   return std::min(std::max(v, lo + margin), hi - margin);
 }
 
+/// Longest estimation record of `setup` [s].
+double longest_record(const system_fit::SystemFitSetup& setup) {
+  double record = 0.0;
+  for (const auto& e : setup.estimation)
+    if (!e.time.empty()) record = std::max(record, e.time.back() - e.time.front());
+  return record;
+}
+
 /// The setup of a model with `effects` on, the free parameters started at `current`'s estimate, the
 /// new effect's parameters free (started at `starts` or their current/table value).
 system_fit::SystemFitSetup extended_setup(const SystemDeclaration& d, const system_fit::SystemFitSetup& base,
@@ -316,6 +329,11 @@ bool shifts_a_resonance(Effect e) { return e == Effect::hose_compliance || e == 
 /// still reach the truth's basin (tests/diagnosis/diagnose_boom_test.cc HoseCompliance).
 constexpr double kMaxResonanceSegments = 15.0;
 
+/// Iterations of that segmented fit at most: it finds the basin, the polish that follows converges
+/// (uncapped, a 2.5 s actuator part with 15 segments ran its 40 iterations for 96 s, 4 RK4 steps
+/// per sample and the segment states widening every Jet).
+constexpr int kResonanceSegmentedIterations = 12;
+
 /// Score above which a residual spectral peak counts as a resonance (diagnostics.cc spectral_peak:
 /// ~3 units per white-noise spread above the white-noise expectation).
 constexpr double kResonanceScore = 9.0;
@@ -327,7 +345,7 @@ constexpr double kResonanceScore = 9.0;
 /// cost (both costs from `setup`'s method) and leaves its setup in `setup`.
 template <typename S>
 system_fit::SystemFitOutcome fit_candidate(const SystemDeclaration& d, Effect effect, double resonance_frequency,
-                                           system_fit::SystemFitSetup* setup) {
+                                           system_fit::SystemFitSetup* setup, std::string* stage = nullptr) {
   system_fit::SystemFitOutcome best = system_fit::fit_system<S>(*setup);
   if (!shifts_a_resonance(effect) || !(resonance_frequency > 0.0)) return best;
   // Only when the direct refit shows the wrong basin: an effect parameter ended on a bound (the
@@ -345,11 +363,12 @@ system_fit::SystemFitOutcome fit_candidate(const SystemDeclaration& d, Effect ef
   try {
     system_fit::SystemFitSetup segmented = *setup;
     segmented.options.method = system_fit::Method::kMultipleShooting;
-    double record = 0.0;
-    for (const auto& e : setup->estimation)
-      if (!e.time.empty()) record = std::max(record, e.time.back() - e.time.front());
-    segmented.options.segment_duration = std::max(1.0 / resonance_frequency, record / kMaxResonanceSegments);
+    segmented.solver.max_iterations = std::min(segmented.solver.max_iterations, kResonanceSegmentedIterations);
+    segmented.options.segment_duration = std::max(1.0 / resonance_frequency, longest_record(*setup) / kMaxResonanceSegments);
     const system_fit::SystemFitOutcome rough = system_fit::fit_system<S>(segmented);
+    if (stage)
+      *stage += fmt::format("segmented second fit ({} segments, {} it, {:.1f} s); ", rough.report.segments,
+                            rough.report.iterations, rough.report.wall_seconds);
     if (!rough.result.success) return best;
     system_fit::SystemFitSetup polish = *setup;
     for (auto& spec : polish.parameters) {
@@ -366,6 +385,92 @@ system_fit::SystemFitOutcome fit_candidate(const SystemDeclaration& d, Effect ef
     // The segmented fit is a second opinion; if it fails, the direct refit stands.
   }
   return best;
+}
+
+/// Duration of the coarse stage of a candidate refit on `setup`'s records (0: fitted whole).
+double coarse_duration(const system_fit::SystemFitSetup& setup, const DiagnoseOptions& o) {
+  const double record = longest_record(setup);
+  const double coarse = std::max(o.coarse_minimum, o.coarse_share * record);
+  return o.coarse_share > 0.0 && record >= 2.0 * coarse ? coarse : 0.0;
+}
+
+/// `setup` with each estimation record cut to its leading `duration` seconds and no validation
+/// (the coarse stage is a start, not evaluated).
+system_fit::SystemFitSetup leading_part(const system_fit::SystemFitSetup& setup, double duration) {
+  system_fit::SystemFitSetup part = setup;
+  for (auto& e : part.estimation) {
+    std::size_t n = 0;
+    while (n < e.time.size() && e.time[n] - e.time.front() <= duration) ++n;
+    e = e.leading(n);
+  }
+  part.validation.clear();
+  return part;
+}
+
+/// The current model on the coarse stage's records: what a candidate's coarse fit must beat.
+struct CoarseReference {
+  double duration = 0.0;  ///< [s] of the leading part (0: no coarse stage)
+  double chi2 = 0.0;
+  int residuals = 0;
+  int parameters = 0;
+  double full_chi2 = 0.0;  ///< the current model on the whole records
+  int full_residuals = 0;
+};
+
+/// fit_candidate on `setup`, coarse to fine (DiagnoseOptions::coarse_share): on the leading part of
+/// each estimation record first, then polished on the whole records from that estimate: a probe of
+/// polish_probe_iterations, continued to convergence only when it is significant against `reference`.
+/// Leaves the setup of the returned outcome in `setup`; `stage` says what was done.
+template <typename S>
+system_fit::SystemFitOutcome fit_coarse_to_fine(const SystemDeclaration& d, Effect effect, double resonance_frequency,
+                                                const DiagnoseOptions& o, const CoarseReference& reference,
+                                                system_fit::SystemFitSetup* setup, std::string* stage) {
+  stage->clear();
+  if (!(reference.duration > 0.0)) return fit_candidate<S>(d, effect, resonance_frequency, setup);
+  system_fit::SystemFitSetup part = leading_part(*setup, reference.duration);
+  const system_fit::SystemFitOutcome rough = fit_candidate<S>(d, effect, resonance_frequency, &part, stage);
+  system_fit::SystemFitSetup polish = *setup;
+  if (rough.result.success) {
+    for (auto& spec : polish.parameters) {
+      const auto i = d.find_parameter(spec.name);
+      if (!spec.free || !i || !spec.lower || !spec.upper) continue;
+      spec.start = inside_bounds(rough.result.estimate[*i], *spec.lower, *spec.upper);
+    }
+    const double coarse_bic = 2.0 * rough.result.cost - reference.chi2 +
+                              (rough.result.free_count - reference.parameters) *
+                                  std::log(std::max(1, reference.residuals));
+    *stage += fmt::format("coarse stage on the leading {:.3g} s: dBIC {:+.1f}, {} it", reference.duration, coarse_bic,
+                         rough.report.iterations);
+    if (o.polish_probe_iterations > 0 && o.polish_probe_iterations < polish.solver.max_iterations) {
+      const int full_iterations = polish.solver.max_iterations;
+      polish.solver.max_iterations = o.polish_probe_iterations;
+      system_fit::SystemFitOutcome probe = system_fit::fit_system<S>(polish);
+      const double full_bic = 2.0 * probe.result.cost - reference.full_chi2 +
+                              (probe.result.free_count - reference.parameters) *
+                                  std::log(std::max(1, reference.full_residuals));
+      if (!probe.result.success || probe.report.iterations < polish.solver.max_iterations ||
+          full_bic > -o.bic_threshold) {
+        if (probe.report.iterations >= polish.solver.max_iterations)
+          *stage += fmt::format("; polish stopped after {} it: dBIC {:+.1f}, not significant", polish.solver.max_iterations,
+                                full_bic);
+        *setup = std::move(polish);
+        return probe;
+      }
+      *stage += fmt::format("; dBIC {:+.1f} after {} polish it: polished to convergence", full_bic,
+                            polish.solver.max_iterations);
+      polish.solver.max_iterations = full_iterations;
+      for (auto& spec : polish.parameters) {
+        const auto i = d.find_parameter(spec.name);
+        if (!spec.free || !i || !spec.lower || !spec.upper) continue;
+        spec.start = inside_bounds(probe.result.estimate[*i], *spec.lower, *spec.upper);
+      }
+    }
+  } else {
+    *stage += "coarse stage failed (" + rough.result.message + "): fitted on the whole records";
+  }
+  system_fit::SystemFitOutcome out = system_fit::fit_system<S>(polish);
+  *setup = std::move(polish);
+  return out;
 }
 
 /// Starts of a restart: the point at share `q` in (0, 1) of each of `names`' search range in
@@ -530,8 +635,22 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
   if (!base.result.success) throw RunFailure("baseline fit failed: " + base.result.message);
   ModelEvaluation current = evaluator.evaluate(base, setup.options.effects, &diag);
   system_fit::SystemFitSetup current_setup = setup;
-  log(fmt::format("baseline fitted in {:.1f} s: validation fit {:.1f} %, mean square {:.3g} sigma^2", current.seconds,
-                  current.mean_fit_percent(), current.validation_mean_square));
+  // Candidates are fitted by the baseline's method: their chi^2 is compared with the baseline's, and
+  // a multiple-shooting cost (segment starts free, continuity residuals) is not a single-shooting
+  // one. (An automatic choice at a candidate's start could differ: an overlap or a mount at its
+  // nominal value changes the start's modes, and actuator candidates ended in 2-segment fits whose
+  // chi^2 was 1e6 above the baseline's.) The segmented fit of a resonance is fit_candidate's own.
+  if (current_setup.options.method == system_fit::Method::kAutomatic)
+    current_setup.options.method = base.report.method;
+  if (current_setup.options.method == system_fit::Method::kMultipleShooting && !(current_setup.options.segment_duration > 0.0))
+    current_setup.options.segment_duration = base.report.segment_duration;
+  log(fmt::format("baseline fitted in {:.1f} s ({}): validation fit {:.1f} %, mean square {:.3g} sigma^2", current.seconds,
+                  current.fit_cost, current.mean_fit_percent(), current.validation_mean_square));
+
+  if (const double coarse = coarse_duration(current_setup, options); coarse > 0.0)
+    log(fmt::format("candidates are fitted on the leading {:.3g} s of each record first, then polished on the whole "
+                    "{:.3g} s",
+                    coarse, longest_record(current_setup)));
 
   std::vector<Effect> library = options.candidates;
   if (library.empty())
@@ -572,6 +691,18 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
     std::stable_sort(todo.begin(), todo.end(), [&](Effect a, Effect b) {
       return (r.effect_scores.count(a) ? r.effect_scores.at(a) : 0.0) > (r.effect_scores.count(b) ? r.effect_scores.at(b) : 0.0);
     });
+    // The current model on the coarse stage's leading part (its estimate, no iterations).
+    CoarseReference coarse_reference;
+    if (const double coarse = coarse_duration(current_setup, options); coarse > 0.0) {
+      ModelEvaluation at_estimate = current;
+      system_fit::SystemFitSetup part = leading_part(
+          extended_setup(d, current_setup, at_estimate, std::nullopt, {}, options.candidate_settings), coarse);
+      part.solver.max_iterations = 0;
+      const system_fit::SystemFitOutcome ref = system_fit::fit_system<S>(part);
+      if (ref.result.success)
+        coarse_reference = {coarse, 2.0 * ref.result.cost, ref.result.residuals, ref.result.free_count, current.chi2,
+                            current.residuals};
+    }
     std::vector<CandidateResult> cands(todo.size());
     std::vector<std::vector<DiagnosticData>> cand_diag(todo.size());
     std::atomic<std::size_t> next{0};
@@ -585,7 +716,8 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
       try {
         *used = extended_setup(d, current_setup, current, c->effect, effect_starts, options.candidate_settings);
         // Restarts too (a resonance-shifting candidate needs the segmented fit from any start).
-        const system_fit::SystemFitOutcome out = fit_candidate<S>(d, c->effect, resonance_frequency, used);
+        const system_fit::SystemFitOutcome out =
+            fit_coarse_to_fine<S>(d, c->effect, resonance_frequency, options, coarse_reference, used, &c->fit_stage);
         EffectSet on = current.effects;
         on.set(c->effect);
         c->model = evaluator.evaluate(out, on, c_diag);
@@ -667,8 +799,10 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
           }
         }
         std::lock_guard<std::mutex> lock(log_mutex);
-        log(fmt::format("  round {}: {} ({:.1f} s): dBIC {:+.1f}, validation MS {:.3g} -> {:.3g}{}{}", round + 1,
-                        effect_name(c.effect), seconds_since(tc), c.delta_bic, current.validation_mean_square,
+        log(fmt::format("  round {}: {} ({:.1f} s; {}last fit {}): dBIC {:+.1f}, validation MS {:.3g} -> {:.3g}{}{}",
+                        round + 1, effect_name(c.effect), seconds_since(tc),
+                        c.fit_stage.empty() ? std::string() : c.fit_stage + "; ", c.model.fit_cost, c.delta_bic,
+                        current.validation_mean_square,
                         c.model.validation_mean_square, c.significant ? " significant" : "",
                         c.restarts.empty() ? std::string()
                                            : fmt::format(" ({} restarts; first refit dBIC {:+.3g})", c.restarts.size(),

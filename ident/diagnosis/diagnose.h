@@ -70,6 +70,18 @@ struct DiagnoseOptions {
   double restart_chi2 = 10.0;
   double restart_share = 0.5;
   int multistart_points = 3;              ///< multistart starts of a restarted candidate's effect parameters
+  /// Coarse to fine on long records: every candidate refit (restarts too) runs first on the leading
+  /// max(coarse_minimum, coarse_share x record) seconds of each estimation record, then is polished
+  /// on the whole records from that estimate (a handful of iterations instead of tens at the full
+  /// cost). Records shorter than twice that are fitted whole; coarse_share = 0 turns it off.
+  double coarse_share = 0.25;
+  double coarse_minimum = 2.0;            ///< [s]
+  /// The polish on the whole records first runs this many iterations; it goes on to convergence
+  /// only if the candidate then beats the current model (dBIC < -bic_threshold). A candidate that
+  /// does not, after a coarse fit and these iterations, is not made significant by crawling on (the
+  /// actuator's mount compliance without a compliant mount: 35 more iterations at 4 RK4 steps per
+  /// sample, ending at dBIC +4e3); its dBIC is then that of the stopped polish, an upper bound.
+  int polish_probe_iterations = 5;
   /// At the noise floor: validation mean square <= this [sigma^2]. Control baselines sit at 0.95
   /// sigma^2 (tests/diagnosis, both systems) and extended fits of found effects at 0.96-1.27 (the
   /// boom's flow effects highest: RK4 on sampled inputs); 1.5 keeps them at the floor, above the
@@ -127,6 +139,7 @@ struct ModelEvaluation {
   std::vector<SignalMetrics> validation;
   std::vector<Prediction> predictions; ///< validation
   double seconds = 0.0;                ///< fit wall time
+  std::string fit_cost;                ///< how the fit spent it: iterations, method, RK4 steps per sample
   std::vector<std::string> warnings;
   std::optional<ParameterSet> parameter_set;  ///< the fit's parameter file
 
@@ -170,6 +183,7 @@ struct CandidateResult {
   /// the effect stands in for other model error; not accepted. `reason` says which parameter.
   bool compensating = false;
   double first_delta_bic = 0.0;    ///< of the first refit (differs from delta_bic after restarts)
+  std::string fit_stage;           ///< the coarse stage of its (last) refit: dBIC there, polish capped or not
   std::vector<Restart> restarts;   ///< empty: the first refit converged
 };
 

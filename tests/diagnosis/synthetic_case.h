@@ -28,12 +28,13 @@ struct Noise {
   double sigma;
 };
 
-/// Experiment of system S (command u; other declared inputs held at `constants`, recorded exactly)
-/// from the reference integrator plus sensor noise.
+/// Experiment of system S (command `u` into the input `command`, u or theta_ref; other declared
+/// inputs held at `constants`, recorded exactly) from the reference integrator plus sensor noise.
 template <typename S>
 Experiment synthesize(const S& system, const std::vector<double>& params, const std::function<double(double)>& u,
                       double duration, double rate, const std::vector<Noise>& noise, std::uint64_t seed,
-                      const std::string& label, const std::map<std::string, double>& constants = {}) {
+                      const std::string& label, const std::map<std::string, double>& constants = {},
+                      const std::string& command = "u") {
   const std::size_t oversampling = 4;
   const std::size_t n = static_cast<std::size_t>(std::llround(duration * rate));
   std::vector<double> fine_t, fine_u;
@@ -46,7 +47,7 @@ Experiment synthesize(const S& system, const std::vector<double>& params, const 
   std::vector<std::vector<double>> columns;
   for (const auto& input : d.inputs) {
     names.push_back(input.name);
-    if (input.name == "u")
+    if (input.name == command)
       columns.push_back(fine_u);
     else if (constants.count(input.name) != 0)
       columns.push_back(std::vector<double>(fine_t.size(), constants.at(input.name)));
@@ -67,8 +68,8 @@ Experiment synthesize(const S& system, const std::vector<double>& params, const 
   for (std::size_t k = 0; k <= n; ++k) e.time.push_back(fine_t[k * oversampling]);
   e.sample_period = 1.0 / rate;
   Signal su;
-  su.name = "u";
-  su.si_unit = "1";
+  su.name = command;
+  su.si_unit = d.inputs[d.input_index(command)].unit;
   for (std::size_t k = 0; k <= n; ++k) su.values.push_back(fine_u[k * oversampling]);
   e.signals.push_back(su);
   for (const auto& [name, value] : constants) {
@@ -242,6 +243,44 @@ inline Case boom_case(const std::string& name, const std::vector<Effect>& hidden
                                           name + "/estimation", supply));
   c.setup.validation.push_back(synthesize(truth_system, p, validation_input(0.07 * input_scale, duration), duration, rate, noise,
                                           seed + 1, name + "/validation", supply));
+  for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"})
+    c.setup.parameters.push_back(free_parameter(flow, 0.0006667, 0.0003, 0.0015));
+  match_signals(noise, &c.setup);
+  return c;
+}
+
+/// Staircase reference of the closed-loop boom: from `theta0` [rad], a step of `steps[k]` [rad] every
+/// `period` s (the reference report's step tests), each edge a raised-cosine ramp `rise` s long.
+inline std::function<double(double)> staircase(double theta0, std::vector<double> steps, double period, double rise) {
+  return [=](double t) {
+    double theta = theta0;
+    for (std::size_t k = 0;; ++k) {
+      const double start = period * static_cast<double>(k + 1);
+      if (start > t) break;
+      theta += steps[k % steps.size()] * smooth_ramp(t - start, rise);
+    }
+    return theta;
+  };
+}
+
+/// A closed-loop boom case (P control on theta, staircase references around -50 deg; pS = 200 bar,
+/// pT = 2 bar): as boom_case, with theta_ref the input instead of u.
+inline Case boom_closed_loop_case(const std::string& name, const std::vector<Effect>& hidden,
+                                  const std::map<std::string, double>& truth, double duration, double rate,
+                                  std::uint64_t seed) {
+  Case c{name, hidden, truth, {}};
+  const std::vector<double> p = case_parameters(
+      BoomSystem::declaration(), {{"valve.nominal_flow_PA", 0.0007}, {"valve.nominal_flow_PB", 0.00064}}, truth);
+  const BoomSystem truth_system(effect_set(hidden), "closed_loop");
+  const std::map<std::string, double> supply{{"pS", 2.0e7}, {"pT", 2.0e5}};
+  const std::vector<Noise> noise{{"y", 2e-5}, {"pA", 5e3}, {"pB", 5e3}};
+  const double theta0 = -50.0 * M_PI / 180.0, deg = M_PI / 180.0;
+  c.setup.options.system = "boom";
+  c.setup.options.mode = "closed_loop";
+  c.setup.estimation.push_back(synthesize(truth_system, p, staircase(theta0, {8 * deg, -12 * deg, 4 * deg, 6 * deg, -6 * deg}, 1.5, 0.1),
+                                          duration, rate, noise, seed, name + "/estimation", supply, "theta_ref"));
+  c.setup.validation.push_back(synthesize(truth_system, p, staircase(theta0, {-5 * deg, 10 * deg, -3 * deg, -7 * deg}, 1.8, 0.15),
+                                          duration, rate, noise, seed + 1, name + "/validation", supply, "theta_ref"));
   for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"})
     c.setup.parameters.push_back(free_parameter(flow, 0.0006667, 0.0003, 0.0015));
   match_signals(noise, &c.setup);
