@@ -117,8 +117,11 @@ struct DirectionalValveTables {
   OpeningTable BT;  ///< rising, open for x > 0
 };
 
-/// The report's tables, rebuilt (see the comment in the implementation for every repaired entry).
-inline const DirectionalValveTables& report_opening_tables();
+/// The report's tables, rebuilt (see the comment in the implementation for every repaired entry),
+/// interpolated by `interpolation` (opening_table.h: the monotone cubic, or straight lines as the
+/// report's Simulink lookup tables).
+inline const DirectionalValveTables& report_opening_tables(
+    OpeningInterpolation interpolation = OpeningInterpolation::monotone_cubic);
 
 /// Structural switch: the null-leakage openings L_ij (effect "valve_null_leakage").
 struct DirectionalValveEffects {
@@ -187,7 +190,7 @@ DirectionalValveFlows<T> directional_valve_flows(const T& x, const T& p_S, const
 // Implementation
 // ----------------------------------------------------------------------------------------------
 
-inline const DirectionalValveTables& report_opening_tables() {
+inline const DirectionalValveTables& report_opening_tables(OpeningInterpolation interpolation) {
   // Rebuilt from the report's M-script (text extraction garbled the vectors; "equal breakpoint values"
   // are genuine flat parts of the tables, the leakage floor):
   //  PA: lookupopenPA = [5.86e-4 5.86e-4 5.86e-4 0.0329 0.1003 0.1600 0.6635] "1]" over
@@ -201,17 +204,21 @@ inline const DirectionalValveTables& report_opening_tables() {
   //      [-1 -0.5 0 0.2 0.4 0.5 0.8 1]: the missing 8th value is 1 (normalised by min(QB)).
   //  AT: lookupopenAT = [1 0.5189 0.1990 0.1118 0.0343 0.00115 0.00115] over 8 breakpoints
   //      [-1 -0.7 -0.5 -0.4 -0.2 0 0.5 1]: the missing 8th value is the leakage floor 0.00115.
-  static const DirectionalValveTables tables{
-      OpeningTable("PA", {-1.0, -0.5, 0.0, 0.2, 0.4, 0.5, 0.8, 1.0},
-                   {5.86e-4, 5.86e-4, 5.86e-4, 0.0329, 0.1003, 0.1600, 0.6635, 1.0}),
-      OpeningTable("PB", {-1.0, -0.7, -0.5, -0.4, -0.2, 0.0, 0.5, 1.0},
-                   {1.0, 0.4951, 0.1599, 0.0997, 0.0324, 5.86e-4, 5.86e-4, 5.86e-4}),
-      OpeningTable("AT", {-1.0, -0.7, -0.5, -0.4, -0.2, 0.0, 0.5, 1.0},
-                   {1.0, 0.5189, 0.1990, 0.1118, 0.0343, 0.00115, 0.00115, 0.00115}),
-      OpeningTable("BT", {-1.0, -0.5, 0.0, 0.2, 0.4, 0.5, 0.8, 1.0},
-                   {0.00115, 0.00115, 0.00115, 0.0347, 0.1102, 0.2088, 0.6821, 1.0}),
+  auto make = [](OpeningInterpolation i) {
+    return DirectionalValveTables{
+        OpeningTable("PA", {-1.0, -0.5, 0.0, 0.2, 0.4, 0.5, 0.8, 1.0},
+                     {5.86e-4, 5.86e-4, 5.86e-4, 0.0329, 0.1003, 0.1600, 0.6635, 1.0}, i),
+        OpeningTable("PB", {-1.0, -0.7, -0.5, -0.4, -0.2, 0.0, 0.5, 1.0},
+                     {1.0, 0.4951, 0.1599, 0.0997, 0.0324, 5.86e-4, 5.86e-4, 5.86e-4}, i),
+        OpeningTable("AT", {-1.0, -0.7, -0.5, -0.4, -0.2, 0.0, 0.5, 1.0},
+                     {1.0, 0.5189, 0.1990, 0.1118, 0.0343, 0.00115, 0.00115, 0.00115}, i),
+        OpeningTable("BT", {-1.0, -0.5, 0.0, 0.2, 0.4, 0.5, 0.8, 1.0},
+                     {0.00115, 0.00115, 0.00115, 0.0347, 0.1102, 0.2088, 0.6821, 1.0}, i),
+    };
   };
-  return tables;
+  static const DirectionalValveTables cubic = make(OpeningInterpolation::monotone_cubic);
+  static const DirectionalValveTables linear = make(OpeningInterpolation::linear);
+  return interpolation == OpeningInterpolation::linear ? linear : cubic;
 }
 
 template <typename T>

@@ -1,9 +1,11 @@
 #pragma once
 // Monotone look-up table "relative opening over spool position" of a proportional valve
-// (report §"Relative Opening", look-up tables lookupopenPA/PB/AT/BT over lookupspoolPA/...).
+// (report §"Relative Opening", look-up tables lookupopenPA/PB/AT/BT over lookupspoolPA/...), with
+// two interpolations between the points (OpeningInterpolation; a structural choice of the system
+// that uses the table, e.g. the boom's "opening_interpolation"):
 //
-// Interpolation: monotone piecewise-cubic Hermite (Fritsch–Carlson 1980, with the Fritsch–Butland
-// weighted-harmonic-mean tangents that MATLAB's pchip uses):
+// monotone_cubic (default): monotone piecewise-cubic Hermite (Fritsch–Carlson 1980, with the
+// Fritsch–Butland weighted-harmonic-mean tangents that MATLAB's pchip uses):
 //
 //   d_k = (y_{k+1} - y_k) / h_k,  h_k = x_{k+1} - x_k                       secants
 //   m_k = 0                                          if d_{k-1} d_k <= 0     (flat or extremum)
@@ -11,18 +13,32 @@
 //   m_0 = d_0,  m_{n-1} = d_{n-2}                                          end tangents
 //   y(x) = h00(t) y_k + h10(t) h_k m_k + h01(t) y_{k+1} + h11(t) h_k m_{k+1},  t = (x - x_k)/h_k
 //
-// Properties (tested): passes through every point; monotone between points (the harmonic mean keeps
-// 0 <= m_k <= 3 min(d_{k-1}, d_k), inside the Fritsch–Carlson region), so no overshoot below the
-// leakage floor or above 1; flat segments (equal breakpoint values) stay exactly flat; C^1 in x, so a
-// ceres::Jet spool position has a continuous derivative everywhere (only the second derivative jumps at
-// the knots). Outside [x_0, x_{n-1}] the table is extended linearly with the end tangent (C^1; values
-// there are not physical, the spool is limited to |x| <= 1 upstream).
+//   Properties (tested): passes through every point; monotone between points (the harmonic mean keeps
+//   0 <= m_k <= 3 min(d_{k-1}, d_k), inside the Fritsch–Carlson region), so no overshoot below the
+//   leakage floor or above 1; flat segments (equal breakpoint values) stay exactly flat; C^1 in x.
 //
-// Why not piecewise-linear (the report's Simulink default): its slope jumps at the knots, and a fit's
-// Gauss-Newton step across a knot then sees a Jacobian that changes abruptly (STYLE §6).
+// linear: straight lines between the points, as a Simulink 1-D Lookup Table interpolates by default
+// (the report's model), with the slope jump at every interior knot x_k regularised (STYLE §6) by a
+// quadratic blend over |x - x_k| <= w_k, w_k = kLinearBlendFraction · min(h_{k-1}, h_k):
 //
-// Branches are on the spool position (a state) only, to find the interval; value and slope agree at
-// every switch.
+//   y(x) = y_k + d_{k-1} s + (d_k - d_{k-1}) (s + w_k)^2 / (4 w_k),   s = x - x_k in [-w_k, w_k]
+//
+//   (the piecewise-linear curve averaged over a window of width 2 w_k). Value and slope join both
+//   lines at s = +-w_k; the slope moves linearly from d_{k-1} to d_k, so the curve is C^1 and stays
+//   monotone. Outside the blends (in particular at every interval midpoint) it IS the straight line;
+//   inside, it lies on the convex side of the corner by (d_k - d_{k-1}) w_k / 4 at most, reached at
+//   the knot itself: y(x_k) = y_k + (d_k - d_{k-1}) w_k / 4. For the report's tables (fraction 0.01)
+//   that is at most 2.7e-4 (PA at x = 0.5: d 0.60 -> 1.68 over w = 1e-3; 0.2 % of the opening there)
+//   and 8.4e-5 at the leakage corners x = 0 (14 % of the P paths' leakage 5.86e-4, 7 % of the T
+//   paths' 1.15e-3, only within |x| < 2e-3 of null). A flat segment stays exactly flat except within
+//   w_k of a corner with a sloped neighbour.
+//
+// Both: outside [x_0, x_{n-1}] the table is extended linearly with the end slope (Simulink's default
+// "linear" extrapolation; C^1; values there are not physical, the spool is limited to |x| <= 1
+// upstream). A ceres::Jet spool position has a continuous derivative everywhere.
+//
+// Branches are on the spool position (a state) only, to find the interval or blend; value and slope
+// agree at every switch.
 
 #include <cmath>
 #include <cstddef>
@@ -37,38 +53,75 @@ namespace hydroid {
 // Declarations
 // ----------------------------------------------------------------------------------------------
 
+/// How an opening table interpolates between its points (see the header comment).
+enum class OpeningInterpolation { monotone_cubic, linear };
+
+/// Half-width of the linear table's blend at a knot, as a share of the shorter neighbouring
+/// interval [-]: small enough that the value error (d_k - d_{k-1}) w_k / 4 stays below the report
+/// tables' leakage openings' scatter, large enough that the blend is a resolvable curve.
+inline constexpr double kLinearBlendFraction = 0.01;
+
+/// "monotone_cubic" / "linear" (the spelling configurations use).
+inline const char* opening_interpolation_name(OpeningInterpolation interpolation);
+/// The interpolation with this spelling; throws std::out_of_range naming the choices otherwise.
+inline OpeningInterpolation opening_interpolation_from_name(const std::string& name);
+
 class OpeningTable {
  public:
   OpeningTable() = default;
   /// spool: strictly increasing breakpoints [-] (normalised spool position); opening: values [-] at
   /// those points, monotone (non-decreasing or non-increasing), finite. Throws std::invalid_argument
   /// naming `name` and the offending index otherwise.
-  OpeningTable(std::string name, std::vector<double> spool, std::vector<double> opening);
+  OpeningTable(std::string name, std::vector<double> spool, std::vector<double> opening,
+               OpeningInterpolation interpolation = OpeningInterpolation::monotone_cubic);
 
   /// Smooth (C^1) monotone interpolation at spool position x (double or ceres::Jet).
   template <typename T>
   T operator()(const T& x) const;
 
   const std::string& name() const { return name_; }
+  OpeningInterpolation interpolation() const { return interpolation_; }
   const std::vector<double>& spool() const { return spool_; }
   const std::vector<double>& opening() const { return opening_; }
+  /// Slope at every point: the cubic's tangents m_k; for linear, the slope of the line leaving the
+  /// point (d_k; the last point: d_{n-2}).
   const std::vector<double>& tangents() const { return tangent_; }
+  /// linear: the blend half-width w_k at every point (0 at the two end points); cubic: all 0.
+  const std::vector<double>& blend_half_widths() const { return blend_; }
   double min_opening() const;
   double max_opening() const;
 
  private:
+  template <typename T>
+  T cubic(const T& x, std::size_t lo, std::size_t hi) const;
+  template <typename T>
+  T linear(const T& x, std::size_t lo, std::size_t hi) const;
+
   std::string name_;
+  OpeningInterpolation interpolation_ = OpeningInterpolation::monotone_cubic;
   std::vector<double> spool_;
   std::vector<double> opening_;
   std::vector<double> tangent_;
+  std::vector<double> blend_;
 };
 
 // ----------------------------------------------------------------------------------------------
 // Implementation
 // ----------------------------------------------------------------------------------------------
 
-inline OpeningTable::OpeningTable(std::string name, std::vector<double> spool, std::vector<double> opening)
-    : name_(std::move(name)), spool_(std::move(spool)), opening_(std::move(opening)) {
+inline const char* opening_interpolation_name(OpeningInterpolation interpolation) {
+  return interpolation == OpeningInterpolation::linear ? "linear" : "monotone_cubic";
+}
+
+inline OpeningInterpolation opening_interpolation_from_name(const std::string& name) {
+  if (name == "monotone_cubic") return OpeningInterpolation::monotone_cubic;
+  if (name == "linear") return OpeningInterpolation::linear;
+  throw std::out_of_range("unknown opening interpolation '" + name + "'; expected monotone_cubic or linear");
+}
+
+inline OpeningTable::OpeningTable(std::string name, std::vector<double> spool, std::vector<double> opening,
+                                  OpeningInterpolation interpolation)
+    : name_(std::move(name)), interpolation_(interpolation), spool_(std::move(spool)), opening_(std::move(opening)) {
   const std::size_t n = spool_.size();
   const std::string where = "opening table '" + name_ + "': ";
   if (n < 2) throw std::invalid_argument(where + "expected at least 2 breakpoints, got " + std::to_string(n));
@@ -101,10 +154,14 @@ inline OpeningTable::OpeningTable(std::string name, std::vector<double> spool, s
     d[k] = (opening_[k + 1] - opening_[k]) / h[k];
   }
   tangent_.assign(n, 0.0);
+  blend_.assign(n, 0.0);
   tangent_[0] = d[0];
   tangent_[n - 1] = d[n - 2];
   for (std::size_t k = 1; k + 1 < n; ++k) {
-    if (d[k - 1] * d[k] > 0.0) {
+    if (interpolation_ == OpeningInterpolation::linear) {
+      tangent_[k] = d[k];
+      blend_[k] = kLinearBlendFraction * (h[k - 1] < h[k] ? h[k - 1] : h[k]);
+    } else if (d[k - 1] * d[k] > 0.0) {
       tangent_[k] = 3.0 * (h[k - 1] + h[k]) / ((2.0 * h[k] + h[k - 1]) / d[k - 1] + (h[k] + 2.0 * h[k - 1]) / d[k]);
     }
   }
@@ -136,6 +193,11 @@ T OpeningTable::operator()(const T& x) const {
       lo = mid;
     }
   }
+  return interpolation_ == OpeningInterpolation::linear ? linear(x, lo, hi) : cubic(x, lo, hi);
+}
+
+template <typename T>
+T OpeningTable::cubic(const T& x, std::size_t lo, std::size_t hi) const {
   const double hk = spool_[hi] - spool_[lo];
   const T t = (x - T(spool_[lo])) / T(hk);
   const T t2 = t * t;
@@ -145,6 +207,22 @@ T OpeningTable::operator()(const T& x) const {
   const T h01 = T(-2.0) * t3 + T(3.0) * t2;
   const T h11 = t3 - t2;
   return h00 * T(opening_[lo]) + h10 * T(hk * tangent_[lo]) + h01 * T(opening_[hi]) + h11 * T(hk * tangent_[hi]);
+}
+
+template <typename T>
+T OpeningTable::linear(const T& x, std::size_t lo, std::size_t hi) const {
+  // spool_[lo] <= x < spool_[hi]: the line of interval lo, or the blend of the knot x is within
+  // w of (blends of neighbouring knots never overlap: w_lo + w_hi <= 0.02 h_lo).
+  // Blend at knot k: y_k + d_{k-1} s + (d_k - d_{k-1}) (s + w)^2 / (4 w), s = x - x_k.
+  auto blend = [&](std::size_t k) {
+    const double w = blend_[k], before = tangent_[k - 1], after = tangent_[k];
+    const T s = x - T(spool_[k]);
+    const T r = s + T(w);
+    return T(opening_[k]) + T(before) * s + T((after - before) / (4.0 * w)) * r * r;
+  };
+  if (blend_[lo] > 0.0 && x - T(spool_[lo]) < T(blend_[lo])) return blend(lo);
+  if (blend_[hi] > 0.0 && T(spool_[hi]) - x < T(blend_[hi])) return blend(hi);
+  return T(opening_[lo]) + T(tangent_[lo]) * (x - T(spool_[lo]));
 }
 
 }  // namespace hydroid
