@@ -1,13 +1,16 @@
 // hydroid simulate PARAMS.json --input IN.csv -o OUT.csv [--integrator rk4|rosenbrock] [--step H]
-//                  [--mode MODE] [--defaults] [--map COL=NAME] [--unit COL=UNIT] [--force]
+//                  [--mode MODE] [--structure OPTION=CHOICE] [--defaults] [--map COL=NAME]
+//                  [--unit COL=UNIT] [--force]
 // Runs the system named by the parameter file's "model" (ident/simulation/system_registry.h), with
-// the file's effects and parameters, on the input signals of IN (by standard name, SI), and writes
+// the file's effects, structure (e.g. "opening_interpolation", as the fit that wrote it had; a
+// --structure flag overrides) and parameters, on the input signals of IN (by standard name, SI), and writes
 // t plus every declared output of the system to OUT.csv (contract CSV, SI, ident/data/csv_writer.h)
 // and its sidecar OUT.json (description, rig, reference, SI units); neither is replaced without --force.
 // Bad input exits 2; a simulation that diverges exits 3 naming the time and the state.
 
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,6 +36,7 @@ struct SimulateArgs {
   std::string integrator = "rk4";
   double step = 0.0;
   std::string mode;
+  std::vector<std::string> structure;  ///< OPTION=CHOICE
   bool defaults = false;
   ColumnFlags columns;  ///< --map, --unit
   bool force = false;
@@ -47,6 +51,11 @@ std::string systems_help() {
     text += "  " + entry->name + ": " + entry->summary + "\n    modes: " + d.mode_names() +
             "\n    inputs: " + d.input_names() + "\n    outputs: " + d.output_names() +
             "\n    effects: " + d.effect_names() + "\n";
+    for (const StructureOption& o : d.structure) {
+      std::string choices;
+      for (const auto& c : o.choices) choices += (choices.empty() ? "" : " | ") + c;
+      text += "    structure " + o.name + ": " + choices + " (" + o.description + ")\n";
+    }
   }
   return text;
 }
@@ -68,6 +77,9 @@ std::function<int()> setup(CLI::App& app) {
                  "(RK4 is stable for |lambda| h <= 2.6), rounded down to a divisor of the sample period")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--mode", args->mode, "operating mode of the system (default: its first mode; see list below)");
+  app.add_option("--structure", args->structure,
+                 "structure option of the system as OPTION=CHOICE (e.g. opening_interpolation=linear), over the "
+                 "parameter file's \"structure\"; repeatable");
   app.add_flag("--defaults", args->defaults,
                "take the parameter table's default for parameters the file does not give (else an error)");
   args->columns.add_to(app, "input file");
@@ -79,7 +91,9 @@ std::function<int()> setup(CLI::App& app) {
     const std::string sidecar_path = std::filesystem::path(args->output).replace_extension(".json").string();
     check_may_write(sidecar_path, args->force);
     const ParameterSet set = read_parameter_set(args->params);
-    const std::unique_ptr<SimulatedSystem> system = system_for(set, args->mode);
+    std::map<std::string, std::string> structure;
+    for (const auto& text : args->structure) parse_assignment("--structure", text, structure);
+    const std::unique_ptr<SimulatedSystem> system = system_for(set, args->mode, structure);
     const std::vector<double> params = flat_parameters(system->declaration(), set, args->defaults);
 
     const Experiment input = load_experiment(args->input, args->columns.load_options());
@@ -98,6 +112,10 @@ std::function<int()> setup(CLI::App& app) {
                           std::string on;
                           for (const auto& e : system->effects().names()) on += (on.empty() ? "" : " ") + e;
                           return on.empty() ? std::string("none") : on;
+                        }() + [&] {
+                          std::string chosen;
+                          for (const auto& [option, choice] : system->structure()) chosen += ", " + option + " " + choice;
+                          return chosen;
                         }() + ")"};
     // The sidecar (data contract): what made the file, and the SI unit of every column.
     nlohmann::json sidecar;

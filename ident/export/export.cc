@@ -60,6 +60,16 @@ std::string one_line(const std::string& text) {
   return out;
 }
 
+/// A MATLAB character-array literal's content: one line, quotes doubled.
+std::string matlab_text(const std::string& text) {
+  std::string out;
+  for (const char c : one_line(text)) {
+    if (c == '\'') out += '\'';
+    out += c;
+  }
+  return out;
+}
+
 std::string g17(double x) {
   char buffer[40];
   std::snprintf(buffer, sizeof buffer, "%.17g", x);
@@ -195,6 +205,7 @@ std::string export_matlab(const ParameterSet& set) {
   // Top-level struct names: `effects`, then components in order of first appearance.
   UniqueNames structs(kMatlabMaxIdentifier);
   const std::string effects_struct = set.effects.empty() ? std::string() : structs.take("effects");
+  const std::string structure_struct = set.structure.empty() ? std::string() : structs.take("structure");
   std::vector<std::string> components;  // raw component names ("" = the model itself), in order
   for (const auto& p : set.parameters) {
     const std::string c = split_name(p.name).component;
@@ -210,6 +221,16 @@ std::string export_matlab(const ParameterSet& set) {
       const std::string field = fields.take(matlab_identifier(name));
       out += effects_struct + "." + field + " = " + (on ? "true" : "false") + ";";
       if (field != name) out += "  % effect '" + one_line(name) + "'";
+      out += "\n";
+    }
+  }
+  if (!set.structure.empty()) {
+    out += "\n% structure (choices of the model's form)\n";
+    UniqueNames fields(kMatlabMaxIdentifier);
+    for (const auto& [name, choice] : set.structure) {
+      const std::string field = fields.take(matlab_identifier(name));
+      out += structure_struct + "." + field + " = '" + matlab_text(choice) + "';";
+      if (field != name) out += "  % structure option '" + one_line(name) + "'";
       out += "\n";
     }
   }
@@ -248,6 +269,13 @@ std::string export_modelica(const ParameterSet& set) {
     for (const auto& [name, on] : set.effects) {
       out += "  parameter Boolean " + names.take(modelica_identifier(name)) + " = " + (on ? "true" : "false") +
              " \"effect " + modelica_string(name) + "\";\n";
+    }
+  }
+  if (!set.structure.empty()) {
+    out += "  // structure (choices of the model's form)\n";
+    for (const auto& [name, choice] : set.structure) {
+      out += "  parameter String " + names.take(modelica_identifier(name)) + " = \"" + modelica_string(choice) +
+             "\" \"structure option " + modelica_string(name) + "\";\n";
     }
   }
   std::string current_component = "\x01";  // no component yet

@@ -7,9 +7,11 @@
 // itself. Only the first dot separates the component; further dots become '_' in the field.
 //   MATLAB:   valve.natural_frequency = 40.5;   the model's own parameters go to a struct named
 //             after the model (payload_mass of model "boom" -> boom.payload_mass); effects to the
-//             struct `effects`.
+//             struct `effects`, structure options (opening_interpolation, ...) to the struct
+//             `structure` as character arrays ('linear').
 //   Modelica: parameter Real valve_natural_frequency(unit="rad/s") = 40.5 "...";   the model's own
-//             parameters keep their name; effects are parameter Boolean.
+//             parameters keep their name; effects are parameter Boolean, structure options
+//             parameter String.
 // Characters a target language does not allow in an identifier become '_', a leading digit or
 // underscore gets a letter prefix, keywords get a trailing '_'; if two names then collide the later
 // one gets "_2", "_3", ...; the comment (MATLAB) or description (Modelica) keeps the original name.

@@ -723,6 +723,7 @@ ParameterSet to_parameter_set(const FitJob& job, const FitResult& result) {
     set.parameters.push_back(out);
   }
   set.effects = job.model->effects();
+  set.structure = job.model->structure();
   set.hydroid_version = HYDROID_VERSION;
   set.created = iso_now();
   for (const auto* list : {&job.estimation, &job.validation})

@@ -93,6 +93,9 @@ class FitModel {
   virtual std::vector<std::string> profiled_parameters() const { return {}; }
   /// Effect switches to record in the parameter file.
   virtual std::map<std::string, bool> effects() const { return {}; }
+  /// Structure options of the model with their choices, for the parameter file's "structure"
+  /// (whole-system fits: the system's declared options; others: none).
+  virtual std::map<std::string, std::string> structure() const { return {}; }
   /// Quantities computed from the estimate that the parameter file should carry as fixed entries
   /// (e.g. an opening table's values from its log-increments): name, value, unit, description.
   struct Derived {

@@ -1,5 +1,6 @@
 #include "ident/generate/generate_spec.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -256,10 +257,18 @@ GenerateSpec parse_generate_spec(const std::string& text, const std::string& pat
   const SpecReader r(text, path);
   r.check_duplicates();
   r.require_object(j, "", "generate spec");
-  r.check_keys(j, "",
-               {"name", "description", "system", "mode", "parameters", "effects", "duration", "sample_rate", "seed",
-                "inputs", "hold", "sensors", "outputs", "simulation"},
-               "generate spec");
+  // Top-level keys: the spec's own, and the structure options of the registered systems (checked
+  // against the spec's system in generate_dataset).
+  std::vector<std::string> keys = {"name",   "description", "system", "mode",    "parameters",
+                                   "effects", "duration",   "sample_rate", "seed", "inputs",
+                                   "hold",    "sensors",    "outputs", "simulation"};
+  std::vector<std::string> structure_keys;
+  for (const SystemEntry* entry : registered_systems())
+    for (const StructureOption& o : entry->declaration().structure)
+      if (std::find(structure_keys.begin(), structure_keys.end(), o.name) == structure_keys.end())
+        structure_keys.push_back(o.name);
+  keys.insert(keys.end(), structure_keys.begin(), structure_keys.end());
+  r.check_keys(j, "", keys, "generate spec");
 
   GenerateSpec spec;
   spec.path = path;
@@ -272,6 +281,11 @@ GenerateSpec parse_generate_spec(const std::string& text, const std::string& pat
   }
   spec.description = r.string(j, "", "description", "generate spec", std::string());
   spec.mode = r.string(j, "", "mode", "generate spec", std::string());
+  for (const std::string& option : structure_keys) {
+    if (!j.contains(option)) continue;
+    spec.structure[option] = r.string(j, "", option, "generate spec");
+    spec.structure_locations[option] = r.at("/" + option);
+  }
   spec.duration = r.number(j, "", "duration", "generate spec");
   if (!(spec.duration > 0.0)) r.fail("/duration", "generate spec: duration must be > 0 s");
   spec.sample_rate = r.number(j, "", "sample_rate", "generate spec");
@@ -416,9 +430,18 @@ GeneratedDataset generate_dataset(const GenerateSpec& spec) {
   const SourceLocation effects_at =
       spec.effects_given ? spec.effects_location : SourceLocation{spec.parameters.source_path, 0, 0};
   const EffectSet effects = effects_from(d, spec.effects_given ? spec.effects : spec.parameters.effects, effects_at);
+  // Structure: the parameter file's, the spec's keys over it.
+  StructureChoices structure = spec.parameters.structure;
+  for (const auto& [option, choice] : spec.structure) {
+    if (const std::string bad = d.structure_problem({{option, choice}}); !bad.empty())
+      throw InputError(spec.structure_locations.at(option), "generate spec: " + bad);
+    structure[option] = choice;
+  }
+  if (const std::string bad = d.structure_problem(structure); !bad.empty())
+    throw InputError({spec.parameters.source_path, 0, 0}, bad);
   std::unique_ptr<SimulatedSystem> system;
   try {
-    system = entry.create(effects, spec.mode);
+    system = entry.create(effects, spec.mode, structure);
   } catch (const InputError& e) {
     throw InputError(spec.mode_location, e.what());
   }
@@ -595,6 +618,7 @@ GeneratedDataset generate_dataset(const GenerateSpec& spec) {
   truth.created.clear();  // byte-identical output for the same spec and seed
   for (std::size_t i = 0; i < d.parameters.size(); ++i) truth.set(d.parameters[i].name, params[i], d.parameters[i].unit);
   for (const EffectInfo& info : d.effects) truth.effects[effect_name(info.effect)] = effects.has(info.effect);
+  truth.structure = system->structure();
   truth.datasets.push_back({spec.name + ".csv", sha256_hex(out.csv_text)});
   nlohmann::json generated;
   generated["spec"] = spec.path;

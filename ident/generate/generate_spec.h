@@ -7,6 +7,9 @@
 //    "description": "...",                 optional
 //    "system": "boom",                     required unless "parameters" is a file (then its model)
 //    "mode": "open_loop",                  optional, the system's default mode otherwise
+//    "opening_interpolation": "linear",    optional: a structure option of the system (its
+//                                          declaration's "structure"; the boom's: monotone_cubic
+//                                          (default) or linear); over a parameter file's "structure"
 //    "parameters": "boom_truth.json"       a parameter file (relative to SPEC's folder) ...
 //              | {"valve.natural_frequency": 40.0, ...},   ... or SI values over the table defaults
 //    "effects": {"coulomb_friction": true},    optional; replaces a parameter file's effects
@@ -59,6 +62,8 @@ struct GenerateSpec {
   std::string mode;                ///< "" = default
   SourceLocation system_location;  ///< of "system" (or of "parameters" when the file names it)
   SourceLocation mode_location;
+  StructureChoices structure;      ///< structure option keys of the spec (over the parameter file's)
+  std::map<std::string, SourceLocation> structure_locations;
   ParameterSet parameters;         ///< from the file or inline (inline: model = system, locations in the spec)
   std::string parameter_file;      ///< path as resolved, "" if inline
   bool effects_given = false;      ///< spec "effects" present (replaces the parameter file's)

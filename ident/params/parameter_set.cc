@@ -24,8 +24,8 @@ namespace {
 using ojson = nlohmann::ordered_json;
 
 const std::vector<std::string> kTopLevelKeys = {
-    "hydroid_parameter_file", "model",    "hydroid_version",   "created",     "effects",    "parameters",
-    "datasets",               "fit_configuration", "fit_quality", "correlation"};
+    "hydroid_parameter_file", "model",    "hydroid_version",   "created",     "effects",    "structure",
+    "parameters",             "datasets", "fit_configuration", "fit_quality", "correlation"};
 const std::vector<std::string> kParameterKeys = {"value", "unit", "free", "standard_error", "lower", "upper",
                                                  "description"};
 const std::vector<std::string> kDatasetKeys = {"path", "sha256"};
@@ -97,6 +97,7 @@ class Reader {
     }
     if (j.contains("created")) set.created = string_at(j.at("created"), "/created", "", "created");
     if (j.contains("effects")) set.effects = effects(j.at("effects"));
+    if (j.contains("structure")) set.structure = structure(j.at("structure"));
     if (!j.contains("parameters")) fail("", "missing \"parameters\" (an object: {\"name\": {\"value\": ..., \"unit\": ...}})");
     set.parameters = parameters(j.at("parameters"));
     if (j.contains("datasets")) set.datasets = datasets(j.at("datasets"));
@@ -193,6 +194,24 @@ class Reader {
         fail(pointer, "effect '" + item.key() + "': expected true or false, found " + item.value().type_name());
       }
       out[item.key()] = item.value().get<bool>();
+    }
+    return out;
+  }
+
+  std::map<std::string, std::string> structure(const ojson& e) const {
+    if (!e.is_object()) {
+      fail("/structure", "expected an object {\"option\": \"choice\", ...} for \"structure\", found " +
+                             std::string(e.type_name()));
+    }
+    std::map<std::string, std::string> out;
+    for (const auto& item : e.items()) {
+      const std::string pointer = json_pointer_append("/structure", item.key());
+      if (item.key().empty()) fail_at_key(pointer, "empty structure option name");
+      if (!item.value().is_string()) {
+        fail(pointer, "structure option '" + item.key() + "': expected a string (the choice), found " +
+                          item.value().type_name());
+      }
+      out[item.key()] = item.value().get<std::string>();
     }
     return out;
   }
@@ -402,6 +421,10 @@ nlohmann::ordered_json to_json(const ParameterSet& set) {
   if (!set.created.empty()) j["created"] = set.created;
   j["effects"] = ojson::object();
   for (const auto& [name, on] : set.effects) j["effects"][name] = on;
+  if (!set.structure.empty()) {
+    j["structure"] = ojson::object();
+    for (const auto& [name, choice] : set.structure) j["structure"][name] = choice;
+  }
   j["parameters"] = ojson::object();
   for (const auto& p : set.parameters) {
     ojson e;

@@ -8,6 +8,9 @@
 //    "model": "boom",                              required, non-empty
 //    "hydroid_version": "0.1.0", "created": "2026-12-12T21:00:00Z",   optional strings
 //    "effects": {"coulomb_friction": true, ...},   optional, booleans
+//    "structure": {"opening_interpolation": "linear"},   optional, strings: the system's structure
+//                                                  options (models/system/declaration.h), written by
+//                                                  fits with every declared option's choice
 //    "parameters": {                               required; an object whose member order IS the
 //      "valve.natural_frequency":                  parameter order (kept on read and write)
 //        {"value": 40.5, "unit": "rad/s",          required: finite number (SI), SI unit string
@@ -61,6 +64,7 @@ struct ParameterSet {
   std::string model;                      ///< system or component fitted: "boom", "actuator", "friction", ...
   std::vector<Parameter> parameters;
   std::map<std::string, bool> effects;    ///< effect switches (transport_delay, coulomb_friction, ...)
+  std::map<std::string, std::string> structure;  ///< structure option -> choice (opening_interpolation, ...)
 
   // Provenance and quality.
   std::string hydroid_version;

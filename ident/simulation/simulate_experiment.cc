@@ -72,12 +72,15 @@ InputTable input_table_from(const SystemDeclaration& declaration, const ModeInfo
   return table;
 }
 
-std::unique_ptr<SimulatedSystem> system_for(const ParameterSet& set, const std::string& mode) {
+std::unique_ptr<SimulatedSystem> system_for(const ParameterSet& set, const std::string& mode,
+                                            const StructureChoices& structure) {
   const SourceLocation file{set.source_path, 0, 0};
   const SystemEntry& entry = require_system(set.model, file);
   const EffectSet effects = effects_from(entry.declaration(), set.effects, file);
+  StructureChoices chosen = set.structure;
+  for (const auto& [option, choice] : structure) chosen[option] = choice;
   try {
-    return entry.create(effects, mode);
+    return entry.create(effects, mode, chosen);
   } catch (const InputError& e) {
     throw InputError(file, e.what());
   }

@@ -33,8 +33,11 @@ EffectSet effects_from(const SystemDeclaration& declaration, const std::map<std:
 /// the system when a needed signal is absent.
 InputTable input_table_from(const SystemDeclaration& declaration, const ModeInfo& mode, const Experiment& experiment);
 
-/// The system a parameter set names, built with its effects and `mode` ("" = default).
-std::unique_ptr<SimulatedSystem> system_for(const ParameterSet& set, const std::string& mode);
+/// The system a parameter set names, built with its effects, `mode` ("" = default) and its
+/// "structure" with `structure`'s choices over it. InputError naming the file for an unknown system,
+/// effect, mode or structure option / choice.
+std::unique_ptr<SimulatedSystem> system_for(const ParameterSet& set, const std::string& mode,
+                                            const StructureChoices& structure = {});
 
 struct SimulationResult {
   Experiment experiment;     ///< time of the input experiment; one signal per declared output (SI)

@@ -18,12 +18,14 @@ namespace hydroid {
 template <typename S>
 class SystemAdapter final : public SimulatedSystem {
  public:
-  /// Throws InputError for an effect S does not support or a mode it does not have.
-  SystemAdapter(const EffectSet& effects, const std::string& mode);
+  /// Throws InputError for an effect S does not support, a mode or a structure option / choice it
+  /// does not have.
+  SystemAdapter(const EffectSet& effects, const std::string& mode, const StructureChoices& structure = {});
 
   const SystemDeclaration& declaration() const override { return S::declaration(); }
   const EffectSet& effects() const override { return effects_; }
   const ModeInfo& mode() const override { return mode_; }
+  const StructureChoices& structure() const override { return structure_; }
   const S& system() const { return system_; }
 
   SimulationReport simulate(const double* params, const InputTable& inputs, const std::vector<double>& times,
@@ -35,9 +37,10 @@ class SystemAdapter final : public SimulatedSystem {
   }
 
  private:
-  static ModeInfo checked_mode(const EffectSet& effects, const std::string& mode);
+  static ModeInfo checked_mode(const EffectSet& effects, const std::string& mode, const StructureChoices& structure);
   EffectSet effects_;
   ModeInfo mode_;
+  StructureChoices structure_;
   S system_;
 };
 
@@ -49,8 +52,9 @@ bool register_system_type(const std::string& summary) {
   entry.name = S::declaration().name;
   entry.summary = summary;
   entry.declaration = &S::declaration;
-  entry.create = [](const EffectSet& effects, const std::string& mode) -> std::unique_ptr<SimulatedSystem> {
-    return std::make_unique<SystemAdapter<S>>(effects, mode);
+  entry.create = [](const EffectSet& effects, const std::string& mode,
+                    const StructureChoices& structure) -> std::unique_ptr<SimulatedSystem> {
+    return std::make_unique<SystemAdapter<S>>(effects, mode, structure);
   };
   return register_system(std::move(entry));
 }
@@ -60,10 +64,12 @@ bool register_system_type(const std::string& summary) {
 // ---------------------------------------------------------------------------------------------
 
 template <typename S>
-ModeInfo SystemAdapter<S>::checked_mode(const EffectSet& effects, const std::string& mode) {
+ModeInfo SystemAdapter<S>::checked_mode(const EffectSet& effects, const std::string& mode,
+                                        const StructureChoices& structure) {
   const SystemDeclaration& d = S::declaration();
   const std::string unsupported = effects.unsupported_by(d);
   if (!unsupported.empty()) throw InputError(unsupported);
+  if (const std::string bad = d.structure_problem(structure); !bad.empty()) throw InputError(bad);
   try {
     return d.mode(mode);
   } catch (const std::out_of_range& e) {
@@ -72,8 +78,11 @@ ModeInfo SystemAdapter<S>::checked_mode(const EffectSet& effects, const std::str
 }
 
 template <typename S>
-SystemAdapter<S>::SystemAdapter(const EffectSet& effects, const std::string& mode)
-    : effects_(effects), mode_(checked_mode(effects, mode)), system_(make_system<S>(effects, mode)) {}
+SystemAdapter<S>::SystemAdapter(const EffectSet& effects, const std::string& mode, const StructureChoices& structure)
+    : effects_(effects),
+      mode_(checked_mode(effects, mode, structure)),
+      structure_(S::declaration().resolved_structure(structure)),
+      system_(make_system<S>(effects, mode, structure)) {}
 
 template <typename S>
 SimulationReport SystemAdapter<S>::simulate(const double* params, const InputTable& inputs,

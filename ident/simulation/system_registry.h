@@ -58,13 +58,15 @@ struct SimulationReport {
   std::complex<double> fastest_eigenvalue;  ///< when automatic [1/s]
 };
 
-/// One system with its effects and mode fixed, simulatable with double parameters.
+/// One system with its effects, mode and structure fixed, simulatable with double parameters.
 class SimulatedSystem {
  public:
   virtual ~SimulatedSystem() = default;
   virtual const SystemDeclaration& declaration() const = 0;
   virtual const EffectSet& effects() const = 0;
   virtual const ModeInfo& mode() const = 0;
+  /// Every declared structure option with its choice (defaults filled in).
+  virtual const StructureChoices& structure() const = 0;
 
   /// Simulates at `times` (outputs written there). params: declaration().parameters.size() values.
   /// initial_state: optional, else the system's consistent initial state at times.front().
@@ -81,8 +83,11 @@ struct SystemEntry {
   std::string name;                               ///< = declaration().name
   std::string summary;                            ///< one line for --help
   const SystemDeclaration& (*declaration)() = nullptr;
-  /// Builds the system; `mode` "" = default. Throws InputError for an unsupported effect or mode.
-  std::function<std::unique_ptr<SimulatedSystem>(const EffectSet& effects, const std::string& mode)> create;
+  /// Builds the system; `mode` "" = default, `structure` options not named = their defaults. Throws
+  /// InputError for an unsupported effect, mode or structure option / choice.
+  std::function<std::unique_ptr<SimulatedSystem>(const EffectSet& effects, const std::string& mode,
+                                                 const StructureChoices& structure)>
+      create;
 };
 
 /// Adds a system (normally through HYDROID_REGISTER_SYSTEM). A second entry with the same name is a

@@ -21,6 +21,7 @@
 #include <bitset>
 #include <cstddef>
 #include <initializer_list>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -93,6 +94,18 @@ struct ModeInfo {
   std::string description;
 };
 
+/// A structural choice of a system other than its mode, fixed at construction like the effects
+/// (e.g. the boom's "opening_interpolation": "monotone_cubic" | "linear"). Its name is the key
+/// configurations, generate specs and parameter files ("structure") use.
+struct StructureOption {
+  std::string name;                  ///< e.g. "opening_interpolation"
+  std::vector<std::string> choices;  ///< the first is the default
+  std::string description;           ///< one line
+};
+
+/// Chosen structure options: option name -> choice; an option not named takes its default.
+using StructureChoices = std::map<std::string, std::string>;
+
 struct SystemDeclaration {
   std::string name;          ///< registry name: "boom", "actuator", "table"
   std::string description;   ///< one line
@@ -102,6 +115,7 @@ struct SystemDeclaration {
   std::vector<ParameterInfo> parameters;  ///< the flat parameter array's order
   std::vector<EffectInfo> effects;        ///< supported effects
   std::vector<ModeInfo> modes;            ///< empty = one mode reading every input; else the first is the default
+  std::vector<StructureOption> structure; ///< structural options (empty = none)
 
   // Index lookups: throw std::out_of_range("system 'boom' has no state 'pX'; known states: pA, pB, ...").
   std::size_t state_index(const std::string& name) const;
@@ -119,6 +133,17 @@ struct SystemDeclaration {
   /// The mode's entry; "" = the default mode. Throws std::out_of_range listing the known modes.
   /// For a system without modes, returns a synthesised mode "default" reading every input.
   ModeInfo mode(const std::string& name) const;
+
+  /// The option's entry, or nullptr.
+  const StructureOption* structure_option(const std::string& name) const;
+  /// The choice `choices` makes for option `name` (its default when not named). Throws
+  /// std::out_of_range for an undeclared option or a choice it does not offer (callers check user
+  /// input first: structure_problem).
+  std::string structure_choice(const StructureChoices& choices, const std::string& name) const;
+  /// Every declared option with its choice (defaults filled in): what a parameter file records.
+  StructureChoices resolved_structure(const StructureChoices& choices) const;
+  /// "" when every named option is declared and offers the named choice; else the first problem.
+  std::string structure_problem(const StructureChoices& choices) const;
 
   /// Comma-separated names, for messages: "pA, pB, y, v".
   std::string state_names() const;
@@ -297,6 +322,48 @@ inline ModeInfo SystemDeclaration::mode(const std::string& wanted) const {
   throw std::out_of_range("system '" + name + "' has no mode '" + wanted + "'; known modes: " + mode_names());
 }
 
+inline const StructureOption* SystemDeclaration::structure_option(const std::string& wanted) const {
+  for (const auto& o : structure) {
+    if (o.name == wanted) return &o;
+  }
+  return nullptr;
+}
+
+inline std::string SystemDeclaration::structure_problem(const StructureChoices& choices) const {
+  for (const auto& [option, choice] : choices) {
+    const StructureOption* o = structure_option(option);
+    if (o == nullptr) {
+      std::string known;
+      for (const auto& d : structure) known += (known.empty() ? "" : ", ") + d.name;
+      return "system '" + name + "' has no structure option '" + option + "'; its options: " +
+             (known.empty() ? std::string("(none)") : known);
+    }
+    bool offered = false;
+    std::string list;
+    for (const auto& c : o->choices) {
+      offered = offered || c == choice;
+      list += (list.empty() ? "" : ", ") + c;
+    }
+    if (!offered) return "system '" + name + "': " + option + " '" + choice + "' is not one of: " + list;
+  }
+  return "";
+}
+
+inline std::string SystemDeclaration::structure_choice(const StructureChoices& choices, const std::string& option) const {
+  const StructureOption* o = structure_option(option);
+  if (o == nullptr) throw std::out_of_range("system '" + name + "' has no structure option '" + option + "'");
+  const auto it = choices.find(option);
+  if (it == choices.end()) return o->choices.front();
+  if (const std::string bad = structure_problem({*it}); !bad.empty()) throw std::out_of_range(bad);
+  return it->second;
+}
+
+inline StructureChoices SystemDeclaration::resolved_structure(const StructureChoices& choices) const {
+  StructureChoices out;
+  for (const auto& o : structure) out[o.name] = structure_choice(choices, o.name);
+  return out;
+}
+
 inline std::string SystemDeclaration::Validate() const {
   auto duplicate = [](const auto& rows, auto get) -> std::string {
     for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -336,6 +403,11 @@ inline std::string SystemDeclaration::Validate() const {
     for (const auto& in : m.inputs) {
       if (!find_input(in)) return prefix + "mode " + m.name + " reads undeclared input " + in;
     }
+  }
+  if (auto d = duplicate(structure, [](const StructureOption& o) { return o.name; }); !d.empty())
+    return prefix + "duplicate structure option " + d;
+  for (const auto& o : structure) {
+    if (o.choices.empty()) return prefix + "structure option " + o.name + " offers no choice";
   }
   return "";
 }

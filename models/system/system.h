@@ -9,6 +9,9 @@
 //                                                           // effects, modes -- all by name
 //   S(const EffectSet& effects);                            // effects fixed at construction
 //   S(const EffectSet& effects, const std::string& mode);   // optional: systems with modes ("" = default)
+//   S(const EffectSet& effects, const std::string& mode, const StructureChoices& structure);
+//                                                           // optional: systems with structure options
+//                                                           // (declaration().structure; absent = default)
 //
 //   template <typename T>
 //   void derivatives(T t, const T* state, const T* params, const InputSource<T>& inputs, T* state_dot) const;
@@ -166,13 +169,19 @@ constexpr bool check_system() {
   return true;
 }
 
-/// Constructs S from effects and mode, whichever constructor it has (mode must be "" or "default"
-/// for a system without a mode constructor; the caller checks modes against the declaration).
+/// Constructs S from effects, mode and structure choices, whichever constructor it has (mode must be
+/// "" or "default" for a system without a mode constructor, `structure` empty for one without a
+/// structure constructor; the caller checks both against the declaration, whose `structure` lists
+/// what the system's constructor reads).
 template <typename S>
-S make_system(const EffectSet& effects, const std::string& mode) {
-  if constexpr (std::is_constructible_v<S, const EffectSet&, const std::string&>) {
+S make_system(const EffectSet& effects, const std::string& mode, const StructureChoices& structure = {}) {
+  if constexpr (std::is_constructible_v<S, const EffectSet&, const std::string&, const StructureChoices&>) {
+    return S(effects, mode, structure);
+  } else if constexpr (std::is_constructible_v<S, const EffectSet&, const std::string&>) {
+    (void)structure;
     return S(effects, mode);
   } else {
+    (void)structure;
     return S(effects);
   }
 }

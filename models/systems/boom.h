@@ -14,7 +14,9 @@
 //   valve dynamics   models/valve/valve_dynamics.h  (report values: D = 0.03 s, wn = 40.5 rad/s,
 //                    zeta = 0.989; slew limit and spool end stops off: the report's valve has a
 //                    command saturation, a delay and a linear 2nd-order lag, Fig. 2)
-//   valve            models/valve/directional_valve.h (opening tables, null leakage, 4 orifices)
+//   valve            models/valve/directional_valve.h (opening tables, null leakage, 4 orifices;
+//                    structure option "opening_interpolation": "monotone_cubic" (default) or
+//                    "linear", the report Simulink model's lookup tables, models/valve/opening_table.h)
 //   hoses            models/hose/hose.h             (volume + orifice per line; parameters only, lumped
 //                                                   as described under pressure_losses)
 //   cylinder         models/cylinder/differential_cylinder.h (chambers, leakage, end stops)
@@ -115,9 +117,12 @@ class BoomSystem {
 
   static const SystemDeclaration& declaration();
 
-  explicit BoomSystem(const EffectSet& effects, const std::string& mode = "");
+  /// `structure`: {"opening_interpolation": "monotone_cubic" (default) | "linear"} (see the header
+  /// comment); an undeclared option or choice is std::out_of_range (ident checks user input first).
+  explicit BoomSystem(const EffectSet& effects, const std::string& mode = "", const StructureChoices& structure = {});
 
   bool closed_loop() const { return closed_loop_; }
+  const DirectionalValveTables& opening_tables() const { return *tables_; }
   const EffectSet& effects() const { return effects_; }
 
   template <typename T>
@@ -175,6 +180,7 @@ class BoomSystem {
   ValveDynamicsEffects valve_dynamics_effects_{false, false};
   DirectionalValveEffects valve_effects_;
   DifferentialCylinderEffects cylinder_effects_;
+  const DirectionalValveTables* tables_ = &report_opening_tables();
 };
 
 // ----------------------------------------------------------------------------------------------
@@ -284,6 +290,10 @@ inline const SystemDeclaration& BoomSystem::declaration() {
     };
     d.modes = {{"open_loop", {"u", "pS", "pT"}, "valve command u given"},
                {"closed_loop", {"theta_ref", "pS", "pT"}, "P controller on theta, theta_ref given"}};
+    d.structure = {{"opening_interpolation",
+                    {"monotone_cubic", "linear"},
+                    "valve opening tables between their points: monotone cubic (pchip), or straight lines as a "
+                    "Simulink 1-D lookup table (models/valve/opening_table.h)"}};
     return d;
   }();
   return d;
@@ -315,8 +325,11 @@ inline const boom_detail::ParameterIndex& boom_detail::parameter_index() {
   return ix;
 }
 
-inline BoomSystem::BoomSystem(const EffectSet& effects, const std::string& mode)
-    : effects_(effects), closed_loop_(declaration().mode(mode).name == "closed_loop") {
+inline BoomSystem::BoomSystem(const EffectSet& effects, const std::string& mode, const StructureChoices& structure)
+    : effects_(effects),
+      closed_loop_(declaration().mode(mode).name == "closed_loop"),
+      tables_(&report_opening_tables(
+          opening_interpolation_from_name(declaration().structure_choice(structure, "opening_interpolation")))) {
   valve_effects_.null_leakage = effects.has(Effect::valve_null_leakage);
   cylinder_effects_.internal_leakage = effects.has(Effect::internal_leakage);
 }
@@ -400,7 +413,7 @@ BoomSystem::Evaluation<T> BoomSystem::evaluate(const Components<T>& c, const T* 
   }
   if (effects_.has(Effect::supply_pressure_drop)) lines.P = c.supply_coefficient;
   const DirectionalValveFlows<T> f =
-      directional_valve_flows(spool, p_S, p_T, s[kPA], s[kPB], c.valve, lines, report_opening_tables(), valve_effects_);
+      directional_valve_flows(spool, p_S, p_T, s[kPA], s[kPB], c.valve, lines, *tables_, valve_effects_);
   e.q_vA = f.q_A;
   e.q_vB = f.q_B;
   e.q_P = f.q_P;

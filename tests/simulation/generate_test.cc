@@ -77,8 +77,8 @@ TEST(Registry, FindsTheToyAndNamesTheRegisteredSystemsForAnUnknownOne) {
     EXPECT_THAT(e.what(), HasSubstr("p.json:2:12: unknown system 'oscilator'; registered systems: "));
     EXPECT_THAT(e.what(), HasSubstr("oscillator"));
   }
-  EXPECT_THROW(find_system("oscillator")->create(EffectSet{Effect::coulomb_friction}, ""), InputError);
-  EXPECT_THROW(find_system("oscillator")->create(EffectSet{}, "closed_loop"), InputError);
+  EXPECT_THROW(find_system("oscillator")->create(EffectSet{Effect::coulomb_friction}, "", {}), InputError);
+  EXPECT_THROW(find_system("oscillator")->create(EffectSet{}, "closed_loop", {}), InputError);
   EXPECT_EQ(integrator_from_name("rosenbrock"), Integrator::rosenbrock);
   EXPECT_THROW(integrator_from_name("euler"), InputError);
 }
@@ -487,7 +487,34 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpec{"unknown output", "\"outputs\": [\"y\", \"a\"]", "\"outputs\": [\"y\", \"theta\"]",
                 "has no output 'theta'; its outputs: y, v, a"},
         BadSpec{"unknown mode", "\"system\": \"oscillator\",", "\"system\": \"oscillator\", \"mode\": \"closed_loop\",",
-                "no mode 'closed_loop'"}));
+                "no mode 'closed_loop'"},
+        BadSpec{"structure option of another system", "\"system\": \"oscillator\",",
+                "\"system\": \"oscillator\", \"opening_interpolation\": \"linear\",",
+                "system 'oscillator' has no structure option 'opening_interpolation'"}));
+
+TEST(Generate, BoomWithLinearOpeningTablesRecordsTheChoice) {
+  // A structure option is a top-level key; the truth file records every option's choice, and the
+  // straight-line tables give other pressures than the cubic between the table points.
+  auto spec = [](const std::string& structure) {
+    return std::string(R"({"name": "boom_linear", "system": "boom", )") + structure +
+           R"("duration": 0.6, "sample_rate": 250, "seed": 3,
+              "inputs": {"u": {"type": "sine", "amplitude": 0.3, "frequency": 2.0},
+                         "pS": {"type": "constant", "value": 2.0e7}, "pT": {"type": "constant", "value": 2.0e5}},
+              "outputs": ["pA"]})";
+  };
+  const GeneratedDataset linear =
+      generate_dataset(parse_generate_spec(spec(R"("opening_interpolation": "linear", )"), "linear.json"));
+  const GeneratedDataset cubic = generate_dataset(parse_generate_spec(spec(""), "cubic.json"));
+  const ParameterSet truth = parameter_set_from_text(linear.truth_text, "truth.json");
+  EXPECT_EQ(truth.structure.at("opening_interpolation"), "linear");
+  EXPECT_EQ(parameter_set_from_text(cubic.truth_text, "truth.json").structure.at("opening_interpolation"),
+            "monotone_cubic");
+  const auto& a = linear.experiment.find("pA")->values;
+  const auto& b = cubic.experiment.find("pA")->values;
+  double largest = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) largest = std::max(largest, std::abs(a[k] - b[k]));
+  EXPECT_GT(largest, 1e4);  // [Pa]: more than 0.1 bar apart
+}
 
 TEST(GenerateSpecErrors, PointAtTheRightLine) {
   std::string text = kSpec;
