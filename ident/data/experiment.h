@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "ident/data/derive_spec.h"
+#include "ident/data/experiment_conditions.h"
 #include "models/system/input_hold.h"
 
 namespace hydroid {
@@ -63,6 +64,9 @@ struct Experiment {
   std::string time_unit;      ///< unit of that column in the file ("" = s)
   int header_line = 0;        ///< CSV: 1-based line of the header row; .mat: 0
   std::vector<ProcessingStep> processing;  ///< resample / derive / decimate, in the order applied
+  /// Mode, constant inputs and initial state the configuration's entry states (whole-system fits;
+  /// empty = the fit's options and the consistent initial state).
+  ExperimentConditions conditions;
 
   std::size_t size() const { return time.size(); }
   const Signal* find(const std::string& name) const;

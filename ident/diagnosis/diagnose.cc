@@ -138,12 +138,10 @@ struct Evaluator {
     const auto* model = dynamic_cast<const system_fit::SystemFitModel<S>*>(out.job.model.get());
     if (model == nullptr) return m;
     const SystemDeclaration& d = S::declaration();
-    const std::map<std::string, int> offsets = model->offset_index();
     auto run = [&](const Experiment& e, bool validation, DiagnosticData* diag) {
-      const system_fit::PreparedExperiment p = system_fit::prepare_experiment(
-          d, model->mode(), e, model->options(), out.job.signals, offsets, fit::JsonLocator(), "");
+      const system_fit::PreparedExperiment p = model->prepare(e, out.job.signals);
       Trajectory<double> traj;
-      system_fit::detail::simulate_prepared(model->system(), p, m.estimate, model->step(), 1e6, &traj);
+      model->simulate(p, m.estimate, &traj);
       const std::size_t n = p.time.size();
       double total = 0.0;
       std::size_t count = 0;

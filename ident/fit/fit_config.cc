@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "ident/data/derive_spec.h"
+#include "ident/data/units.h"
 #include "ident/fit/fit_model.h"
 #include "models/system/input_hold.h"
 
@@ -75,8 +76,50 @@ std::string resolve(const std::string& config_path, const std::string& path) {
   return (dir / p).lexically_normal().string();
 }
 
+/// An entry's "mode", "constant_inputs" and "initial_state" (whole-system fits only; names are
+/// checked against the system when the experiment is prepared for it).
+ExperimentConditions read_conditions(const Reader& r, const JsonLocator& loc, const json& entry, const std::string& p,
+                                     const std::string& model) {
+  ExperimentConditions c;
+  for (const char* key : {"mode", "constant_inputs", "initial_state"}) {
+    if (entry.contains(key) && model != "system")
+      throw loc.error(json_pointer(p, key), std::string("\"") + key +
+                                                "\" of an experiment is read by whole-system fits (\"model\": \"system\") "
+                                                "only; model \"" + model + "\" has no modes or states");
+  }
+  if (entry.contains("mode")) {
+    c.mode = r.string(entry["mode"], json_pointer(p, "mode"));
+    if (c.mode.empty()) throw loc.error(json_pointer(p, "mode"), "empty mode (e.g. \"open_loop\" or \"closed_loop\")");
+  }
+  auto values = [&](const char* key, std::map<std::string, SiQuantity>* into) {
+    const std::string at = json_pointer(p, key);
+    const json& o = entry[key];
+    if (!o.is_object())
+      throw loc.error(at, std::string("expected an object for \"") + key + "\": name -> number (SI) or [value, \"unit\"]");
+    for (const auto& [name, value] : o.items()) (*into)[name] = read_quantity(value, loc, json_pointer(at, name));
+  };
+  if (entry.contains("constant_inputs")) values("constant_inputs", &c.constant_inputs);
+  if (entry.contains("initial_state")) {
+    const json& s = entry["initial_state"];
+    if (s.is_string()) {
+      if (s.get<std::string>() != "at_rest")
+        throw loc.error(json_pointer(p, "initial_state"),
+                        "expected \"at_rest\" (the system's consistent initial state at the first sample) or an object "
+                        "state -> value, found \"" + s.get<std::string>() + "\"");
+    } else if (s.is_object()) {
+      values("initial_state", &c.initial_state);
+    } else {
+      throw loc.error(json_pointer(p, "initial_state"),
+                      "expected \"at_rest\" or an object state -> number (SI) or [value, \"unit\"], found " +
+                          std::string(s.type_name()));
+    }
+  }
+  return c;
+}
+
 std::vector<ExperimentSpec> read_experiments(const Reader& r, const JsonLocator& loc, const json& j,
-                                             const std::string& pointer, const std::string& config_path) {
+                                             const std::string& pointer, const std::string& config_path,
+                                             const std::string& model) {
   if (!j.is_array() || j.empty()) throw loc.error(pointer, "expected a non-empty array of experiments");
   std::vector<ExperimentSpec> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
@@ -86,7 +129,8 @@ std::vector<ExperimentSpec> read_experiments(const Reader& r, const JsonLocator&
     if (j[i].is_string()) {
       e.given_path = j[i].get<std::string>();
     } else {
-      r.keys(j[i], p, {"path", "columns", "units", "hold", "mat_variable", "label", "resample", "derive", "decimate"});
+      r.keys(j[i], p, {"path", "columns", "units", "hold", "mat_variable", "label", "resample", "derive", "decimate",
+                       "mode", "constant_inputs", "initial_state"});
       if (!j[i].contains("path")) throw loc.error(p, "missing \"path\" (the data file, relative to this file)");
       e.given_path = r.string(j[i]["path"], json_pointer(p, "path"));
       if (j[i].contains("columns")) e.options.column_map = r.string_map(j[i]["columns"], json_pointer(p, "columns"));
@@ -102,6 +146,7 @@ std::vector<ExperimentSpec> read_experiments(const Reader& r, const JsonLocator&
       e.options.processing = parse_signal_processing(j[i], p, loc, "configuration");
       if (j[i].contains("mat_variable"))
         e.options.mat_variable = r.string(j[i]["mat_variable"], json_pointer(p, "mat_variable"));
+      e.conditions = read_conditions(r, loc, j[i], p, model);
     }
     if (e.given_path.empty()) throw loc.error(p, "empty experiment path");
     e.path = resolve(config_path, e.given_path);
@@ -111,6 +156,24 @@ std::vector<ExperimentSpec> read_experiments(const Reader& r, const JsonLocator&
 }
 
 }  // namespace
+
+SiQuantity read_quantity(const nlohmann::json& j, const JsonLocator& locator, const std::string& pointer) {
+  const std::string expected = "expected a number (SI) or [value, \"unit\"] (e.g. [200, \"bar\"])";
+  if (j.is_number()) {
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) throw locator.error(pointer, "expected a finite number");
+    return {v, ""};
+  }
+  if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_string())
+    throw locator.error(pointer, expected + ", found " + j.dump());
+  const std::string unit = j[1].get<std::string>();
+  const UnitScale* scale = find_unit(unit);
+  if (scale == nullptr)
+    throw locator.error(json_pointer(pointer, 1), "unknown unit \"" + unit + "\"; known units: " + known_unit_names());
+  const double v = j[0].get<double>() * scale->factor;
+  if (!std::isfinite(v)) throw locator.error(json_pointer(pointer, 0), "expected a finite number");
+  return {v, scale->si_unit};
+}
 
 FitConfig parse_fit_config(const std::string& text, const std::string& path) {
   FitConfig c;
@@ -137,8 +200,8 @@ FitConfig parse_fit_config(const std::string& text, const std::string& path) {
     c.options = j["options"];
   }
   if (!j.contains("experiments")) throw loc.error("", "missing \"experiments\" (the data to fit)");
-  c.experiments = read_experiments(r, loc, j["experiments"], "/experiments", path);
-  if (j.contains("validation")) c.validation = read_experiments(r, loc, j["validation"], "/validation", path);
+  c.experiments = read_experiments(r, loc, j["experiments"], "/experiments", path, c.model);
+  if (j.contains("validation")) c.validation = read_experiments(r, loc, j["validation"], "/validation", path, c.model);
   if (j.contains("start")) {
     // "start": "file.json" or a list of "file.json" / {"file": "...", "prefix": "valve.",
     // "strip_prefix": "valve_"}.

@@ -10,7 +10,11 @@
 //      "units": {"Vel": "mm/s", "Fcyl": "kN"},
 //      "hold": {"u_cmd": "zero_order"},                   // zero_order | linear, per file column
 //      "derive": [...], "resample": {...}, "decimate": 10, // after the sidecar's (ident/data/derive_spec.h)
-//      "mat_variable": "data1"}
+//      "mat_variable": "data1",
+//      // whole-system fits ("model": "system") only, ident/system_fit/system_fit.h:
+//      "mode": "closed_loop",                            // this experiment's operating mode
+//      "constant_inputs": {"pS": [200, "bar"]},          // number (SI) or [value, "unit"]
+//      "initial_state": "at_rest"}                       // or {"theta": [-40, "deg"], ...}
 //   ],
 //   "validation": [ {"path": "../datasets/friction_2.csv"} ],   // optional, same shape
 //   "start": "start_parameters.json",                     // optional parameter file with start values, or
@@ -47,6 +51,7 @@ struct ExperimentSpec {
   std::string path;        ///< resolved (relative to the configuration file)
   std::string given_path;  ///< as written in the configuration
   LoadOptions options;
+  ExperimentConditions conditions;  ///< "mode", "constant_inputs", "initial_state" (system fits)
   std::string pointer;     ///< JSON pointer of the entry, for errors
 };
 
@@ -141,6 +146,10 @@ ParameterSet read_start_file(const StartFile& file, const JsonLocator& locator);
 /// result's model is the first file's. nullopt when the configuration names none. Throws
 /// InputError for an unreadable file, naming the configuration entry.
 std::optional<ParameterSet> read_start_parameters(const FitConfig& config);
+
+/// A quantity of a configuration: a number (SI) or [value, "unit"] converted by the unit table
+/// (ident/data/units.h). InputError at `pointer` otherwise.
+SiQuantity read_quantity(const nlohmann::json& j, const JsonLocator& locator, const std::string& pointer);
 
 /// Configuration -> JSON as stored in the parameter file's "fit_configuration".
 nlohmann::json to_json(const FitConfig& config);

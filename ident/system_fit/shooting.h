@@ -6,7 +6,9 @@
 // Parameter blocks, in this order:
 //   0  theta block: scaled entries z_b, theta[map.parameter[b]] = z_b * map.scale[b]; the rest of the
 //      extended parameter vector (declared parameters, then sensor offsets) is held at `base`;
-//   1  (if start_block) the segment's initial state in state scales: x0_i = s_i * scale_i;
+//   1  (if start_block) the segment's initial state in state scales: x0_i = s_i * scale_i; without
+//      it (the experiment's first segment) the consistent initial state with the experiment's
+//      stated states over it (initial_state_of);
 //   2  (if next_block)  the next segment's initial state, for the continuity residuals.
 // Residuals: for every output sample k (first .. last, or first .. last-1 with a next block) and
 // channel j:  r = factor_j (y_hat_j(t_k) + offset_j - y_j(t_k)); then, with a next block,
@@ -86,12 +88,22 @@ decltype(auto) with_jet_width(int columns, F&& f) {
   }
 }
 
+/// The state a simulation of `data` starts from: the system's consistent initial state at the
+/// first sample with the experiment's stated states ("initial_state") over it. `system` must be the
+/// instance of data.mode.
+template <typename S, typename T>
+void initial_state_of(const S& system, const PreparedExperiment& data, const T* theta, const InputSource<T>& inputs,
+                      T* state) {
+  system.initial_state(T(data.time.front()), theta, inputs, state);
+  for (const auto& [index, value] : data.initial_state) state[index] = T(value);
+}
+
 template <typename S>
 class ShootingCost final : public ceres::CostFunction {
  public:
-  /// Samples first..last (inclusive) of `data` are simulated. `base` is the extended parameter
-  /// vector (declared + offsets) at which entries outside the block are held. References must
-  /// outlive the cost function.
+  /// Samples first..last (inclusive) of `data` are simulated by `system`, the instance of data.mode.
+  /// `base` is the extended parameter vector (declared + offsets) at which entries outside the block
+  /// are held. References must outlive the cost function.
   ShootingCost(const S& system, const PreparedExperiment& data, std::size_t first, std::size_t last, bool start_block,
                bool next_block, const std::vector<double>& base, const BlockMap& map, const ShootingSettings& settings,
                EvaluationCounters* counters);
@@ -166,7 +178,14 @@ ShootingCost<S>::ShootingCost(const S& system, const PreparedExperiment& data, s
 template <typename S>
 template <typename T>
 SimulationStatus ShootingCost<S>::run(const T* theta, const T* x0, Trajectory<T>* out) const {
-  return simulate_rk4(system_, theta, InputSource<T>(data_.inputs), times_, settings_.rk4, out, x0);
+  const InputSource<T> inputs(data_.inputs);
+  if (x0 == nullptr && first_ == 0 && !data_.initial_state.empty()) {
+    // The first segment of an experiment with stated initial states.
+    std::vector<T> stated(n_states_);
+    initial_state_of(system_, data_, theta, inputs, stated.data());
+    return simulate_rk4(system_, theta, inputs, times_, settings_.rk4, out, stated.data());
+  }
+  return simulate_rk4(system_, theta, inputs, times_, settings_.rk4, out, x0);
 }
 
 template <typename S>

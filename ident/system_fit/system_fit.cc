@@ -74,10 +74,19 @@ std::string registered_system_fit_names() {
 SystemFitOptions parse_system_fit_options(const nlohmann::json& j, const fit::JsonLocator& loc, const std::string& pointer) {
   SystemFitOptions o;
   if (!j.is_object()) throw located(loc, pointer, "expected an object of system-fit options");
-  const std::vector<std::string> keys{"system", "mode", "effects", "inputs", "offsets", "offset_bound_sigmas", "method",
-                                      "segment_duration", "continuity_tolerance", "measured_initial_states", "step",
-                                      "stability_limit", "max_corner_checks", "divergence_factor", "divergence_residual",
-                                      "reject_divergence", "auto_time_constants", "lightly_damped_ratio"};
+  std::vector<std::string> keys{"system", "mode", "effects", "inputs", "offsets", "offset_bound_sigmas", "method",
+                                "segment_duration", "continuity_tolerance", "measured_initial_states", "step",
+                                "stability_limit", "max_corner_checks", "divergence_factor", "divergence_residual",
+                                "reject_divergence", "auto_time_constants", "lightly_damped_ratio"};
+  // The system's declaration (when registered): its structure options are model options too, and
+  // constant inputs given with a unit are checked against its inputs' units.
+  const SystemDeclaration* declaration = nullptr;
+  if (j.contains("system") && j["system"].is_string())
+    if (const SystemFitEntry* entry = find_system_fit(j["system"].get<std::string>());
+        entry != nullptr && entry->declaration != nullptr)
+      declaration = &entry->declaration();
+  if (declaration != nullptr)
+    for (const auto& option : declaration->structure) keys.push_back(option.name);
   for (const auto& [key, value] : j.items()) {
     (void)value;
     if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
@@ -129,11 +138,33 @@ SystemFitOptions parse_system_fit_options(const nlohmann::json& j, const fit::Js
       throw located(loc, at("effects"), "expected an array of effect names or an object of booleans");
     }
   }
+  if (declaration != nullptr) {
+    for (const auto& option : declaration->structure) {
+      if (!j.contains(option.name)) continue;
+      const std::string p = fit::json_pointer(pointer, option.name);
+      if (!j[option.name].is_string()) throw located(loc, p, "expected a string (one of the choices) for \"" + option.name + "\"");
+      const std::string choice = j[option.name].get<std::string>();
+      if (std::find(option.choices.begin(), option.choices.end(), choice) == option.choices.end()) {
+        const std::string near = fit::nearest_name(choice, option.choices);
+        std::string list;
+        for (const auto& c : option.choices) list += " " + c;
+        throw located(loc, p, "unknown " + option.name + " \"" + choice + "\"" +
+                                  (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; choices:" + list);
+      }
+      o.structure[option.name] = choice;
+    }
+  }
   if (j.contains("inputs")) {
-    if (!j["inputs"].is_object()) throw located(loc, at("inputs"), "expected an object: input name -> constant SI value");
+    if (!j["inputs"].is_object())
+      throw located(loc, at("inputs"), "expected an object: input name -> constant, a number (SI) or [value, \"unit\"]");
     for (const auto& [name, value] : j["inputs"].items()) {
-      if (!value.is_number()) throw located(loc, fit::json_pointer(at("inputs"), name), "expected a number (SI)");
-      o.constant_inputs[name] = value.get<double>();
+      const std::string p = fit::json_pointer(at("inputs"), name);
+      const SiQuantity q = fit::read_quantity(value, loc, p);
+      if (declaration != nullptr && !q.si_unit.empty())
+        if (const auto i = declaration->find_input(name); i && declaration->inputs[*i].unit != q.si_unit)
+          throw located(loc, p, "input " + name + " is in " + declaration->inputs[*i].unit + "; the unit given is one of " +
+                                    q.si_unit);
+      o.constant_inputs[name] = q.value;
     }
   }
   if (j.contains("offsets")) {
@@ -185,8 +216,13 @@ SystemFitSetup setup_from_config(const fit::FitConfig& config) {
   s.config_path = config.path;
   s.locator = config.locator;
   s.configuration = fit::to_json(config);
-  for (const auto& e : config.experiments) s.estimation.push_back(load_experiment(e.path, e.options));
-  for (const auto& e : config.validation) s.validation.push_back(load_experiment(e.path, e.options));
+  auto load = [](const fit::ExperimentSpec& spec) {
+    Experiment e = load_experiment(spec.path, spec.options);
+    e.conditions = spec.conditions;
+    return e;
+  };
+  for (const auto& e : config.experiments) s.estimation.push_back(load(e));
+  for (const auto& e : config.validation) s.validation.push_back(load(e));
   s.start = fit::read_start_parameters(config);
   return s;
 }
@@ -238,14 +274,82 @@ ParameterSet to_parameter_set(const SystemFitOutcome& o) {
   return set;
 }
 
-PreparedExperiment prepare_experiment(const SystemDeclaration& d, const ModeInfo& mode, const Experiment& e,
-                                      const SystemFitOptions& options, const std::vector<fit::SignalSpec>& signals,
+ModeInfo experiment_mode(const SystemDeclaration& d, const Experiment& e, const SystemFitOptions& options,
+                         const fit::JsonLocator& locator, const std::string& pointer) {
+  const bool own = !e.conditions.mode.empty();
+  const std::string& name = own ? e.conditions.mode : options.mode;
+  try {
+    return d.mode(name);
+  } catch (const std::out_of_range&) {
+    std::vector<std::string> known;
+    for (const auto& m : d.modes) known.push_back(m.name);
+    const std::string near = fit::nearest_name(name, known);
+    throw located(locator, own ? fit::json_pointer(pointer, "mode") : "/options/mode",
+                  (own ? "experiment " + e.path + ": " : std::string()) + "system " + d.name + " has no mode \"" + name +
+                      "\"" + (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; modes: " + d.mode_names());
+  }
+}
+
+namespace {
+
+/// `q` checked against the declared `unit` (a plain number is taken as SI).
+double in_declared_unit(const SiQuantity& q, const std::string& what, const std::string& unit,
+                        const fit::JsonLocator& locator, const std::string& pointer, const std::string& path) {
+  if (!q.si_unit.empty() && q.si_unit != unit)
+    throw located(locator, pointer, "experiment " + path + ": " + what + " is in " + unit +
+                                        "; the unit given converts to " + q.si_unit);
+  return q.value;
+}
+
+std::string unknown_name(const std::string& kind, const std::string& name, const std::vector<std::string>& known,
+                         const std::string& system) {
+  const std::string near = fit::nearest_name(name, known);
+  std::string list;
+  for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+  return "system " + system + " has no " + kind + " \"" + name + "\"" +
+         (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; its " + kind + "s: " + list;
+}
+
+}  // namespace
+
+PreparedExperiment prepare_experiment(const SystemDeclaration& d, const Experiment& e, const SystemFitOptions& options,
+                                      const std::vector<fit::SignalSpec>& signals,
                                       const std::map<std::string, int>& offset_index, const fit::JsonLocator& locator,
                                       const std::string& pointer) {
   PreparedExperiment p;
   p.path = e.path;
+  p.mode = experiment_mode(d, e, options, locator, pointer);
+  const ModeInfo& mode = p.mode;
   if (e.time.size() < 3)
     throw located(locator, pointer, fmt::format("experiment {} has {} samples; a system fit needs at least 3", e.path, e.time.size()));
+  // The experiment's own constants: declared inputs its mode reads, in the input's unit.
+  std::map<std::string, double> own_constants;
+  for (const auto& [name, q] : e.conditions.constant_inputs) {
+    const std::string at = fit::json_pointer(fit::json_pointer(pointer, "constant_inputs"), name);
+    const auto i = d.find_input(name);
+    if (!i) {
+      std::vector<std::string> known;
+      for (const auto& in : d.inputs) known.push_back(in.name);
+      throw located(locator, at, "experiment " + e.path + ": " + unknown_name("input", name, known, d.name));
+    }
+    if (std::find(mode.inputs.begin(), mode.inputs.end(), name) == mode.inputs.end()) {
+      std::string reads;
+      for (const auto& r : mode.inputs) reads += " " + r;
+      throw located(locator, at, "experiment " + e.path + ": input " + name + " is not read in mode " + mode.name +
+                                     " (it reads:" + reads + ")");
+    }
+    own_constants[name] = in_declared_unit(q, "input " + name, d.inputs[*i].unit, locator, at, e.path);
+  }
+  for (const auto& [name, q] : e.conditions.initial_state) {
+    const std::string at = fit::json_pointer(fit::json_pointer(pointer, "initial_state"), name);
+    const auto i = d.find_state(name);
+    if (!i) {
+      std::vector<std::string> known;
+      for (const auto& st : d.states) known.push_back(st.name);
+      throw located(locator, at, "experiment " + e.path + ": initial_state: " + unknown_name("state", name, known, d.name));
+    }
+    p.initial_state.emplace_back(*i, in_declared_unit(q, "state " + name, d.states[*i].unit, locator, at, e.path));
+  }
   p.time = e.time;
   p.inputs.time = e.time;
   for (const auto& in : d.inputs) {
@@ -254,9 +358,11 @@ PreparedExperiment prepare_experiment(const SystemDeclaration& d, const ModeInfo
     std::vector<double> column;
     const bool read = std::find(mode.inputs.begin(), mode.inputs.end(), in.name) != mode.inputs.end();
     if (read) {
-      if (const Signal* s = e.bind(in.name, "system " + d.name + " (input " + in.name + ": " + in.description +
-                                                 ", configuration " + locator.file() + " /options/system)",
-                                     in.unit)) {
+      if (const auto own = own_constants.find(in.name); own != own_constants.end()) {
+        column = {own->second};
+      } else if (const Signal* s = e.bind(in.name, "system " + d.name + " (input " + in.name + ": " + in.description +
+                                                       ", configuration " + locator.file() + " " + pointer + ")",
+                                           in.unit)) {
         column = s->values;
       } else if (const auto c = options.constant_inputs.find(in.name); c != options.constant_inputs.end()) {
         column = {c->second};
@@ -265,8 +371,9 @@ PreparedExperiment prepare_experiment(const SystemDeclaration& d, const ModeInfo
         for (const auto& s : e.signals) have += " " + s.name;
         throw located(locator, pointer, "experiment " + e.path + " lacks input " + in.name + " [" + in.unit +
                                             "] that system " + d.name + " (mode " + mode.name +
-                                            ") reads; record it or give a constant in \"options\": {\"inputs\": {\"" +
-                                            in.name + "\": VALUE}}; it has:" + have);
+                                            ") reads; record it, give the experiment its mode (\"mode\") or a constant "
+                                            "(\"constant_inputs\": {\"" + in.name + "\": VALUE}), or one for all in "
+                                            "\"options\": {\"inputs\": {\"" + in.name + "\": VALUE}}; it has:" + have);
       }
     }
     p.inputs.values.push_back(std::move(column));

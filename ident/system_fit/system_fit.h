@@ -49,11 +49,38 @@
 //    "experiments": [...], "validation": [...],
 //    "free": {"valve.natural_frequency": {"start": 300}, ...}, "fixed": {...},
 //    "signals": {"y": {"sigma": 1e-5}, "pA": {"sigma": 2e4}}, "solver": {"max_iterations": 50}}
+//
+// Structure options: every option the system declares (SystemDeclaration::structure) is a model
+// option of the same name, e.g. for the boom
+//   "options": {"system": "boom", "opening_interpolation": "linear"}
+// ("monotone_cubic", the default: pchip between the valve's opening-table points; "linear": straight
+// lines as a Simulink 1-D lookup table, regularised within 1 % of the shorter neighbouring interval
+// around each knot, models/valve/opening_table.h). The parameter file the fit writes records every
+// declared option's choice in "structure", so `hydroid simulate` / `export` rebuild the same model.
+//
+// Per experiment (an "experiments" / "validation" entry, beside "path", "columns", "hold"):
+//   {"path": "staircase.csv", "mode": "closed_loop"},
+//   {"path": "pulse.csv", "mode": "open_loop", "constant_inputs": {"pS": [180, "bar"], "pT": 2e5},
+//    "initial_state": {"theta": [-40, "deg"]}}
+//   "mode"             the system's mode for this record; default: the "mode" option, else the
+//                      system's default mode. Each experiment is simulated by a system instance of
+//                      its mode (SystemFitModel holds one per mode), in single and multiple shooting;
+//   "constant_inputs"  input -> number (SI) or [value, "unit"], held over the record; over a recorded
+//                      column of that input and over the "inputs" option (which fills only inputs the
+//                      record lacks). The input must be one the experiment's mode reads;
+//   "initial_state"    "at_rest" (default: the system's consistent initial state at the first sample)
+//                      or state -> number (SI) or [value, "unit"], replacing those states of the
+//                      consistent initial state (declared state names, e.g. the boom's x, valve.v, pA,
+//                      pB, theta, omega, delay.z1, delay.z2); the stated values carry no parameter
+//                      derivative.
+// Unknown modes, inputs and states and units of the wrong dimension are InputErrors at the entry's
+// key (file:line:column and JSON pointer), with the nearest declared name suggested.
 
 #include <complex>
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ident/data/experiment.h"
@@ -72,9 +99,14 @@ const char* method_name(Method method);
 
 struct SystemFitOptions {
   std::string system;   ///< registered name ("boom", "actuator") or a test's toy name
-  std::string mode;     ///< "" = the system's default mode ("open_loop"; "closed_loop": theta_ref is the input)
+  std::string mode;     ///< "" = the system's default mode ("open_loop"; "closed_loop": theta_ref is the input);
+                        ///< an experiment's "mode" overrides it for that experiment
   EffectSet effects;    ///< effects switched on
-  /// Declared inputs the experiments do not record, held constant [SI] (e.g. a regulated pS).
+  /// Structure options (declaration().structure) -> choice, e.g. {"opening_interpolation": "linear"};
+  /// an option not named takes its default.
+  StructureChoices structure;
+  /// Declared inputs the experiments do not record, held constant [SI] (e.g. a regulated pS); an
+  /// experiment's "constant_inputs" override them for that experiment.
   std::map<std::string, double> constant_inputs;
   /// Signals that get a free sensor offset parameter "offset.<signal>" (start 0, bounds +-offset_bound x sigma).
   std::vector<std::string> offsets;
@@ -148,6 +180,7 @@ struct SystemFitOutcome {
 /// One registered system type's fit entry (system_fitter.h: register_system_fit<S>()).
 struct SystemFitEntry {
   std::string name;
+  const SystemDeclaration& (*declaration)() = nullptr;
   SystemFitOutcome (*fit)(const SystemFitSetup& setup) = nullptr;
   /// FitModel adapter (single shooting) for the fit engine's own run_fit.
   std::unique_ptr<fit::FitModel> (*make_model)(const SystemFitOptions& options) = nullptr;
@@ -200,21 +233,30 @@ struct Channel {
   std::vector<double> measured;  ///< SI, one per sample
 };
 
-/// An experiment prepared for one system: inputs as an InputTable in declaration order, the matched
-/// outputs as channels.
+/// An experiment prepared for one system: its mode, inputs as an InputTable in declaration order,
+/// the stated initial states, the matched outputs as channels.
 struct PreparedExperiment {
   std::string path;
+  ModeInfo mode;  ///< the mode it is simulated in (experiment's "mode", else the option, else the default)
   std::vector<double> time;
   InputTable inputs;
+  /// (state index, SI value) replacing the consistent initial state's entries (empty = at rest).
+  std::vector<std::pair<std::size_t, double>> initial_state;
   std::vector<Channel> channels;
 };
 
-/// Builds the input table (mode inputs from the experiment, else from constant_inputs) and the
-/// channels. `offset_index` maps a signal with an offset to its extended parameter index. Throws
-/// InputError naming the experiment when an input or a signal is missing or the time has < 3 samples.
-PreparedExperiment prepare_experiment(const SystemDeclaration& declaration, const ModeInfo& mode,
-                                      const Experiment& experiment, const SystemFitOptions& options,
-                                      const std::vector<fit::SignalSpec>& signals,
+/// The mode `experiment` is simulated in: its conditions' "mode", else options.mode, else the
+/// system's default. InputError at `pointer`/mode (or /options/mode) naming the known modes.
+ModeInfo experiment_mode(const SystemDeclaration& declaration, const Experiment& experiment,
+                         const SystemFitOptions& options, const fit::JsonLocator& locator, const std::string& pointer);
+
+/// Builds the input table (the mode's inputs: the experiment's "constant_inputs", else its recorded
+/// column, else the "inputs" option), the initial-state overrides and the channels. `offset_index`
+/// maps a signal with an offset to its extended parameter index. Throws InputError at `pointer` (an
+/// entry's key where one is at fault) naming the experiment when a mode, input, state or signal is
+/// unknown or missing, a unit has the wrong dimension, or the time has < 3 samples.
+PreparedExperiment prepare_experiment(const SystemDeclaration& declaration, const Experiment& experiment,
+                                      const SystemFitOptions& options, const std::vector<fit::SignalSpec>& signals,
                                       const std::map<std::string, int>& offset_index, const fit::JsonLocator& locator,
                                       const std::string& pointer);
 

@@ -36,10 +36,13 @@ namespace hydroid::system_fit {
 
 /// S as a fit-engine model. Parameters: the declared table, then "offset.<signal>" entries; signals:
 /// the declared outputs. add_residuals adds one single-shooting block per (experiment, signal),
-/// differentiating every block entry (the engine does not tell a model which are free).
+/// differentiating every block entry (the engine does not tell a model which are free). Holds one
+/// instance of S per declared mode (effects and structure as the options say): each experiment is
+/// simulated by the instance of its mode (PreparedExperiment::mode).
 template <typename S>
 class SystemFitModel final : public fit::FitModel {
  public:
+  /// Throws InputError for effects, a mode or structure choices S does not have.
   explicit SystemFitModel(const SystemFitOptions& options);
 
   std::string name() const override { return "system:" + S::declaration().name; }
@@ -52,10 +55,23 @@ class SystemFitModel final : public fit::FitModel {
   fit::SignalComparison compare(const Experiment& experiment, const std::string& signal,
                                 const std::vector<double>& theta) const override;
   std::map<std::string, bool> effects() const override;
+  std::map<std::string, std::string> structure() const override;
 
-  const S& system() const { return system_; }
-  const ModeInfo& mode() const { return mode_; }
+  /// The instance of `mode` (a declared mode's name; "default" for a system without modes).
+  const S& system(const std::string& mode) const;
+  /// The instance that simulates `data` (of its mode).
+  const S& system(const PreparedExperiment& data) const { return system(data.mode.name); }
+  /// The options' mode (experiments without their own "mode").
+  const ModeInfo& default_mode() const { return default_mode_; }
   const SystemFitOptions& options() const { return options_; }
+  /// `experiment` prepared for this model (its mode, inputs, stated initial states, `signals`).
+  PreparedExperiment prepare(const Experiment& experiment, const std::vector<fit::SignalSpec>& signals,
+                             const fit::JsonLocator& locator = {}, const std::string& pointer = "") const {
+    return prepare_experiment(S::declaration(), experiment, options_, signals, offset_index(), locator, pointer);
+  }
+  /// Whole-record simulation of `data` with doubles at the model's step (states recorded).
+  SimulationStatus simulate(const PreparedExperiment& data, const std::vector<double>& theta,
+                            Trajectory<double>* out) const;
   /// RK4 step used by compare() and add_residuals (0 = one step per sample).
   void set_step(double step) { step_ = step; }
   double step() const { return step_; }
@@ -63,8 +79,8 @@ class SystemFitModel final : public fit::FitModel {
 
  private:
   SystemFitOptions options_;
-  ModeInfo mode_;
-  S system_;
+  ModeInfo default_mode_;
+  std::vector<std::pair<std::string, S>> systems_;  ///< (mode name, instance), one per declared mode
   std::vector<fit::FitParameter> table_;
   double step_ = 0.0;
   // Storage the engine's residual blocks refer to (one per add_residuals call).
@@ -101,6 +117,7 @@ inline InputError setup_error(const SystemFitSetup& setup, const std::string& po
   return setup.locator.error(pointer, message);
 }
 
+/// The options' mode, after checking effects and structure against S (InputError at /options/...).
 template <typename S>
 ModeInfo checked_mode(const SystemFitOptions& options, const fit::JsonLocator& locator) {
   const SystemDeclaration& d = S::declaration();
@@ -110,6 +127,8 @@ ModeInfo checked_mode(const SystemFitOptions& options, const fit::JsonLocator& l
     return locator.error(pointer, message);
   };
   if (!unsupported.empty()) throw fail("/options/effects", unsupported);
+  if (const std::string bad = d.structure_problem(options.structure); !bad.empty())
+    throw fail(options.structure.size() == 1 ? "/options/" + options.structure.begin()->first : "/options", bad);
   try {
     return d.mode(options.mode);
   } catch (const std::out_of_range& e) {
@@ -117,7 +136,8 @@ ModeInfo checked_mode(const SystemFitOptions& options, const fit::JsonLocator& l
   }
 }
 
-/// Simulation of one prepared experiment with doubles (states recorded).
+/// Simulation of one prepared experiment with doubles (states recorded); `system` is the instance
+/// of data.mode.
 template <typename S>
 SimulationStatus simulate_prepared(const S& system, const PreparedExperiment& data, const std::vector<double>& theta,
                                    double step, double divergence_factor, Trajectory<double>* out) {
@@ -125,23 +145,48 @@ SimulationStatus simulate_prepared(const S& system, const PreparedExperiment& da
   o.max_step = step;
   o.divergence_factor = divergence_factor;
   o.record_states = true;
-  return simulate_rk4(system, theta.data(), InputSource<double>(data.inputs), data.time, o, out);
+  const InputSource<double> inputs(data.inputs);
+  if (data.initial_state.empty()) return simulate_rk4(system, theta.data(), inputs, data.time, o, out);
+  std::vector<double> x0(S::declaration().states.size());
+  initial_state_of(system, data, theta.data(), inputs, x0.data());
+  return simulate_rk4(system, theta.data(), inputs, data.time, o, out, x0.data());
 }
 
 }  // namespace detail
 
 template <typename S>
 SystemFitModel<S>::SystemFitModel(const SystemFitOptions& options)
-    : options_(options),
-      mode_(detail::checked_mode<S>(options, fit::JsonLocator())),
-      system_(make_system<S>(options.effects, options.mode)) {
+    : options_(options), default_mode_(detail::checked_mode<S>(options, fit::JsonLocator())) {
   const SystemDeclaration& d = S::declaration();
+  if (d.modes.empty()) {
+    systems_.emplace_back(d.mode("").name, make_system<S>(options.effects, "", options.structure));
+  } else {
+    for (const auto& m : d.modes) systems_.emplace_back(m.name, make_system<S>(options.effects, m.name, options.structure));
+  }
   for (const auto& p : d.parameters) table_.push_back(fit::from_info(p, false));
   for (const auto& name : options.offsets) {
     const std::size_t j = d.output_index(name);
     table_.push_back(fit::FitParameter{"offset." + name, "b_" + name, d.outputs[j].unit, 0.0, -1.0, 1.0, 1.0,
                                        "sensor offset added to the simulated " + name, true});
   }
+}
+
+template <typename S>
+const S& SystemFitModel<S>::system(const std::string& mode) const {
+  for (const auto& [name, instance] : systems_)
+    if (name == mode) return instance;
+  throw std::logic_error("SystemFitModel: no instance of mode '" + mode + "'");  // prepare() checked the mode
+}
+
+template <typename S>
+SimulationStatus SystemFitModel<S>::simulate(const PreparedExperiment& data, const std::vector<double>& theta,
+                                             Trajectory<double>* out) const {
+  return detail::simulate_prepared(system(data), data, theta, step_, options_.divergence_factor, out);
+}
+
+template <typename S>
+std::map<std::string, std::string> SystemFitModel<S>::structure() const {
+  return S::declaration().resolved_structure(options_.structure);
 }
 
 template <typename S>
@@ -162,7 +207,7 @@ std::vector<fit::ModelSignal> SystemFitModel<S>::signals() const {
 template <typename S>
 std::vector<std::vector<std::string>> SystemFitModel<S>::required_inputs(const std::string& signal) const {
   std::vector<std::vector<std::string>> out{{signal}};
-  for (const auto& in : mode_.inputs)
+  for (const auto& in : default_mode_.inputs)
     if (options_.constant_inputs.count(in) == 0) out.push_back({in});
   return out;
 }
@@ -179,8 +224,7 @@ void SystemFitModel<S>::add_residuals(const Experiment& experiment, const std::s
                                       double weight_over_sigma, const fit::ScaledParameters& scaling,
                                       const fit::ResidualSink& sink) const {
   const fit::SignalSpec spec = signal_spec(signal, 1.0 / weight_over_sigma);
-  prepared_.push_back(std::make_unique<PreparedExperiment>(prepare_experiment(
-      S::declaration(), mode_, experiment, options_, {spec}, offset_index(), fit::JsonLocator(), "")));
+  prepared_.push_back(std::make_unique<PreparedExperiment>(prepare(experiment, {spec})));
   auto map = std::make_unique<BlockMap>();
   for (std::size_t i = 0; i < table_.size(); ++i) {
     map->parameter.push_back(i);
@@ -193,8 +237,8 @@ void SystemFitModel<S>::add_residuals(const Experiment& experiment, const std::s
   settings.divergence_residual = options_.divergence_residual;
   settings.reject_divergence = options_.reject_divergence;
   const PreparedExperiment& data = *prepared_.back();
-  sink.add(new ShootingCost<S>(system_, data, 0, data.time.size() - 1, false, false, *bases_.back(), *map, settings,
-                               nullptr));
+  sink.add(new ShootingCost<S>(system(data), data, 0, data.time.size() - 1, false, false, *bases_.back(), *map,
+                               settings, nullptr));
   maps_.push_back(std::move(map));
 }
 
@@ -204,10 +248,9 @@ fit::SignalComparison SystemFitModel<S>::compare(const Experiment& experiment, c
   fit::SignalComparison c;
   const SystemDeclaration& d = S::declaration();
   if (!d.find_output(signal) || experiment.find(signal) == nullptr) return c;
-  const PreparedExperiment data = prepare_experiment(d, mode_, experiment, options_, {signal_spec(signal, 1.0)},
-                                                     offset_index(), fit::JsonLocator(), "");
+  const PreparedExperiment data = prepare(experiment, {signal_spec(signal, 1.0)});
   Trajectory<double> out;
-  detail::simulate_prepared(system_, data, theta, step_, options_.divergence_factor, &out);
+  simulate(data, theta, &out);
   const Channel& ch = data.channels.front();
   c.measured = ch.measured;
   c.predicted.resize(c.measured.size());
@@ -217,7 +260,7 @@ fit::SignalComparison SystemFitModel<S>::compare(const Experiment& experiment, c
     if (k < out.samples()) last = out.output(k, ch.output) + (ch.offset_parameter >= 0 ? theta[static_cast<std::size_t>(ch.offset_parameter)] : 0.0);
     c.predicted[k] = last;
   }
-  for (const auto& in : mode_.inputs) {
+  for (const auto& in : data.mode.inputs) {
     if (const Signal* s = experiment.find(in)) {
       c.input_name = in;
       c.input = s->values;
@@ -328,7 +371,7 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   fit::FitJob& job = outcome.job;
   fit::FitResult& r = outcome.result;
   SystemFitReport& report = outcome.report;
-  const ModeInfo mode = detail::checked_mode<S>(options, setup.locator);
+  detail::checked_mode<S>(options, setup.locator);
   for (const auto& [input, value] : options.constant_inputs) {
     (void)value;
     if (!d.find_input(input))
@@ -438,14 +481,19 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   job.configuration = setup.configuration;
 
   // Prepared experiments.
-  const std::map<std::string, int> offsets = model->offset_index();
   std::vector<PreparedExperiment> estimation;
   for (std::size_t k = 0; k < setup.estimation.size(); ++k)
-    estimation.push_back(prepare_experiment(d, mode, setup.estimation[k], options, job.signals, offsets, setup.locator,
-                                            fit::json_pointer("/experiments", k)));
+    estimation.push_back(model->prepare(setup.estimation[k], job.signals, setup.locator, fit::json_pointer("/experiments", k)));
   for (std::size_t k = 0; k < setup.validation.size(); ++k)
-    prepare_experiment(d, mode, setup.validation[k], options, job.signals, offsets, setup.locator,
-                       fit::json_pointer("/validation", k));
+    model->prepare(setup.validation[k], job.signals, setup.locator, fit::json_pointer("/validation", k));
+  // The first estimation experiment of every mode in use: the step rule and the modes of the
+  // method choice look at each (a closed loop's controller moves the eigenvalues).
+  std::vector<const PreparedExperiment*> mode_representatives;
+  for (const auto& e : estimation) {
+    bool seen = false;
+    for (const auto* r : mode_representatives) seen = seen || r->mode.name == e.mode.name;
+    if (!seen) mode_representatives.push_back(&e);
+  }
 
   const std::vector<double> start = job.values();
   r.start = start;
@@ -474,13 +522,27 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   if (step > 0.0) {
     report.step_reason = "given";
   } else {
-    // Eigenvalues along a start simulation at the rule's step at the start's initial state.
-    const StepChoice initial = choose_rk4_step(model->system(), start.data(), first.inputs, period,
-                                               StepChoiceOptions{options.stability_limit, 0.0});
-    Trajectory<double> t;
-    detail::simulate_prepared(model->system(), first, start, initial.step, options.divergence_factor, &t);
-    step = worst_case_step(model->system(), start, free, lower, upper, first.inputs, period, sample_states(t), options,
-                           &report.fastest_eigenvalue, &report.step_reason);
+    // Per mode in use: eigenvalues along a start simulation at the rule's step from the start's
+    // initial state; the smallest step over the modes.
+    step = std::numeric_limits<double>::infinity();
+    for (const PreparedExperiment* e : mode_representatives) {
+      const S& system = model->system(*e);
+      std::vector<double> x0(n_states);
+      initial_state_of(system, *e, start.data(), InputSource<double>(e->inputs), x0.data());
+      const StepChoice initial = choose_rk4_step(system, start.data(), e->inputs, period,
+                                                 StepChoiceOptions{options.stability_limit, 0.0}, x0.data());
+      Trajectory<double> t;
+      detail::simulate_prepared(system, *e, start, initial.step, options.divergence_factor, &t);
+      std::complex<double> worst;
+      std::string where;
+      const double h = worst_case_step(system, start, free, lower, upper, e->inputs, period, sample_states(t), options,
+                                       &worst, &where);
+      if (h < step) {
+        report.fastest_eigenvalue = worst;
+        report.step_reason = where + (mode_representatives.size() > 1 ? " in mode " + e->mode.name : std::string());
+      }
+      step = std::min(step, h);
+    }
     report.step_reason = fmt::format("|lambda|max = {:.4g} 1/s at the {} (worst over {} bound corners and the start trajectory)",
                                      std::abs(report.fastest_eigenvalue), report.step_reason,
                                      free.size() <= 10 ? (1 << free.size()) : options.max_corner_checks);
@@ -494,8 +556,8 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   bool start_diverged = false;
   std::vector<Trajectory<double>> start_runs(estimation.size());
   for (std::size_t k = 0; k < estimation.size(); ++k) {
-    const SimulationStatus s =
-        detail::simulate_prepared(model->system(), estimation[k], start, step, options.divergence_factor, &start_runs[k]);
+    const SimulationStatus s = detail::simulate_prepared(model->system(estimation[k]), estimation[k], start, step,
+                                                         options.divergence_factor, &start_runs[k]);
     if (!s.ok) {
       start_diverged = true;
       report.notes.push_back("start simulation of " + estimation[k].path + ": " + s.message);
@@ -505,13 +567,19 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   // Modes at the initial state and along the start simulation: at rest a regularised Coulomb
   // friction acts as a stiff damper and hides the oil column's resonance that shows once moving;
   // the slowest lightly-damped mode over all these states decides.
-  std::vector<double> x0(n_states);
-  model->system().initial_state(first.time.front(), start.data(), InputSource<double>(first.inputs), x0.data());
-  std::vector<std::complex<double>> eigenvalues =
-      system_eigenvalues(model->system(), first.time.front(), x0.data(), start.data(), first.inputs);
-  for (const auto& x : sample_states(start_runs.front())) {
-    const auto more = system_eigenvalues(model->system(), first.time.front(), x.data(), start.data(), first.inputs);
-    eigenvalues.insert(eigenvalues.end(), more.begin(), more.end());
+  std::vector<std::complex<double>> eigenvalues;
+  for (const PreparedExperiment* e : mode_representatives) {
+    const S& system = model->system(*e);
+    const double t0 = e->time.front();
+    std::vector<double> x0(n_states);
+    initial_state_of(system, *e, start.data(), InputSource<double>(e->inputs), x0.data());
+    const auto at_start = system_eigenvalues(system, t0, x0.data(), start.data(), e->inputs);
+    eigenvalues.insert(eigenvalues.end(), at_start.begin(), at_start.end());
+    const Trajectory<double>& run = start_runs[static_cast<std::size_t>(e - estimation.data())];
+    for (const auto& x : sample_states(run)) {
+      const auto more = system_eigenvalues(system, t0, x.data(), start.data(), e->inputs);
+      eigenvalues.insert(eigenvalues.end(), more.begin(), more.end());
+    }
   }
   const ModeSummary modes = summarise_modes(eigenvalues, options.lightly_damped_ratio);
   report.slowest_time_constant = modes.slowest_lightly_damped;
@@ -586,7 +654,7 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
       }
       for (std::size_t j = 0; j + 1 < bounds.size(); ++j) {
         const bool has_start = j > 0, has_next = j + 2 < bounds.size();
-        auto* cost = new ShootingCost<S>(model->system(), e, bounds[j], bounds[j + 1], has_start, has_next, base, map,
+        auto* cost = new ShootingCost<S>(model->system(e), e, bounds[j], bounds[j + 1], has_start, has_next, base, map,
                                          settings, &counters);
         std::vector<double*> blocks{z.data()};
         if (has_start) blocks.push_back(starts[j]->data());
@@ -602,7 +670,8 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
     }
   } else {
     for (const auto& e : estimation) {
-      auto* cost = new ShootingCost<S>(model->system(), e, 0, e.time.size() - 1, false, false, base, map, settings, &counters);
+      auto* cost = new ShootingCost<S>(model->system(e), e, 0, e.time.size() - 1, false, false, base, map, settings,
+                                       &counters);
       problem.AddResidualBlock(cost, make_loss(), z.data());
       costs.push_back(cost);
       segment_blocks.push_back({});
@@ -754,6 +823,7 @@ bool register_system_fit() {
   static_assert(check_system<S>());
   SystemFitEntry entry;
   entry.name = S::declaration().name;
+  entry.declaration = &S::declaration;
   entry.fit = &fit_system<S>;
   entry.make_model = [](const SystemFitOptions& options) -> std::unique_ptr<fit::FitModel> {
     return std::make_unique<SystemFitModel<S>>(options);

@@ -26,6 +26,8 @@ struct SyntheticSpec {
   std::map<std::string, double> offsets;              ///< output -> constant sensor offset [SI]
   unsigned seed = 1;
   double tolerance = 1e-9;
+  /// state -> value [SI] over the system's consistent initial state (empty: start at rest)
+  std::map<std::string, double> initial_state;
 };
 
 /// Multisine sum_k a sin(2 pi f_k t + phi_k) with phases from `seed`; zero at t = 0 when
@@ -63,8 +65,11 @@ Experiment make_synthetic(const S& system, const std::vector<double>& truth, con
   RosenbrockOptions options;
   options.abs_tolerance = spec.tolerance;
   options.rel_tolerance = spec.tolerance;
+  std::vector<double> x0(d.states.size());
+  system.initial_state(spec.time.front(), truth.data(), InputSource<double>(table), x0.data());
+  for (const auto& [name, value] : spec.initial_state) x0[d.state_index(name)] = value;
   Trajectory<double> out;
-  const SimulationStatus status = simulate_rosenbrock(system, truth.data(), table, spec.time, options, &out);
+  const SimulationStatus status = simulate_rosenbrock(system, truth.data(), table, spec.time, options, &out, x0.data());
   if (!status.ok) throw std::logic_error("synthetic data: " + status.message);
 
   std::mt19937 rng(spec.seed);
