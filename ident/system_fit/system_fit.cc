@@ -301,13 +301,22 @@ double in_declared_unit(const SiQuantity& q, const std::string& what, const std:
   return q.value;
 }
 
-std::string unknown_name(const std::string& kind, const std::string& name, const std::vector<std::string>& known,
-                         const std::string& system) {
+/// Index of `name` among the declared `rows` (inputs or states of system `d`); else InputError at
+/// `pointer` ("<context>system boom has no state "thetta" (did you mean "theta"?); its states: ...").
+template <typename Rows>
+std::size_t declared_index(const Rows& rows, const std::string& kind, const std::string& name, const SystemDeclaration& d,
+                           const fit::JsonLocator& locator, const std::string& pointer, const std::string& context) {
+  std::vector<std::string> known;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].name == name) return i;
+    known.push_back(rows[i].name);
+  }
   const std::string near = fit::nearest_name(name, known);
   std::string list;
   for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-  return "system " + system + " has no " + kind + " \"" + name + "\"" +
-         (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; its " + kind + "s: " + list;
+  throw located(locator, pointer, context + "system " + d.name + " has no " + kind + " \"" + name + "\"" +
+                                      (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; its " + kind +
+                                      "s: " + list);
 }
 
 }  // namespace
@@ -326,29 +335,20 @@ PreparedExperiment prepare_experiment(const SystemDeclaration& d, const Experime
   std::map<std::string, double> own_constants;
   for (const auto& [name, q] : e.conditions.constant_inputs) {
     const std::string at = fit::json_pointer(fit::json_pointer(pointer, "constant_inputs"), name);
-    const auto i = d.find_input(name);
-    if (!i) {
-      std::vector<std::string> known;
-      for (const auto& in : d.inputs) known.push_back(in.name);
-      throw located(locator, at, "experiment " + e.path + ": " + unknown_name("input", name, known, d.name));
-    }
+    const std::size_t i = declared_index(d.inputs, "input", name, d, locator, at, "experiment " + e.path + ": ");
     if (std::find(mode.inputs.begin(), mode.inputs.end(), name) == mode.inputs.end()) {
       std::string reads;
       for (const auto& r : mode.inputs) reads += " " + r;
       throw located(locator, at, "experiment " + e.path + ": input " + name + " is not read in mode " + mode.name +
                                      " (it reads:" + reads + ")");
     }
-    own_constants[name] = in_declared_unit(q, "input " + name, d.inputs[*i].unit, locator, at, e.path);
+    own_constants[name] = in_declared_unit(q, "input " + name, d.inputs[i].unit, locator, at, e.path);
   }
   for (const auto& [name, q] : e.conditions.initial_state) {
     const std::string at = fit::json_pointer(fit::json_pointer(pointer, "initial_state"), name);
-    const auto i = d.find_state(name);
-    if (!i) {
-      std::vector<std::string> known;
-      for (const auto& st : d.states) known.push_back(st.name);
-      throw located(locator, at, "experiment " + e.path + ": initial_state: " + unknown_name("state", name, known, d.name));
-    }
-    p.initial_state.emplace_back(*i, in_declared_unit(q, "state " + name, d.states[*i].unit, locator, at, e.path));
+    const std::size_t i =
+        declared_index(d.states, "state", name, d, locator, at, "experiment " + e.path + ": initial_state: ");
+    p.initial_state.emplace_back(i, in_declared_unit(q, "state " + name, d.states[i].unit, locator, at, e.path));
   }
   p.time = e.time;
   p.inputs.time = e.time;

@@ -211,6 +211,19 @@ TEST(MatlabExport, SanitisesIdentifiersAndKeepsOriginalNamesInComments) {
   EXPECT_THAT(assignments.at("x2nd_stage.flow_gain").comment, HasSubstr("[parameter '2nd-stage.flow gain']"));
 }
 
+TEST(Export, StructureOptionsAsTextInBothLanguages) {
+  // What a fit with "opening_interpolation": "linear" writes: simulators get the model's form too.
+  ParameterSet set = example_set();
+  set.structure = {{"opening_interpolation", "linear"}};
+  EXPECT_THAT(export_matlab(set), HasSubstr("\n% structure (choices of the model's form)\n"
+                                            "structure.opening_interpolation = 'linear';\n"));
+  EXPECT_THAT(export_modelica(set), HasSubstr("  // structure (choices of the model's form)\n"
+                                              "  parameter String opening_interpolation = \"linear\" "
+                                              "\"structure option opening_interpolation\";\n"));
+  set.structure = {{"odd name", "it's"}};  // sanitised identifier, quote doubled in MATLAB
+  EXPECT_THAT(export_matlab(set), HasSubstr("structure.odd_name = 'it''s';  % structure option 'odd name'\n"));
+}
+
 bool octave_available() { return std::system("command -v octave-cli > /dev/null 2>&1") == 0; }
 
 // Runs octave-cli on `code`; returns its standard output.

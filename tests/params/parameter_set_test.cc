@@ -60,6 +60,7 @@ ParameterSet example_set() {
   set.hydroid_version = "0.1.0";
   set.created = "2026-12-12T21:00:00Z";
   set.effects = {{"coulomb_friction", true}, {"transport_delay", false}};
+  set.structure = {{"opening_interpolation", "linear"}};
   Parameter w;
   w.name = "valve.natural_frequency";
   w.value = 40.5;
@@ -105,6 +106,7 @@ void expect_same_set(const ParameterSet& a, const ParameterSet& b) {
   EXPECT_EQ(a.hydroid_version, b.hydroid_version);
   EXPECT_EQ(a.created, b.created);
   EXPECT_EQ(a.effects, b.effects);
+  EXPECT_EQ(a.structure, b.structure);
   ASSERT_EQ(a.parameters.size(), b.parameters.size());
   for (std::size_t i = 0; i < a.parameters.size(); ++i) expect_same_parameter(a.parameters[i], b.parameters[i]);
   ASSERT_EQ(a.datasets.size(), b.datasets.size());
@@ -138,7 +140,8 @@ TEST(ParameterSetFile, RoundTripKeepsEverythingAndTheOrder) {
 TEST(ParameterSetFile, WrittenLayoutFollowsTheDocumentedKeyOrder) {
   const std::string text = parameter_set_text(example_set());
   const std::vector<std::string> keys = {"\"hydroid_parameter_file\": 1", "\"model\"", "\"hydroid_version\"",
-                                         "\"created\"", "\"effects\"", "\"parameters\"", "\"datasets\"",
+                                         "\"created\"", "\"effects\"", "\"structure\"", "\"parameters\"",
+                                         "\"datasets\"",
                                          "\"fit_configuration\"", "\"fit_quality\"", "\"correlation\""};
   std::size_t last = 0;
   for (const auto& k : keys) {
@@ -406,6 +409,10 @@ const BadFile kBadFiles[] = {
      "{\n  \"hydroid_parameter_file\": 1,\n  \"model\": \"boom\",\n  \"effects\": {\"coulomb_friction\": 1},\n"
      "  \"parameters\": {}\n}",
      "bad.json:4:35", "effect 'coulomb_friction': expected true or false, found number"},
+    {"structure_not_a_string",
+     "{\n  \"hydroid_parameter_file\": 1,\n  \"model\": \"boom\",\n  \"structure\": {\"opening_interpolation\": 1},\n"
+     "  \"parameters\": {}\n}",
+     "bad.json:4:42", "structure option 'opening_interpolation': expected a string (the choice), found number"},
     {"dataset_bad_hash",
      "{\n  \"hydroid_parameter_file\": 1,\n  \"model\": \"boom\",\n  \"parameters\": {},\n"
      "  \"datasets\": [{\"path\": \"a.csv\", \"sha256\": \"xyz\"}]\n}",

@@ -12,12 +12,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <iostream>
 
+#include "ident/data/csv_writer.h"
 #include "ident/diagnosis/diagnose.h"
 #include "ident/system_fit/system_fitter.h"
 #include "models/systems/boom.h"
+#include "tests/diagnosis/synthetic_case.h"
 #include "tests/system_fit/fit_data.h"
 
 namespace hydroid::system_fit {
@@ -110,19 +111,12 @@ Experiment pulse_record(const BoomSystem& truth_system, const std::vector<double
   return testing::make_synthetic(truth_system, truth, spec);
 }
 
-void write_csv(const Experiment& e, const fs::path& path) {
-  std::ofstream out(path);
-  out << "t";
-  for (const auto& s : e.signals) out << "," << s.name;
-  out << "\n" << std::setprecision(17);
-  for (std::size_t k = 0; k < e.time.size(); ++k) {
-    out << e.time[k];
-    for (const auto& s : e.signals) out << "," << s.values[k];
-    out << "\n";
-  }
-}
-
 constexpr double kPulseOmega = 0.03;  // [rad/s] the pulse record's stated initial joint rate
+
+/// The entries' keys of the pair: the staircase in closed loop on a regulated 200-bar supply, the
+/// pulse test in open loop starting at omega = kPulseOmega.
+const char* const kStaircaseKeys = R"(, "mode": "closed_loop", "constant_inputs": {"pS": [200, "bar"], "pT": [2, "bar"]})";
+const char* const kPulseKeys = R"(, "mode": "open_loop", "initial_state": {"omega": 0.03})";
 
 class PerExperimentConditions : public ::testing::Test {
  protected:
@@ -130,11 +124,11 @@ class PerExperimentConditions : public ::testing::Test {
     dir_ = fs::temp_directory_path() / ("hydroid_experiment_conditions_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
     const std::vector<double> truth = truth_parameters();
-    write_csv(staircase_record(BoomSystem(EffectSet{}, "closed_loop"), truth, {3.0, 3.0, -4.0}, 11, "staircase"),
-              dir_ / "staircase.csv");
-    write_csv(pulse_record(BoomSystem(EffectSet{}, "open_loop"), truth, {0.25, -0.25, 0.35, -0.35}, 12, "pulse",
-                           {{"omega", kPulseOmega}}),
-              dir_ / "pulse.csv");
+    // The contract CSV writer: every value reads back to the identical double.
+    write_csv((dir_ / "staircase.csv").string(),
+              staircase_record(BoomSystem(EffectSet{}, "closed_loop"), truth, {3.0, 3.0, -4.0}, 11, "staircase"));
+    write_csv((dir_ / "pulse.csv").string(), pulse_record(BoomSystem(EffectSet{}, "open_loop"), truth,
+                                                          {0.25, -0.25, 0.35, -0.35}, 12, "pulse", {{"omega", kPulseOmega}}));
   }
   void TearDown() override { fs::remove_all(dir_); }
 
@@ -160,10 +154,6 @@ class PerExperimentConditions : public ::testing::Test {
     std::ofstream(path) << text;
     return path.string();
   }
-
-  static constexpr const char* kStaircaseKeys =
-      R"(, "mode": "closed_loop", "constant_inputs": {"pS": [200, "bar"], "pT": [2, "bar"]})";
-  static constexpr const char* kPulseKeys = R"(, "mode": "open_loop", "initial_state": {"omega": 0.03})";
 
   fs::path dir_;
 };
@@ -281,72 +271,56 @@ std::string line_of(const std::string& path, const std::string& needle) {
   return "(not found)";
 }
 
-TEST_F(PerExperimentConditions, UnknownStateIsLocatedWithTheNearestName) {
-  const std::string config = write_config(R"({"system": "boom"})", kStaircaseKeys,
-                                          R"(, "mode": "open_loop", "initial_state": {"thetta": [-45, "deg"]})");
+/// A configuration error of the entries' keys: what the two entries say, the text on the line the
+/// error must point at, its JSON pointer and what the message must say.
+struct EntryError {
+  std::string label;
+  std::string staircase_keys, pulse_keys;
+  std::string needle, pointer, message;
+};
+
+void PrintTo(const EntryError& c, std::ostream* out) { *out << c.label; }
+
+class LocatedEntryError : public PerExperimentConditions, public ::testing::WithParamInterface<EntryError> {};
+
+TEST_P(LocatedEntryError, NamesFileLineKeyAndWhatIsWrong) {
+  const EntryError& c = GetParam();
+  const std::string config = write_config(R"({"system": "boom"})", c.staircase_keys, c.pulse_keys, c.label + ".json");
   const std::string message = error_of(config);
-  EXPECT_THAT(message, HasSubstr(line_of(config, "thetta")));
-  EXPECT_THAT(message, HasSubstr("/experiments/1/initial_state/thetta"));
-  EXPECT_THAT(message, HasSubstr("no state \"thetta\" (did you mean \"theta\"?)"));
-  EXPECT_THAT(message, HasSubstr("pA, pB, theta, omega"));
+  EXPECT_THAT(message, HasSubstr(line_of(config, c.needle)));
+  EXPECT_THAT(message, HasSubstr("at " + c.pointer + ": "));
+  EXPECT_THAT(message, HasSubstr(c.message));
 }
 
-TEST_F(PerExperimentConditions, BadModeIsLocatedWithTheNearestName) {
-  const std::string config = write_config(R"({"system": "boom"})", R"(, "mode": "closed_lop")", kPulseKeys);
-  const std::string message = error_of(config);
-  EXPECT_THAT(message, HasSubstr(line_of(config, "closed_lop")));
-  EXPECT_THAT(message, HasSubstr("/experiments/0/mode"));
-  EXPECT_THAT(message, HasSubstr("no mode \"closed_lop\" (did you mean \"closed_loop\"?)"));
-  EXPECT_THAT(message, HasSubstr("modes: open_loop, closed_loop"));
-}
+const char* const kOpen = R"(, "mode": "open_loop")";
+const char* const kClosed = R"(, "mode": "closed_loop")";
 
-TEST_F(PerExperimentConditions, ConstantInputsAreChecked) {
-  // A unit of the wrong dimension.
-  std::string message = error_of(write_config(
-      R"({"system": "boom"})", R"(, "mode": "closed_loop", "constant_inputs": {"pS": [200, "mm"], "pT": 2e5})",
-      kPulseKeys, "unit.json"));
-  EXPECT_THAT(message, HasSubstr("/experiments/0/constant_inputs/pS"));
-  EXPECT_THAT(message, HasSubstr("input pS is in Pa; the unit given converts to m"));
-  // An input the experiment's mode does not read.
-  message = error_of(write_config(R"({"system": "boom"})",
-                                  R"(, "mode": "closed_loop", "constant_inputs": {"u": 0, "pS": 2e7, "pT": 2e5})",
-                                  kPulseKeys, "unread.json"));
-  EXPECT_THAT(message, HasSubstr("/experiments/0/constant_inputs/u"));
-  EXPECT_THAT(message, HasSubstr("input u is not read in mode closed_loop"));
-  // A misspelt input.
-  message = error_of(write_config(R"({"system": "boom"})",
-                                  R"(, "mode": "closed_loop", "constant_inputs": {"pSup": 2e7, "pT": 2e5})", kPulseKeys,
-                                  "name.json"));
-  EXPECT_THAT(message, HasSubstr("/experiments/0/constant_inputs/pSup"));
-  EXPECT_THAT(message, HasSubstr("no input \"pSup\" (did you mean \"pS\"?)"));
-}
+INSTANTIATE_TEST_SUITE_P(
+    Cases, LocatedEntryError,
+    ::testing::Values(
+        EntryError{"unknown_state", kStaircaseKeys, std::string(kOpen) + R"(, "initial_state": {"thetta": [-45, "deg"]})",
+                   "thetta", "/experiments/1/initial_state/thetta",
+                   "no state \"thetta\" (did you mean \"theta\"?); its states: x, valve.v, pA, pB, theta, omega"},
+        EntryError{"bad_mode", R"(, "mode": "closed_lop")", kOpen, "closed_lop", "/experiments/0/mode",
+                   "no mode \"closed_lop\" (did you mean \"closed_loop\"?); modes: open_loop, closed_loop"},
+        EntryError{"wrong_dimension", std::string(kClosed) + R"(, "constant_inputs": {"pS": [200, "mm"], "pT": 2e5})",
+                   kOpen, "mm", "/experiments/0/constant_inputs/pS", "input pS is in Pa; the unit given converts to m"},
+        EntryError{"unread_input", std::string(kClosed) + R"(, "constant_inputs": {"u": 0, "pS": 2e7, "pT": 2e5})",
+                   kOpen, "\"u\": 0", "/experiments/0/constant_inputs/u", "input u is not read in mode closed_loop"},
+        EntryError{"misspelt_input", std::string(kClosed) + R"(, "constant_inputs": {"pSup": 2e7, "pT": 2e5})", kOpen,
+                   "pSup", "/experiments/0/constant_inputs/pSup", "no input \"pSup\" (did you mean \"pS\"?)"},
+        EntryError{"initial_state_shape", std::string(kClosed) + R"(, "initial_state": "moving")", kOpen, "moving",
+                   "/experiments/0/initial_state", "expected \"at_rest\""},
+        EntryError{"unknown_unit", std::string(kClosed) + R"(, "constant_inputs": {"pS": [200, "barr"]})", kOpen,
+                   "barr", "/experiments/0/constant_inputs/pS/1", "unknown unit \"barr\""}),
+    [](const ::testing::TestParamInfo<EntryError>& info) { return info.param.label; });
 
-TEST_F(PerExperimentConditions, ShapeErrorsAreLocatedByTheParser) {
-  try {
-    fit::read_fit_config(write_config(R"({"system": "boom"})", R"(, "initial_state": "moving")", "", "shape.json"));
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("/experiments/0/initial_state"));
-    EXPECT_THAT(e.what(), HasSubstr("expected \"at_rest\""));
-  }
-  try {
-    fit::read_fit_config(write_config(R"({"system": "boom"})", R"(, "constant_inputs": {"pS": [200, "barr"]})", "",
-                                      "unit_name.json"));
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("/experiments/0/constant_inputs/pS/1"));
-    EXPECT_THAT(e.what(), HasSubstr("unknown unit \"barr\""));
-  }
-  // Only whole-system fits read the keys.
+TEST_F(PerExperimentConditions, OnlyWholeSystemFitsReadTheKeys) {
   const fs::path other = dir_ / "friction.json";
   std::ofstream(other) << R"({"model": "friction_force_balance", "experiments": [{"path": "pulse.csv", "mode": "open_loop"}]})";
-  try {
-    fit::read_fit_config(other.string());
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("/experiments/0/mode"));
-    EXPECT_THAT(e.what(), HasSubstr("whole-system fits"));
-  }
+  const std::string message = error_of(other.string());
+  EXPECT_THAT(message, HasSubstr("at /experiments/0/mode: "));
+  EXPECT_THAT(message, HasSubstr("read by whole-system fits (\"model\": \"system\") only"));
 }
 
 TEST(ExperimentConditionsDiagnosis, HiddenFrictionNamedFromClosedAndOpenLoopRecordsTogether) {
@@ -371,15 +345,8 @@ TEST(ExperimentConditionsDiagnosis, HiddenFrictionNamedFromClosedAndOpenLoopReco
                       open_loop(pulse_record(open, truth, {0.25, -0.25, 0.35, -0.35}, 22, "pulse"))};
   setup.validation = {closed_loop(staircase_record(closed, truth, {-3.0, 4.0, 2.0}, 23, "staircase 2")),
                       open_loop(pulse_record(open, truth, {-0.3, 0.3, -0.2, 0.2}, 24, "pulse 2"))};
-  for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"}) {
-    fit::ParameterSpec q;
-    q.name = flow;
-    q.free = true;
-    q.start = 6.667e-4;
-    q.lower = 3e-4;
-    q.upper = 1.5e-3;
-    setup.parameters.push_back(q);
-  }
+  for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"})
+    setup.parameters.push_back(diagnosis::testing::free_parameter(flow, 6.667e-4, 3e-4, 1.5e-3));
   fit::ParameterSpec gain;  // known: the controller's setting
   gain.name = "controller.proportional_gain";
   gain.start = truth[BoomSystem::declaration().parameter_index(gain.name)];

@@ -13,6 +13,7 @@
 #include "ident/simulation/simulate_experiment.h"
 #include "ident/system_fit/system_fitter.h"
 #include "models/systems/boom.h"
+#include "tests/diagnosis/synthetic_case.h"
 #include "tests/system_fit/fit_data.h"
 
 namespace hydroid::system_fit {
@@ -53,15 +54,8 @@ SystemFitSetup linear_table_setup(const StructureChoices& structure) {
   s.options.structure = structure;
   s.options.constant_inputs = {{"pS", 2.0e7}, {"pT", 2.0e5}};
   s.estimation = {linear_table_record(31)};
-  for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"}) {
-    fit::ParameterSpec q;
-    q.name = flow;
-    q.free = true;
-    q.start = 6.667e-4;
-    q.lower = 3e-4;
-    q.upper = 1.5e-3;
-    s.parameters.push_back(q);
-  }
+  for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"})
+    s.parameters.push_back(diagnosis::testing::free_parameter(flow, 6.667e-4, 3e-4, 1.5e-3));
   s.signals = {signal_spec("y", 2e-5), signal_spec("pA", 5e3), signal_spec("pB", 5e3)};
   s.solver.max_iterations = 40;
   return s;

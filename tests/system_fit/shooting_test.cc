@@ -38,7 +38,7 @@ PreparedExperiment toy_data(double duration, unsigned seed) {
   const ToyCylinder system(kEffects);
   const Experiment e = testing::make_synthetic(system, defaults(), spec);
   SystemFitOptions options;
-  return prepare_experiment(ToyCylinder::declaration(), ToyCylinder::declaration().mode(""), e, options,
+  return prepare_experiment(ToyCylinder::declaration(), e, options,
                             {signal_spec("y", 2e-5), signal_spec("pA", 5e4), signal_spec("pB", 5e4)}, {}, fit::JsonLocator(), "");
 }
 
