@@ -227,31 +227,6 @@ TEST_F(PerExperimentConditions, AtRestCannotFitARecordThatStartsMoving) {
   EXPECT_GT(bad.result.residual_variance, 3.0 * good.result.residual_variance);
 }
 
-TEST_F(PerExperimentConditions, AGlobalModeCannotTakeBothRecords) {
-  // Only the global "mode": closed loop reads theta_ref, which the pulse record lacks; open loop
-  // reads u, which the staircase lacks. Either way the error names the record, the input and the entry.
-  const std::string closed = write_config(R"({"system": "boom", "mode": "closed_loop", "inputs": {"pS": 2e7, "pT": 2e5}})",
-                                          "", "", "closed.json");
-  try {
-    run_system_fit(setup_from_config(fit::read_fit_config(closed)));
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr(closed));
-    EXPECT_THAT(e.what(), HasSubstr("/experiments/1"));
-    EXPECT_THAT(e.what(), HasSubstr("pulse.csv lacks input theta_ref"));
-    EXPECT_THAT(e.what(), HasSubstr("\"mode\""));  // the way out
-  }
-  const std::string open = write_config(R"({"system": "boom", "mode": "open_loop", "inputs": {"pS": 2e7, "pT": 2e5}})",
-                                        "", "", "open.json");
-  try {
-    run_system_fit(setup_from_config(fit::read_fit_config(open)));
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("/experiments/0"));
-    EXPECT_THAT(e.what(), HasSubstr("staircase.csv lacks input u"));
-  }
-}
-
 /// The InputError of fitting `config`, or "" if none.
 std::string error_of(const std::string& config) {
   try {
@@ -260,6 +235,22 @@ std::string error_of(const std::string& config) {
     return e.what();
   }
   return "";
+}
+
+TEST_F(PerExperimentConditions, AGlobalModeCannotTakeBothRecords) {
+  // Only the global "mode": closed loop reads theta_ref, which the pulse record lacks; open loop
+  // reads u, which the staircase lacks. Either way the error names the record, the input and the entry.
+  const std::string closed = write_config(R"({"system": "boom", "mode": "closed_loop", "inputs": {"pS": 2e7, "pT": 2e5}})",
+                                          "", "", "closed.json");
+  std::string message = error_of(closed);
+  EXPECT_THAT(message, HasSubstr(closed));
+  EXPECT_THAT(message, HasSubstr("at /experiments/1: "));
+  EXPECT_THAT(message, HasSubstr("pulse.csv lacks input theta_ref"));
+  EXPECT_THAT(message, HasSubstr("give the experiment its mode (\"mode\")"));  // the way out
+  message = error_of(write_config(R"({"system": "boom", "mode": "open_loop", "inputs": {"pS": 2e7, "pT": 2e5}})", "",
+                                  "", "open.json"));
+  EXPECT_THAT(message, HasSubstr("at /experiments/0: "));
+  EXPECT_THAT(message, HasSubstr("staircase.csv lacks input u"));
 }
 
 /// "file:LINE:" of the first line of `path` containing `needle`.
