@@ -227,26 +227,36 @@ inline Case actuator_case(const std::string& name, const std::vector<Effect>& hi
 /// nominal flows (the truth's are 5 % off the start). Signals y, pA, pB with the bundled boom
 /// sensors' noise (20 um, 0.05 bar). Commands estimation_input(0.06) and validation_input(0.07)
 /// scaled by `input_scale` (1: peak ~0.17, valve openings of ~3 %, ~7 l/min; 3: peak ~0.5, ~16 %,
-/// ~30 l/min, for the effects of flow: line and supply losses).
-inline Case boom_case(const std::string& name, const std::vector<Effect>& hidden,
-                      const std::map<std::string, double>& truth, double duration, double rate, std::uint64_t seed,
-                      double input_scale = 1.0) {
+/// ~30 l/min, for the effects of flow: line and supply losses). boom_case_in_mode: the same rig in
+/// `mode` with the given commands into `command` (u or theta_ref).
+inline Case boom_case_in_mode(const std::string& name, const std::vector<Effect>& hidden,
+                              const std::map<std::string, double>& truth, const std::string& mode,
+                              const std::string& command, const std::function<double(double)>& estimation_command,
+                              const std::function<double(double)>& validation_command, double duration, double rate,
+                              std::uint64_t seed) {
   Case c{name, hidden, truth, {}};
   const std::vector<double> p = case_parameters(
       BoomSystem::declaration(), {{"valve.nominal_flow_PA", 0.0007}, {"valve.nominal_flow_PB", 0.00064}}, truth);
-  const BoomSystem truth_system(effect_set(hidden), "open_loop");
+  const BoomSystem truth_system(effect_set(hidden), mode);
   const std::map<std::string, double> supply{{"pS", 2.0e7}, {"pT", 2.0e5}};
   const std::vector<Noise> noise{{"y", 2e-5}, {"pA", 5e3}, {"pB", 5e3}};
   c.setup.options.system = "boom";
-  c.setup.options.mode = "open_loop";
-  c.setup.estimation.push_back(synthesize(truth_system, p, estimation_input(0.06 * input_scale), duration, rate, noise, seed,
-                                          name + "/estimation", supply));
-  c.setup.validation.push_back(synthesize(truth_system, p, validation_input(0.07 * input_scale, duration), duration, rate, noise,
-                                          seed + 1, name + "/validation", supply));
+  c.setup.options.mode = mode;
+  c.setup.estimation.push_back(synthesize(truth_system, p, estimation_command, duration, rate, noise, seed,
+                                          name + "/estimation", supply, command));
+  c.setup.validation.push_back(synthesize(truth_system, p, validation_command, duration, rate, noise, seed + 1,
+                                          name + "/validation", supply, command));
   for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"})
     c.setup.parameters.push_back(free_parameter(flow, 0.0006667, 0.0003, 0.0015));
   match_signals(noise, &c.setup);
   return c;
+}
+
+inline Case boom_case(const std::string& name, const std::vector<Effect>& hidden,
+                      const std::map<std::string, double>& truth, double duration, double rate, std::uint64_t seed,
+                      double input_scale = 1.0) {
+  return boom_case_in_mode(name, hidden, truth, "open_loop", "u", estimation_input(0.06 * input_scale),
+                           validation_input(0.07 * input_scale, duration), duration, rate, seed);
 }
 
 /// Staircase reference of the closed-loop boom: from `theta0` [rad], a step of `steps[k]` [rad] every
@@ -268,23 +278,10 @@ inline std::function<double(double)> staircase(double theta0, std::vector<double
 inline Case boom_closed_loop_case(const std::string& name, const std::vector<Effect>& hidden,
                                   const std::map<std::string, double>& truth, double duration, double rate,
                                   std::uint64_t seed) {
-  Case c{name, hidden, truth, {}};
-  const std::vector<double> p = case_parameters(
-      BoomSystem::declaration(), {{"valve.nominal_flow_PA", 0.0007}, {"valve.nominal_flow_PB", 0.00064}}, truth);
-  const BoomSystem truth_system(effect_set(hidden), "closed_loop");
-  const std::map<std::string, double> supply{{"pS", 2.0e7}, {"pT", 2.0e5}};
-  const std::vector<Noise> noise{{"y", 2e-5}, {"pA", 5e3}, {"pB", 5e3}};
   const double theta0 = -50.0 * M_PI / 180.0, deg = M_PI / 180.0;
-  c.setup.options.system = "boom";
-  c.setup.options.mode = "closed_loop";
-  c.setup.estimation.push_back(synthesize(truth_system, p, staircase(theta0, {8 * deg, -12 * deg, 4 * deg, 6 * deg, -6 * deg}, 1.5, 0.1),
-                                          duration, rate, noise, seed, name + "/estimation", supply, "theta_ref"));
-  c.setup.validation.push_back(synthesize(truth_system, p, staircase(theta0, {-5 * deg, 10 * deg, -3 * deg, -7 * deg}, 1.8, 0.15),
-                                          duration, rate, noise, seed + 1, name + "/validation", supply, "theta_ref"));
-  for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"})
-    c.setup.parameters.push_back(free_parameter(flow, 0.0006667, 0.0003, 0.0015));
-  match_signals(noise, &c.setup);
-  return c;
+  return boom_case_in_mode(name, hidden, truth, "closed_loop", "theta_ref",
+                           staircase(theta0, {8 * deg, -12 * deg, 4 * deg, 6 * deg, -6 * deg}, 1.5, 0.1),
+                           staircase(theta0, {-5 * deg, 10 * deg, -3 * deg, -7 * deg}, 1.8, 0.15), duration, rate, seed);
 }
 
 /// Uniform in [lo, hi] from a seeded engine (the "random but clear" magnitude of a hidden effect).
