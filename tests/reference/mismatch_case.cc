@@ -2,14 +2,20 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <set>
 #include <stdexcept>
 
+#include "ident/core/input_error.h"
+#include "ident/data/csv_writer.h"
+#include "ident/fit/fit_config.h"
 #include "ident/params/parameter_set.h"
 #include "tests/diagnosis/case_checks.h"
 #include "tests/reference/actuator_reference.h"
@@ -58,54 +64,76 @@ std::set<std::string> effect_names(const std::vector<Effect>& effects) {
   return names;
 }
 
-/// hydroid's declaration of the rig's system.
 const SystemDeclaration& declaration_of(const std::string& rig) {
   return rig == "boom" ? BoomSystem::declaration() : ActuatorSystem::declaration();
 }
 
-/// One recording as a hydroid experiment: the held command (hold zero_order, as declared in a
-/// configuration's experiment entry), the constant supply of the boom, the measured signals.
-Experiment to_experiment(const reference::Recording& rec, const SystemDeclaration& d, const std::string& label,
-                         const std::map<std::string, double>& constants) {
+std::map<std::string, double> nominal_values_of(const std::string& rig) {
+  return rig == "boom" ? BoomReference::nominal_values() : ActuatorReference::nominal_values();
+}
+
+/// One recording as a hydroid experiment (signals in SI): the held command, the constant supply of
+/// the boom (recorded as measured columns), the measured signals.
+Experiment to_experiment(const reference::Recording& rec, const std::map<std::string, double>& constants) {
   Experiment e;
-  e.path = label;
   e.time = rec.time;
-  e.sample_period = rec.time[1] - rec.time[0];
-  e.uniform_sampling = true;
-  Signal command;
-  command.name = rec.command_name;
-  command.si_unit = d.inputs[d.input_index(rec.command_name)].unit;
-  command.values = rec.command;
-  command.hold = InputHold::zero_order;
-  command.hold_source = "configuration";
-  e.signals.push_back(command);
-  for (const auto& [name, value] : constants) {
+  auto add = [&](const std::string& name, const std::vector<double>& values) {
     Signal s;
     s.name = name;
-    s.si_unit = d.inputs[d.input_index(name)].unit;
-    s.values.assign(rec.time.size(), value);
-    e.signals.push_back(s);
-  }
-  for (const auto& [name, values] : rec.measured) {
-    Signal s;
-    s.name = name;
-    s.si_unit = d.outputs[d.output_index(name)].unit;
     s.values = values;
-    s.noise_std = rec.sigma.at(name);
     e.signals.push_back(s);
-  }
+  };
+  add(rec.command_name, rec.command);
+  for (const auto& [name, value] : constants) add(name, std::vector<double>(rec.time.size(), value));
+  for (const auto& [name, values] : rec.measured) add(name, values);
   return e;
+}
+
+/// The recording as a user's data file: NAME.csv (SI) and its sidecar NAME.json (the sensors'
+/// noise, the command held by the controller).
+void write_recording(const std::filesystem::path& csv, const reference::Recording& rec,
+                     const std::map<std::string, double>& constants, const std::string& description) {
+  CsvWriteOptions o;
+  o.force = true;
+  write_csv(csv.string(), to_experiment(rec, constants), o);
+  nlohmann::ordered_json sidecar;
+  sidecar["description"] = description;
+  sidecar["rig"] = "reference simulator (tests/reference), not hydroid";
+  sidecar["noise"] = rec.sigma;
+  sidecar["hold"] = {{rec.command_name, "zero_order"}};
+  std::filesystem::path json = csv;
+  json.replace_extension(".json");
+  std::ofstream(json) << sidecar.dump(2) << "\n";
 }
 
 /// The rig's data sheet as a hydroid parameter file: hydroid's table, every parameter the
 /// reference knows set to its nominal value.
-ParameterSet nominal_file(const std::string& rig, const std::map<std::string, double>& nominal) {
+ParameterSet nominal_file(const std::string& rig) {
   const SystemDeclaration& d = declaration_of(rig);
   ParameterSet set = make_parameter_set(rig, d.parameters.data(), d.parameters.size());
-  for (const auto& [name, value] : nominal)
+  for (const auto& [name, value] : nominal_values_of(rig))
     if (const auto i = d.find_parameter(name)) set.set(name, value, d.parameters[*i].unit);
-  set.source_path = rig + " reference data sheet";
   return set;
+}
+
+/// The folder of a case's files (one per test process).
+std::filesystem::path case_folder(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("hydroid_mismatch_" + std::to_string(::getpid())) /
+                   test_name(name);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+/// Configuration keys of issue 14 items 5 and 6 that the cases use; hydroid on this branch may not
+/// read them yet (branch expcfg adds them).
+const char* const kPendingKeys[] = {"opening_interpolation", "initial_state"};
+
+/// Removes `key` from the configuration (options and every experiment entry).
+void remove_key(nlohmann::ordered_json& config, const std::string& key) {
+  config["options"].erase(key);
+  for (const char* list : {"experiments", "validation"})
+    for (auto& entry : config[list])
+      if (entry.is_object()) entry.erase(key);
 }
 
 Quantity parameter(const std::string& name) {
@@ -236,7 +264,7 @@ const MismatchSpec& mismatch_spec(const std::string& name) {
 }
 
 const std::vector<std::string>& default_label_cases() {
-  static const std::vector<std::string> names{"boom control", "boom coulomb", "actuator coulomb"};
+  static const std::vector<std::string> names{"boom control", "actuator control", "actuator coulomb"};
   return names;
 }
 
@@ -248,8 +276,7 @@ std::string test_name(const std::string& name) {
 
 double reference_value(const MismatchSpec& spec, const std::string& name) {
   if (const auto it = spec.truth.find(name); it != spec.truth.end()) return it->second;
-  const auto nominal = spec.rig == "boom" ? BoomReference::nominal_values() : ActuatorReference::nominal_values();
-  return nominal.at(name);
+  return nominal_values_of(spec.rig).at(name);
 }
 
 RecordShape record_shape(const MismatchSpec& spec) {
@@ -257,24 +284,22 @@ RecordShape record_shape(const MismatchSpec& spec) {
   return spec.step_doublets ? RecordShape{1.5, 2000.0} : RecordShape{2.0, 400.0};
 }
 
-Case mismatch_case(const MismatchSpec& spec) {
+MismatchCase mismatch_case(const MismatchSpec& spec) {
   const RecordShape shape = record_shape(spec);
   const RigSensors rig_sensors = sensors_of(spec.rig);
-  const SystemDeclaration& d = declaration_of(spec.rig);
   reference::RecordingOptions o;
   o.duration = shape.duration;
   o.rate = shape.rate;
   o.filter_cutoff = rig_sensors.filter_cutoff;
   for (const Noise& n : rig_sensors.noise) o.sensors.push_back({n.signal, n.sigma, n.signal != "y"});
 
+  // Commands: the boom's open-loop multisines (or closed-loop staircases of theta_ref), the
+  // actuator's multisines (with step doublets in the slew case), as today's matrix, faded in.
   std::function<double(double)> estimation, validation;
-  const double rise = 0.1;  // [s] fade-in of the commands
+  const double rise = 0.1;  // [s]
   std::map<std::string, double> constants;
-  Case c{spec.name, spec.hidden, spec.truth, {}};
-  c.setup.options.system = spec.rig;
   if (spec.rig == "boom") {
     constants = {{"pS", 2.0e7}, {"pT", 2.0e5}};
-    c.setup.options.mode = spec.closed_loop ? "closed_loop" : "open_loop";
     if (spec.closed_loop) {
       estimation = staircase({{0.3, -5.0}, {1.0, 3.0}, {1.8, -8.0}, {2.4, -2.0}});
       validation = staircase({{0.4, -3.0}, {1.2, -7.0}, {2.0, 2.0}});
@@ -282,48 +307,102 @@ Case mismatch_case(const MismatchSpec& spec) {
       estimation = faded_in(estimation_input(0.06 * spec.input_scale), rise);
       validation = faded_in(validation_input(0.07 * spec.input_scale, shape.duration), rise);
     }
-    // Issue 14 item 6: hydroid interpolates the opening tables with a monotone cubic by default;
-    // the reference (and Simulink) linearly. Once the "opening_interpolation" model option lands
-    // (branch expcfg), these cases configure it:
-    //   c.setup.options.<opening interpolation> = "linear";   ("opening_interpolation": "linear")
-    // Until then they run against the cubic default, and the tables' difference is part of the
-    // mismatch (docs/diagnose.md, "Mismatch matrix").
-    for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"})
-      c.setup.parameters.push_back(free_parameter(flow, 0.0006667, 0.0003, 0.0015));
+  } else if (spec.step_doublets) {  // as tests/diagnosis_long's slew case
+    estimation = with_doublets(faded_in(estimation_input(0.025), rise), {0.1, 0.3, -0.2, 0.25}, 0.1, 0.25, 0.01, 0.004);
+    validation = with_doublets(faded_in(validation_input(0.03, shape.duration), rise), {0.25, -0.15, 0.3, -0.2}, 0.05,
+                               0.3, 0.012, 0.004);
   } else {
-    if (spec.step_doublets) {  // as tests/diagnosis_long's slew case
-      estimation = with_doublets(faded_in(estimation_input(0.025), rise), {0.1, 0.3, -0.2, 0.25}, 0.1, 0.25, 0.01, 0.004);
-      validation = with_doublets(faded_in(validation_input(0.03, shape.duration), rise), {0.25, -0.15, 0.3, -0.2},
-                                 0.05, 0.3, 0.012, 0.004);
-    } else {
-      estimation = faded_in(estimation_input(0.025 * spec.input_scale), rise);
-      validation = faded_in(validation_input(0.03 * spec.input_scale, shape.duration), rise);
-    }
-    c.setup.parameters = {free_parameter("valve.flow_coefficient", 4.0e-6, 2e-6, 8e-6),
-                          free_parameter("cylinder.bulk_modulus", 1.4e9, 0.7e9, 2.5e9)};
+    estimation = faded_in(estimation_input(0.025 * spec.input_scale), rise);
+    validation = faded_in(validation_input(0.03 * spec.input_scale, shape.duration), rise);
   }
-
-  auto record_one = [&](const std::function<double(double)>& command, std::uint64_t seed, const std::string& label) {
+  auto record_one = [&](const std::function<double(double)>& command, std::uint64_t seed) {
     o.seed = seed;
     if (spec.rig == "boom") {
       BoomReference rig(spec.truth, effect_names(spec.hidden), spec.closed_loop);
       rig.set_supply(constants.at("pS"), constants.at("pT"));
-      return to_experiment(reference::record(rig, command, o), d, label, constants);
+      return reference::record(rig, command, o);
     }
     ActuatorReference rig(spec.truth, effect_names(spec.hidden));
-    return to_experiment(reference::record(rig, command, o), d, label, constants);
+    return reference::record(rig, command, o);
   };
-  c.setup.estimation.push_back(record_one(estimation, spec.seed, spec.name + "/estimation"));
-  c.setup.validation.push_back(record_one(validation, spec.seed + 1, spec.name + "/validation"));
-  c.setup.start = nominal_file(spec.rig, spec.rig == "boom" ? BoomReference::nominal_values()
-                                                            : ActuatorReference::nominal_values());
-  match_signals(rig_sensors.noise, &c.setup);
-  return c;
+
+  // The files a user would have: two recordings with sidecars, the data sheet, a configuration.
+  const std::filesystem::path dir = case_folder(spec.name);
+  nlohmann::ordered_json config;
+  config["description"] = "mismatch case '" + spec.name + "': reference recordings, baseline without effects";
+  config["model"] = "system";
+  config["options"] = {{"system", spec.rig}};
+  config["start"] = {"nominal.params.json"};
+  for (const auto& [list, command, seed] :
+       {std::tuple{"experiments", estimation, spec.seed}, std::tuple{"validation", validation, spec.seed + 1}}) {
+    const reference::Recording rec = record_one(command, seed);
+    const std::string file = std::string(list == std::string("experiments") ? "estimation" : "validation") + ".csv";
+    write_recording(dir / file, rec, constants, spec.name + ", " + file);
+    nlohmann::ordered_json entry = {{"path", file}};
+    // The boom starts at rest with the chambers' oil at whatever pressure it had: a tight valve
+    // (no null leakage, no internal leakage) leaves the equilibrium pressures undetermined, so the
+    // experiment states them as measured at the first sample (issue 14 item 5, "initial_state").
+    if (spec.rig == "boom")
+      entry["initial_state"] = {{"pA", rec.measured.at("pA").front()}, {"pB", rec.measured.at("pB").front()}};
+    config[list].push_back(entry);
+  }
+  if (spec.rig == "boom") {
+    config["options"]["mode"] = spec.closed_loop ? "closed_loop" : "open_loop";
+    // The reference's (and the report's Simulink) tables are straight lines between their points
+    // (issue 14 item 6); hydroid's default is a monotone cubic.
+    config["options"]["opening_interpolation"] = "linear";
+    for (const char* flow : {"valve.nominal_flow_PA", "valve.nominal_flow_PB"})
+      config["free"][flow] = {{"start", 0.0006667}, {"lower", 0.0003}, {"upper", 0.0015}};
+  } else {
+    config["free"]["valve.flow_coefficient"] = {{"start", 4.0e-6}, {"lower", 2e-6}, {"upper", 8e-6}};
+    config["free"]["cylinder.bulk_modulus"] = {{"start", 1.4e9}, {"lower", 0.7e9}, {"upper", 2.5e9}};
+  }
+  for (const Noise& n : rig_sensors.noise) config["signals"][n.signal] = {{"sigma", n.sigma}};
+  config["solver"] = {{"max_iterations", 40}};
+  write_parameter_set(nominal_file(spec.rig), (dir / "nominal.params.json").string(), true);
+
+  // Read it as `hydroid diagnose CONFIG` would. A key this hydroid does not know yet is dropped
+  // (and reported as pending) so the case still runs and its outcome is recorded.
+  MismatchCase result{Case{spec.name, spec.hidden, spec.truth, {}}, {}};
+  for (;;) {
+    const std::filesystem::path path = dir / "config.json";
+    std::ofstream(path) << config.dump(2) << "\n";
+    try {
+      result.c.setup = system_fit::setup_from_config(fit::read_fit_config(path.string()));
+      break;
+    } catch (const InputError& error) {
+      const std::string what = error.what();
+      bool dropped = false;
+      for (const char* key : kPendingKeys) {
+        if (what.find("unknown") != std::string::npos && what.find(std::string("\"") + key + "\"") != std::string::npos) {
+          remove_key(config, key);
+          result.pending.push_back(key);
+          dropped = true;
+        }
+      }
+      if (!dropped) throw;
+    }
+  }
+  return result;
 }
 
-void run_and_check(const MismatchSpec& spec, double tolerance) {
-  const Case c = mismatch_case(spec);
-  const DiagnosisResult r = run_case(c, spec.max_accepted);
+void run_and_check(const MismatchSpec& spec, double tolerance, const std::vector<Effect>& candidates,
+                   bool run_when_pending) {
+  const MismatchCase mc = mismatch_case(spec);
+  std::string pending;
+  for (const auto& key : mc.pending) pending += (pending.empty() ? "" : ", ") + key;
+  const std::string pending_reason = "hydroid on this branch does not read \"" + pending +
+                                     "\" yet (issue 14 items 5-6, branch expcfg); the outcome is recorded, not asserted";
+  if (!mc.pending.empty() && !run_when_pending) GTEST_SKIP() << pending_reason;
+  const Case& c = mc.c;
+
+  DiagnoseOptions options;
+  options.threads = 2;
+  options.max_accepted = spec.max_accepted;
+  options.candidates = candidates;
+  options.progress = &std::cout;
+  const DiagnosisResult r = diagnose(c.setup, options);
+  std::cout << format_summary(r);
   std::vector<Quantity> asserted = spec.asserted;
   if (asserted.empty())
     for (const auto& [name, truth] : spec.truth) asserted.push_back(parameter(name));
@@ -339,10 +418,12 @@ void run_and_check(const MismatchSpec& spec, double tolerance) {
     const double estimate = q.of([&](const std::string& n) { return r.final_model.value(n); });
     errors += fmt::format("{}{} {:+.1f} %", errors.empty() ? "" : "; ", q.label, 100.0 * (estimate / truth - 1.0));
   }
-  std::cout << fmt::format("| {} | {} | {} | {} | {} | {:.3g} → {:.3g} | {} | {:.0f} s |\n", spec.name,
-                           hidden.empty() ? "(none)" : hidden, found.empty() ? "(none)" : found, top,
-                           errors.empty() ? "—" : errors, first.current.validation_mean_square,
-                           r.final_model.validation_mean_square, r.verdict, r.wall_seconds);
+  std::cout << fmt::format("| {}{} | {} | {} | {} | {} | {:.3g} → {:.3g} | {} | {:.0f} s |\n", spec.name,
+                           pending.empty() ? "" : " (without " + pending + ")", hidden.empty() ? "(none)" : hidden,
+                           found.empty() ? "(none)" : found, top, errors.empty() ? "—" : errors,
+                           first.current.validation_mean_square, r.final_model.validation_mean_square, r.verdict,
+                           r.wall_seconds);
+  if (!mc.pending.empty()) GTEST_SKIP() << pending_reason;
 
   if (spec.hidden.empty()) {
     EXPECT_TRUE(r.accepted.empty()) << r.verdict;

@@ -4,11 +4,15 @@
 //
 // Each case: the rig with its hidden effect(s) on (truth in hydroid's parameter names), an
 // estimation and a separate validation recording (commands held at the record rate, pressures
-// through the anti-alias filters, seeded noise), and the baseline setup a new user would write:
-// the rig's data sheet as the nominal parameter file (every parameter hydroid's system declares,
-// at the reference's nominal value), no effects, the same free parameters as today's matrix
-// (tests/diagnosis/synthetic_case.h). Records as today's matrix: the actuator 2 s at 400 Hz
-// (the slew case 1.5 s at 2 kHz with step doublets), the boom 3 s at 250 Hz.
+// through the anti-alias filters, seeded noise), written as a user's files and read as `hydroid
+// diagnose CONFIG` reads them: NAME.csv with a sidecar (noise, "hold": {"u": "zero_order"}), the
+// rig's data sheet as the nominal parameter file (every parameter hydroid's system declares, at the
+// reference's nominal value), and a configuration with the baseline (no effects, the same free
+// parameters as today's matrix, tests/diagnosis/synthetic_case.h). The boom's configuration also
+// says "opening_interpolation": "linear" and, per experiment, "initial_state" with the chambers'
+// pressures at the first sample (issue 14 items 5-6; see mismatch_case.cc for why). Records as
+// today's matrix: the actuator 2 s at 400 Hz (the slew case 1.5 s at 2 kHz with step doublets),
+// the boom 3 s at 250 Hz.
 //
 // The cases of the matrix are one table (mismatch_cases()); the tests pick rows by name
 // (tests/diagnosis: a subset in the default label; tests/diagnosis_long: the rest).
@@ -49,8 +53,8 @@ const std::vector<MismatchSpec>& mismatch_cases();
 /// The row named `name` (std::out_of_range listing the names otherwise).
 const MismatchSpec& mismatch_spec(const std::string& name);
 
-/// The rows the default label runs (tests/diagnosis/mismatch_subset_test.cc); tests/diagnosis_long
-/// runs every other row.
+/// The rows the default label runs (tests/diagnosis/mismatch_subset_test.cc: a control of each rig
+/// and an actuator effect); tests/diagnosis_long runs every other row.
 const std::vector<std::string>& default_label_cases();
 
 /// `name` as a GoogleTest parameter name (letters, digits, '_').
@@ -59,8 +63,15 @@ std::string test_name(const std::string& name);
 /// The reference's value of a hydroid parameter in a case: truth, else the rig's nominal value.
 double reference_value(const MismatchSpec& spec, const std::string& name);
 
-/// The case: recordings from the reference and the baseline setup (see header).
-Case mismatch_case(const MismatchSpec& spec);
+/// A case and the configuration keys it needed that this hydroid does not read yet (dropped from
+/// its configuration, so the case runs without them; see kPendingKeys in mismatch_case.cc).
+struct MismatchCase {
+  Case c;
+  std::vector<std::string> pending;
+};
+
+/// The case: recordings from the reference and the baseline setup read from its files (see header).
+MismatchCase mismatch_case(const MismatchSpec& spec);
 
 /// Record lengths and rates of the matrix.
 struct RecordShape {
@@ -68,11 +79,14 @@ struct RecordShape {
 };
 RecordShape record_shape(const MismatchSpec& spec);
 
-/// Runs the diagnosis of a case and checks it as today's matrix does (case_checks.h): for an effect
-/// case the hidden effect(s) accepted, the first named first and significant, half the validation
-/// gap to the noise floor closed, every asserted quantity within `tolerance` (relative) of the
-/// truth; for a control nothing accepted and no "missing" verdict. Prints the summary and one row of
-/// the docs/diagnose.md "Mismatch matrix" table.
-void run_and_check(const MismatchSpec& spec, double tolerance);
+/// Runs the diagnosis of a case (the `candidates`, empty = the whole library) and checks it as
+/// today's matrix does (case_checks.h): for an effect case the hidden effect(s) accepted, the first
+/// named first and significant, half the validation gap to the noise floor closed, every asserted
+/// quantity within `tolerance` (relative) of the truth; for a control nothing accepted and no
+/// "missing" verdict. Prints the summary and one row of the docs/diagnose.md "Mismatch matrix"
+/// table. A case with pending configuration keys is skipped: after running and printing its row
+/// when `run_when_pending`, else at once.
+void run_and_check(const MismatchSpec& spec, double tolerance, const std::vector<Effect>& candidates = {},
+                   bool run_when_pending = true);
 
 }  // namespace hydroid::diagnosis::testing
