@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "tests/reference/regularisation.h"
+#include "tests/reference/rig_selection.h"
 
 namespace hydroid::reference {
 
@@ -55,15 +56,8 @@ std::map<std::string, double> ActuatorReference::nominal_values() {
 
 ActuatorReference::ActuatorReference(const std::map<std::string, double>& values,
                                      const std::set<std::string>& effects)
-    : values_(nominal_values()) {
-  for (const auto& [name, value] : values) {
-    if (!values_.count(name)) throw std::invalid_argument("ActuatorReference: unknown parameter '" + name + "'");
-    values_[name] = value;
-  }
-  const auto& supported = supported_effects();
-  for (const auto& e : effects)
-    if (std::find(supported.begin(), supported.end(), e) == supported.end())
-      throw std::invalid_argument("ActuatorReference: unsupported effect '" + e + "'");
+    : values_(with_values("ActuatorReference", nominal_values(), values)) {
+  check_effects("ActuatorReference", effects, supported_effects());
   auto on = [&](const char* e) { return effects.count(e) != 0; };
   auto v = [&](const char* name) { return values_.at(name); };
   wn_ = v("valve.natural_frequency");
@@ -169,7 +163,7 @@ ActuatorReference::ValveFlows ActuatorReference::valve_flows(double x, double pa
 }
 
 struct ActuatorReference::Evaluation {
-  double u, pa, x_dot, v_dot, p1_dot, p2_dot, va_dot, f_net, y_c, y_c_dot;
+  double u, pa, p1, p2, x_dot, v_dot, p1_dot, p2_dot, va_dot, f_net, y_c, y_c_dot;
   double accel[4];  // ym, ya, yr, yt
   ValveFlows flows;
   double f_table;
@@ -184,8 +178,12 @@ ActuatorReference::Evaluation ActuatorReference::evaluate(const double* s) const
   e.x_dot = v_s > 0.0 ? v_s * linear_gate(1.0 - s[kX], kSpoolStopWidth) : v_s * linear_gate(s[kX] + 1.0, kSpoolStopWidth);
   // Supply.
   e.pa = supply_on_ ? accumulator_pressure(s[kVa]) : Ps_;
-  // Cylinder, eqs. (1)-(6).
-  const double p1 = std::max(s[kP1], p_c_), p2 = std::max(s[kP2], p_c_);
+  // Cylinder, eqs. (1)-(6). The pressure states are not bounded: below the cavitation pressure p_c
+  // a state stands for a cavity of volume v (p_c - p) / B that the inflow refills first; flows,
+  // force and the transducers see the physical pressure max(p, p_c).
+  e.p1 = std::max(s[kP1], p_c_);
+  e.p2 = std::max(s[kP2], p_c_);
+  const double p1 = e.p1, p2 = e.p2;
   e.flows = valve_flows(s[kX], e.pa, p1, p2);
   e.y_c = s[kYa] - s[kYm];
   e.y_c_dot = s[kYaDot] - s[kYmDot];
@@ -224,7 +222,8 @@ void ActuatorReference::evaluate_into(const double* s, double* ds, double* out) 
     ds[kVa] = e.va_dot;
   }
   if (out != nullptr) {
-    const double values[] = {e.y_c,     e.y_c_dot, e.accel[1],  s[kP1],      s[kP2],
+    // The transducers read the physical pressures (a state below p_c is a cavity, see evaluate).
+    const double values[] = {e.y_c,     e.y_c_dot, e.accel[1], e.p1,       e.p2,
                              e.f_table, s[kX],     e.flows.q1, e.flows.q2, e.pa};
     std::copy(std::begin(values), std::end(values), out);
   }

@@ -20,7 +20,8 @@
 //     volume gated at its full value.
 //   * its own regularisations (regularisation.h): orifices with a cubic laminar core of half-width
 //     0.5 bar (hydroid 1 bar, another form), friction sign tanh(v / 0.5 mm/s) (hydroid 1 mm/s),
-//     hard floors for the chamber volumes and the cavitation pressure.
+//     hard floors for the chamber volumes and the cavitation pressure (the pressure states run on
+//     below it as a cavity's volume, as hydroid's; the outputs are the physical pressures).
 // Same laws as hydroid (from the paper): eqs. (1)-(6) for the chambers, leakage and bleed, the
 // valve dynamics of eq. (16)-(17) / Fig. 7 with the delay exact on the held command, eqs.
 // (25)-(27) for mount and piston, Coulomb and viscous friction on the piston.

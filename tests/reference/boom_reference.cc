@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tests/reference/regularisation.h"
+#include "tests/reference/rig_selection.h"
 
 namespace hydroid::reference {
 
@@ -73,15 +74,8 @@ std::map<std::string, double> BoomReference::nominal_values() {
 
 BoomReference::BoomReference(const std::map<std::string, double>& values, const std::set<std::string>& effects,
                              bool closed_loop)
-    : values_(nominal_values()), closed_loop_(closed_loop) {
-  for (const auto& [name, value] : values) {
-    if (!values_.count(name)) throw std::invalid_argument("BoomReference: unknown parameter '" + name + "'");
-    values_[name] = value;
-  }
-  const auto& supported = supported_effects();
-  for (const auto& e : effects)
-    if (std::find(supported.begin(), supported.end(), e) == supported.end())
-      throw std::invalid_argument("BoomReference: unsupported effect '" + e + "'");
+    : values_(with_values("BoomReference", nominal_values(), values)), closed_loop_(closed_loop) {
+  check_effects("BoomReference", effects, supported_effects());
   auto on = [&](const char* e) { return effects.count(e) != 0; };
   auto v = [&](const char* name) { return values_.at(name); };
   wn_ = v("valve.natural_frequency");

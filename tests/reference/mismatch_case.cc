@@ -118,8 +118,8 @@ ParameterSet nominal_file(const std::string& rig) {
 
 /// The folder of a case's files (one per test process).
 std::filesystem::path case_folder(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("hydroid_mismatch_" + std::to_string(::getpid())) /
-                   test_name(name);
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hydroid_mismatch_" + std::to_string(::getpid())) / test_name(name);
   std::filesystem::create_directories(dir);
   return dir;
 }
@@ -142,105 +142,125 @@ Quantity parameter(const std::string& name) {
 
 double series(double a, double b) { return a * b / std::sqrt(a * a + b * b); }
 
+/// A row of the matrix with the fields every row sets.
+MismatchSpec row(std::string name, std::string rig, std::vector<Effect> hidden, std::map<std::string, double> truth,
+                 std::uint64_t seed, double input_scale = 1.0) {
+  MismatchSpec s;
+  s.name = std::move(name);
+  s.rig = std::move(rig);
+  s.hidden = std::move(hidden);
+  s.truth = std::move(truth);
+  s.seed = seed;
+  s.input_scale = input_scale;
+  return s;
+}
+
 std::vector<MismatchSpec> build_cases() {
   std::vector<MismatchSpec> c;
   auto add = [&](MismatchSpec s) { c.push_back(std::move(s)); };
   // Boom: open loop with measured pS = 200 bar, pT = 2 bar, 3 s at 250 Hz; magnitudes drawn as in
   // tests/diagnosis/diagnose_boom_test.cc. Flow effects on 5x the standard command.
-  add({"boom coulomb", "boom", {Effect::coulomb_friction}, {{"friction.coulomb_force", draw(111, 4000.0, 8000.0)}}, 111});
-  add({"boom delay", "boom", {Effect::transport_delay}, {{"valve.delay", draw(112, 0.015, 0.04)}}, 112});
+  add(row("boom coulomb", "boom", {Effect::coulomb_friction}, {{"friction.coulomb_force", draw(111, 4000.0, 8000.0)}},
+          111));
+  add(row("boom delay", "boom", {Effect::transport_delay}, {{"valve.delay", draw(112, 0.015, 0.04)}}, 112));
   {
     const double scale = draw(113, 0.8, 1.6);
-    add({"boom null leakage", "boom", {Effect::valve_null_leakage},
-         {{"valve.null_leakage_PA", 5.86e-4 * scale}, {"valve.null_leakage_PB", 5.86e-4 * scale},
-          {"valve.null_leakage_AT", 1.15e-3 * scale}, {"valve.null_leakage_BT", 1.15e-3 * scale}},
-         113});
+    add(row("boom null leakage", "boom", {Effect::valve_null_leakage},
+            {{"valve.null_leakage_PA", 5.86e-4 * scale},
+             {"valve.null_leakage_PB", 5.86e-4 * scale},
+             {"valve.null_leakage_AT", 1.15e-3 * scale},
+             {"valve.null_leakage_BT", 1.15e-3 * scale}},
+            113));
   }
-  add({"boom stribeck", "boom", {Effect::stribeck_friction},
-       {{"friction.static_force", draw(114, 6000.0, 10000.0)}, {"friction.stribeck_velocity", draw(115, 0.006, 0.015)}},
-       114});
-  add({"boom viscous", "boom", {Effect::viscous_friction}, {{"friction.viscous_coefficient", draw(116, 2e4, 4e4)}}, 116});
+  add(row(
+      "boom stribeck", "boom", {Effect::stribeck_friction},
+      {{"friction.static_force", draw(114, 6000.0, 10000.0)}, {"friction.stribeck_velocity", draw(115, 0.006, 0.015)}},
+      114));
+  add(row("boom viscous", "boom", {Effect::viscous_friction}, {{"friction.viscous_coefficient", draw(116, 2e4, 4e4)}},
+          116));
   {
     const double modulus = draw(117, 3e8, 5e8);
-    add({"boom hose compliance", "boom", {Effect::hose_compliance},
-         {{"hose_A.bulk_modulus", modulus}, {"hose_B.bulk_modulus", modulus}}, 117});
+    add(row("boom hose compliance", "boom", {Effect::hose_compliance},
+            {{"hose_A.bulk_modulus", modulus}, {"hose_B.bulk_modulus", modulus}}, 117));
   }
   {
     const double K = draw(118, 1.2e-6, 2e-6);
-    add({"boom pressure losses", "boom", {Effect::pressure_losses},
-         {{"hose_A.flow_coefficient", K}, {"hose_B.flow_coefficient", K}}, 118, 5.0});
+    add(row("boom pressure losses", "boom", {Effect::pressure_losses},
+            {{"hose_A.flow_coefficient", K}, {"hose_B.flow_coefficient", K}}, 118, 5.0));
   }
-  add({"boom internal leakage", "boom", {Effect::internal_leakage},
-       {{"cylinder.internal_leakage", draw(119, 4e-13, 8e-13)}}, 119});
-  add({"boom supply drop", "boom", {Effect::supply_pressure_drop},
-       {{"supply.flow_coefficient", draw(120, 0.8e-6, 1.2e-6)}}, 120, 5.0});
-  add({"boom control", "boom", {}, {}, 121});
+  add(row("boom internal leakage", "boom", {Effect::internal_leakage},
+          {{"cylinder.internal_leakage", draw(119, 4e-13, 8e-13)}}, 119));
+  add(row("boom supply drop", "boom", {Effect::supply_pressure_drop},
+          {{"supply.flow_coefficient", draw(120, 0.8e-6, 1.2e-6)}}, 120, 5.0));
+  add(row("boom control", "boom", {}, {}, 121));
   {
-    MismatchSpec s{"boom control, closed loop", "boom", {}, {}, 122};
+    MismatchSpec s = row("boom control, closed loop", "boom", {}, {}, 122);
     s.closed_loop = true;
     add(s);
   }
   {
-    MismatchSpec s{"boom coulomb+leakage", "boom", {Effect::coulomb_friction, Effect::internal_leakage},
-                   {{"friction.coulomb_force", draw(123, 4000.0, 8000.0)},
-                    {"cylinder.internal_leakage", draw(124, 4e-13, 8e-13)}},
-                   123};
+    MismatchSpec s = row(
+        "boom coulomb+leakage", "boom", {Effect::coulomb_friction, Effect::internal_leakage},
+        {{"friction.coulomb_force", draw(123, 4000.0, 8000.0)}, {"cylinder.internal_leakage", draw(124, 4e-13, 8e-13)}},
+        123);
     s.max_accepted = 2;
     add(s);
   }
 
   // Actuator: 2 s at 400 Hz; magnitudes drawn as in tests/diagnosis and tests/diagnosis_long.
-  add({"actuator coulomb", "actuator", {Effect::coulomb_friction}, {{"friction.coulomb_force", draw(101, 1500.0, 3000.0)}}, 101});
-  add({"actuator delay", "actuator", {Effect::transport_delay}, {{"valve.delay", draw(102, 4e-3, 8e-3)}}, 102});
-  add({"actuator internal leakage", "actuator", {Effect::internal_leakage},
-       {{"cylinder.leakage_coefficient", draw(103, 3e-11, 6e-11)}}, 103});
-  add({"actuator viscous", "actuator", {Effect::viscous_friction},
-       {{"friction.viscous_coefficient", draw(104, 1.2e4, 1.8e4)}}, 104});
-  add({"actuator control", "actuator", {}, {}, 105});
-  add({"actuator null leakage", "actuator", {Effect::valve_null_leakage}, {{"valve.null_opening", draw(203, 4e-3, 8e-3)}}, 203});
-  add({"actuator bleed", "actuator", {Effect::cross_port_bleed}, {{"cylinder.bleed_coefficient", draw(204, 1.5e-7, 3e-7)}}, 204});
-  add({"actuator overlap", "actuator", {Effect::valve_overlap}, {{"valve.overlap", draw(205, 0.02, 0.04)}}, 205});
+  add(row("actuator coulomb", "actuator", {Effect::coulomb_friction},
+          {{"friction.coulomb_force", draw(101, 1500.0, 3000.0)}}, 101));
+  add(row("actuator delay", "actuator", {Effect::transport_delay}, {{"valve.delay", draw(102, 4e-3, 8e-3)}}, 102));
+  add(row("actuator internal leakage", "actuator", {Effect::internal_leakage},
+          {{"cylinder.leakage_coefficient", draw(103, 3e-11, 6e-11)}}, 103));
+  add(row("actuator viscous", "actuator", {Effect::viscous_friction},
+          {{"friction.viscous_coefficient", draw(104, 1.2e4, 1.8e4)}}, 104));
+  add(row("actuator control", "actuator", {}, {}, 105));
+  add(row("actuator null leakage", "actuator", {Effect::valve_null_leakage},
+          {{"valve.null_opening", draw(203, 4e-3, 8e-3)}}, 203));
+  add(row("actuator bleed", "actuator", {Effect::cross_port_bleed},
+          {{"cylinder.bleed_coefficient", draw(204, 1.5e-7, 3e-7)}}, 204));
+  add(row("actuator overlap", "actuator", {Effect::valve_overlap}, {{"valve.overlap", draw(205, 0.02, 0.04)}}, 205));
   {
-    MismatchSpec s{"actuator slew limit", "actuator", {Effect::slew_rate_limit},
-                   {{"valve.slew_rate_limit", draw(207, 100.0, 200.0)}}, 207};
+    MismatchSpec s = row("actuator slew limit", "actuator", {Effect::slew_rate_limit},
+                         {{"valve.slew_rate_limit", draw(207, 100.0, 200.0)}}, 207);
     s.step_doublets = true;
     add(s);
   }
   {
     // Kb and Kf only enter through Kl = Kb Kf / sqrt(Kb^2 + Kf^2) (eqs. 14-15).
-    MismatchSpec s{"actuator pressure losses", "actuator", {Effect::pressure_losses},
-                   {{"manifold.flow_coefficient", draw(208, 0.6e-6, 1.2e-6)}}, 208};
-    s.asserted = {{"series loss coefficient Kl", [](const auto& v) {
-                     return series(v("valve.body_coefficient"), v("manifold.flow_coefficient"));
-                   }}};
+    MismatchSpec s = row("actuator pressure losses", "actuator", {Effect::pressure_losses},
+                         {{"manifold.flow_coefficient", draw(208, 0.6e-6, 1.2e-6)}}, 208);
+    s.asserted = {{"series loss coefficient Kl",
+                   [](const auto& v) { return series(v("valve.body_coefficient"), v("manifold.flow_coefficient")); }}};
     add(s);
   }
   {
     // Below the mount and pushrod resonances only the series stiffness Km Kp / (Km + Kp) shows.
-    MismatchSpec s{"actuator mount compliance", "actuator", {Effect::mount_compliance},
-                   {{"mount.stiffness", draw(209, 2e8, 4e8)}}, 209, 2.0};
-    s.asserted = {{"series stiffness Km Kp / (Km + Kp)", [](const auto& v) {
-                     return 1.0 / (1.0 / v("mount.stiffness") + 1.0 / v("pushrod.stiffness"));
-                   }}};
+    MismatchSpec s = row("actuator mount compliance", "actuator", {Effect::mount_compliance},
+                         {{"mount.stiffness", draw(209, 2e8, 4e8)}}, 209, 2.0);
+    s.asserted = {{"series stiffness Km Kp / (Km + Kp)",
+                   [](const auto& v) { return 1.0 / (1.0 / v("mount.stiffness") + 1.0 / v("pushrod.stiffness")); }}};
     add(s);
   }
   {
     // The data fix the pump flow and the gas stiffness n Ps / Vs, Vs = P0 V0 / Ps (eqs. 20-21).
-    MismatchSpec s{"actuator supply drop", "actuator", {Effect::supply_pressure_drop},
-                   {{"pump.flow", draw(210, 0.5e-3, 0.8e-3)}}, 210, 2.0};
-    s.asserted = {parameter("pump.flow"), {"gas stiffness n Ps / Vs [Pa/m^3]", [](const auto& v) {
-                                             const double ps = v("supply.pressure");
-                                             return v("accumulator.polytropic_index") * ps /
-                                                    (v("accumulator.precharge_pressure") * v("accumulator.volume") / ps);
-                                           }}};
+    MismatchSpec s = row("actuator supply drop", "actuator", {Effect::supply_pressure_drop},
+                         {{"pump.flow", draw(210, 0.5e-3, 0.8e-3)}}, 210, 2.0);
+    s.asserted = {parameter("pump.flow"),
+                  {"gas stiffness n Ps / Vs [Pa/m^3]", [](const auto& v) {
+                     const double ps = v("supply.pressure");
+                     return v("accumulator.polytropic_index") * ps /
+                            (v("accumulator.precharge_pressure") * v("accumulator.volume") / ps);
+                   }}};
     add(s);
   }
-  add({"actuator control 2", "actuator", {}, {}, 206});
+  add(row("actuator control 2", "actuator", {}, {}, 206));
   {
-    MismatchSpec s{"actuator coulomb+leakage", "actuator", {Effect::coulomb_friction, Effect::internal_leakage},
-                   {{"friction.coulomb_force", draw(201, 1500.0, 3000.0)},
-                    {"cylinder.leakage_coefficient", draw(202, 3e-11, 6e-11)}},
-                   201};
+    MismatchSpec s = row("actuator coulomb+leakage", "actuator", {Effect::coulomb_friction, Effect::internal_leakage},
+                         {{"friction.coulomb_force", draw(201, 1500.0, 3000.0)},
+                          {"cylinder.leakage_coefficient", draw(202, 3e-11, 6e-11)}},
+                         201);
     s.max_accepted = 3;
     add(s);
   }
@@ -374,7 +394,8 @@ MismatchCase mismatch_case(const MismatchSpec& spec) {
       const std::string what = error.what();
       bool dropped = false;
       for (const char* key : kPendingKeys) {
-        if (what.find("unknown") != std::string::npos && what.find(std::string("\"") + key + "\"") != std::string::npos) {
+        if (what.find("unknown") != std::string::npos &&
+            what.find(std::string("\"") + key + "\"") != std::string::npos) {
           remove_key(config, key);
           result.pending.push_back(key);
           dropped = true;
@@ -391,8 +412,9 @@ void run_and_check(const MismatchSpec& spec, double tolerance, const std::vector
   const MismatchCase mc = mismatch_case(spec);
   std::string pending;
   for (const auto& key : mc.pending) pending += (pending.empty() ? "" : ", ") + key;
-  const std::string pending_reason = "hydroid on this branch does not read \"" + pending +
-                                     "\" yet (issue 14 items 5-6, branch expcfg); the outcome is recorded, not asserted";
+  const std::string pending_reason =
+      "hydroid on this branch does not read \"" + pending +
+      "\" yet (issue 14 items 5-6, branch expcfg); the outcome is recorded, not asserted";
   if (!mc.pending.empty() && !run_when_pending) GTEST_SKIP() << pending_reason;
   const Case& c = mc.c;
 
