@@ -435,10 +435,21 @@ void run_and_check(const MismatchSpec& spec, double tolerance, const std::vector
   for (Effect e : spec.hidden) hidden += (hidden.empty() ? "" : "+") + std::string(effect_name(e));
   for (Effect e : r.accepted) found += (found.empty() ? "" : ", ") + std::string(effect_name(e));
   const std::string top = first.candidates.empty() ? "-" : effect_name(first.candidates.front().effect);
+  // The parameters of the final model, or, where the hidden effect was not accepted, of its own
+  // refit in the first round (marked "as candidate").
+  const ModelEvaluation* with_hidden = &r.final_model;
+  bool as_candidate = false;
+  if (!spec.hidden.empty() && std::find(r.accepted.begin(), r.accepted.end(), spec.hidden.front()) == r.accepted.end())
+    for (const CandidateResult& cand : first.candidates)
+      if (cand.effect == spec.hidden.front()) {
+        with_hidden = &cand.model;
+        as_candidate = true;
+      }
   for (const Quantity& q : asserted) {
     const double truth = q.of([&](const std::string& n) { return reference_value(spec, n); });
-    const double estimate = q.of([&](const std::string& n) { return r.final_model.value(n); });
-    errors += fmt::format("{}{} {:+.1f} %", errors.empty() ? "" : "; ", q.label, 100.0 * (estimate / truth - 1.0));
+    const double estimate = q.of([&](const std::string& n) { return with_hidden->value(n); });
+    errors += fmt::format("{}{} {:+.1f} %{}", errors.empty() ? "" : "; ", q.label, 100.0 * (estimate / truth - 1.0),
+                          as_candidate ? " (as candidate)" : "");
   }
   std::cout << fmt::format("| {}{} | {} | {} | {} | {} | {:.3g} → {:.3g} | {} | {:.0f} s |\n", spec.name,
                            pending.empty() ? "" : " (without " + pending + ")", hidden.empty() ? "(none)" : hidden,
