@@ -28,10 +28,18 @@
 //   monotone. Outside the blends (in particular at every interval midpoint) it IS the straight line;
 //   inside, it lies on the convex side of the corner by (d_k - d_{k-1}) w_k / 4 at most, reached at
 //   the knot itself: y(x_k) = y_k + (d_k - d_{k-1}) w_k / 4. For the report's tables (fraction 0.01)
-//   that is at most 2.7e-4 (PA at x = 0.5: d 0.60 -> 1.68 over w = 1e-3; 0.2 % of the opening there)
-//   and 8.4e-5 at the leakage corners x = 0 (14 % of the P paths' leakage 5.86e-4, 7 % of the T
-//   paths' 1.15e-3, only within |x| < 2e-3 of null). A flat segment stays exactly flat except within
-//   w_k of a corner with a sloped neighbour.
+//   that is at most 2.7e-4 (PA at x = 0.5: d 0.60 -> 1.68 over w = 1e-3; 0.2 % of the opening there).
+//
+//   Where a flat segment (the leakage floor, d = 0) meets a sloped one, the blend lies on the sloped
+//   side only, so the flat stays exactly flat (a symmetric blend would lift the null leakage of the P
+//   paths by 8.4e-5, 14 %, and that is the effect the null-leakage candidate estimates): over
+//   t = |x - x_k| / (2 w_k) in [0, 1] on the sloped side, the cubic Hermite from the flat's value and
+//   slope 0 to the line's value and slope d,
+//
+//     y = y_k + 2 d w_k (2 t^2 - t^3) sign(x - x_k),   slope d t (4 - 3 t)  (monotone, C^1),
+//
+//   which is off the line by 2 |d| w_k t (1 - t)^2 <= 8 |d| w_k / 27 (at t = 1/3), towards the
+//   flat's value (never beyond it). For the report's tables 1.8e-4 (PA at x = 0: d 0.16, w 2e-3).
 //
 // Both: outside [x_0, x_{n-1}] the table is extended linearly with the end slope (Simulink's default
 // "linear" extrapolation; C^1; values there are not physical, the spool is limited to |x| <= 1
@@ -86,8 +94,10 @@ class OpeningTable {
   /// Slope at every point: the cubic's tangents m_k; for linear, the slope of the line leaving the
   /// point (d_k; the last point: d_{n-2}).
   const std::vector<double>& tangents() const { return tangent_; }
-  /// linear: the blend half-width w_k at every point (0 at the two end points); cubic: all 0.
-  const std::vector<double>& blend_half_widths() const { return blend_; }
+  /// linear: how far below / above each point its blend reaches (w_k both for a corner of two
+  /// sloped or two flat lines, 0 and 2 w_k next to a flat, 0 at the two end points); cubic: all 0.
+  const std::vector<double>& blend_before() const { return blend_before_; }
+  const std::vector<double>& blend_after() const { return blend_after_; }
   double min_opening() const;
   double max_opening() const;
 
@@ -102,7 +112,7 @@ class OpeningTable {
   std::vector<double> spool_;
   std::vector<double> opening_;
   std::vector<double> tangent_;
-  std::vector<double> blend_;
+  std::vector<double> blend_before_, blend_after_;
 };
 
 // ----------------------------------------------------------------------------------------------
@@ -154,13 +164,17 @@ inline OpeningTable::OpeningTable(std::string name, std::vector<double> spool, s
     d[k] = (opening_[k + 1] - opening_[k]) / h[k];
   }
   tangent_.assign(n, 0.0);
-  blend_.assign(n, 0.0);
+  blend_before_.assign(n, 0.0);
+  blend_after_.assign(n, 0.0);
   tangent_[0] = d[0];
   tangent_[n - 1] = d[n - 2];
   for (std::size_t k = 1; k + 1 < n; ++k) {
     if (interpolation_ == OpeningInterpolation::linear) {
       tangent_[k] = d[k];
-      blend_[k] = kLinearBlendFraction * (h[k - 1] < h[k] ? h[k - 1] : h[k]);
+      const double w = kLinearBlendFraction * (h[k - 1] < h[k] ? h[k - 1] : h[k]);
+      const bool flat_before = d[k - 1] == 0.0, flat_after = d[k] == 0.0;
+      blend_before_[k] = flat_before == flat_after ? w : (flat_before ? 0.0 : 2.0 * w);
+      blend_after_[k] = flat_before == flat_after ? w : (flat_after ? 0.0 : 2.0 * w);
     } else if (d[k - 1] * d[k] > 0.0) {
       tangent_[k] = 3.0 * (h[k - 1] + h[k]) / ((2.0 * h[k] + h[k - 1]) / d[k - 1] + (h[k] + 2.0 * h[k - 1]) / d[k]);
     }
@@ -211,17 +225,25 @@ T OpeningTable::cubic(const T& x, std::size_t lo, std::size_t hi) const {
 
 template <typename T>
 T OpeningTable::linear(const T& x, std::size_t lo, std::size_t hi) const {
-  // spool_[lo] <= x < spool_[hi]: the line of interval lo, or the blend of the knot x is within
-  // w of (blends of neighbouring knots never overlap: w_lo + w_hi <= 0.02 h_lo).
-  // Blend at knot k: y_k + d_{k-1} s + (d_k - d_{k-1}) (s + w)^2 / (4 w), s = x - x_k.
+  // spool_[lo] <= x < spool_[hi]: the line of interval lo, or the blend of the knot whose reach x
+  // is within (blends of neighbouring knots never overlap: their reaches sum to <= 0.04 h_lo).
   auto blend = [&](std::size_t k) {
-    const double w = blend_[k], before = tangent_[k - 1], after = tangent_[k];
+    const double before = tangent_[k - 1], after = tangent_[k];
     const T s = x - T(spool_[k]);
-    const T r = s + T(w);
-    return T(opening_[k]) + T(before) * s + T((after - before) / (4.0 * w)) * r * r;
+    if (blend_before_[k] == blend_after_[k]) {  // two sloped (or two flat) lines: symmetric quadratic
+      const double w = blend_before_[k];
+      const T r = s + T(w);
+      return T(opening_[k]) + T(before) * s + T((after - before) / (4.0 * w)) * r * r;
+    }
+    // Next to a flat: the cubic on the sloped side, t = |s| / (2 w) = |s| / reach.
+    const double reach = blend_before_[k] > 0.0 ? blend_before_[k] : blend_after_[k];
+    const double slope = blend_before_[k] > 0.0 ? before : after;
+    const T t = (blend_before_[k] > 0.0 ? -s : s) / T(reach);
+    const T shape = t * t * (T(2.0) - t);
+    return T(opening_[k]) + T(blend_before_[k] > 0.0 ? -slope * reach : slope * reach) * shape;
   };
-  if (blend_[lo] > 0.0 && x - T(spool_[lo]) < T(blend_[lo])) return blend(lo);
-  if (blend_[hi] > 0.0 && T(spool_[hi]) - x < T(blend_[hi])) return blend(hi);
+  if (blend_after_[lo] > 0.0 && x - T(spool_[lo]) < T(blend_after_[lo])) return blend(lo);
+  if (blend_before_[hi] > 0.0 && T(spool_[hi]) - x < T(blend_before_[hi])) return blend(hi);
   return T(opening_[lo]) + T(tangent_[lo]) * (x - T(spool_[lo]));
 }
 
