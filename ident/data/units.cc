@@ -24,6 +24,8 @@ const std::vector<UnitScale>& unit_table() {
       {"kN", "N", 1e3},
       {"s", "s", 1.0},
       {"ms", "s", 1e-3},
+      {"Hz", "Hz", 1.0},
+      {"kHz", "Hz", 1e3},
       {"V", "V", 1.0},
       {"A", "A", 1.0},
       {"1", "1", 1.0},

@@ -33,6 +33,7 @@ std::string DiagnoseOptions::Validate() const {
   if (multistart_points < 0) return "multistart_points must be >= 0";
   if (!(noise_floor_factor >= 1.0)) return "noise_floor_factor must be >= 1 (the noise floor is 1 sigma^2)";
   if (!(missing_gap_share > 0.0 && missing_gap_share <= 1.0)) return "missing_gap_share must lie in (0, 1]";
+  if (!(polish_step_box >= 0.0) || !std::isfinite(polish_step_box)) return "polish_step_box must be a finite number >= 0";
   return "";
 }
 
@@ -154,9 +155,9 @@ struct Evaluator {
         double sigma = 1.0;
         for (const auto& s : out.job.signals)
           if (s.name == ch.name) sigma = s.sigma;
-        const double off = ch.offset_parameter >= 0 ? m.estimate[static_cast<std::size_t>(ch.offset_parameter)] : 0.0;
         std::vector<double> pred(n, std::numeric_limits<double>::quiet_NaN()), res(n);
-        for (std::size_t k = 0; k < n && k < traj.samples(); ++k) pred[k] = traj.output(k, ch.output) + off;
+        system_fit::predict_channel(traj, ch, m.estimate.data(), p.time, 0,
+                                    [&](std::size_t k, double y) { if (k < n) pred[k] = y; });
         double ymin = ch.measured.empty() ? 0.0 : ch.measured[0], ymax = ymin, ybar = 0.0;
         for (double y : ch.measured) {
           ymin = std::min(ymin, y);
@@ -236,6 +237,16 @@ constexpr double kEffectRange = 10.0;
 double inside_bounds(double v, double lo, double hi) {
   const double margin = 1e-3 * (hi - lo);
   return std::min(std::max(v, lo + margin), hi - margin);
+}
+
+/// `setup`'s free parameters (those with both bounds) started at `estimate` (declaration order),
+/// strictly inside their bounds: a refit goes on from where an earlier stage ended.
+void start_at(const SystemDeclaration& d, const std::vector<double>& estimate, system_fit::SystemFitSetup* setup) {
+  for (auto& spec : setup->parameters) {
+    const auto i = d.find_parameter(spec.name);
+    if (!spec.free || !i || !spec.lower || !spec.upper) continue;
+    spec.start = inside_bounds(estimate[*i], *spec.lower, *spec.upper);
+  }
 }
 
 /// Longest estimation record of `setup` [s].
@@ -369,11 +380,7 @@ system_fit::SystemFitOutcome fit_candidate(const SystemDeclaration& d, Effect ef
                             rough.report.iterations, rough.report.wall_seconds);
     if (!rough.result.success) return best;
     system_fit::SystemFitSetup polish = *setup;
-    for (auto& spec : polish.parameters) {
-      const auto i = d.find_parameter(spec.name);
-      if (!spec.free || !i || !spec.lower || !spec.upper) continue;
-      spec.start = inside_bounds(rough.result.estimate[*i], *spec.lower, *spec.upper);
-    }
+    start_at(d, rough.result.estimate, &polish);
     system_fit::SystemFitOutcome out = system_fit::fit_system<S>(polish);
     if (out.result.success && (!best.result.success || out.result.cost < best.result.cost)) {
       best = std::move(out);
@@ -429,11 +436,8 @@ system_fit::SystemFitOutcome fit_coarse_to_fine(const SystemDeclaration& d, Effe
   const system_fit::SystemFitOutcome rough = fit_candidate<S>(d, effect, resonance_frequency, &part, stage);
   system_fit::SystemFitSetup polish = *setup;
   if (rough.result.success) {
-    for (auto& spec : polish.parameters) {
-      const auto i = d.find_parameter(spec.name);
-      if (!spec.free || !i || !spec.lower || !spec.upper) continue;
-      spec.start = inside_bounds(rough.result.estimate[*i], *spec.lower, *spec.upper);
-    }
+    start_at(d, rough.result.estimate, &polish);
+    polish.options.step_box = o.polish_step_box;
     const double coarse_bic = 2.0 * rough.result.cost - reference.chi2 +
                               (rough.result.free_count - reference.parameters) *
                                   std::log(std::max(1, reference.residuals));
@@ -457,11 +461,7 @@ system_fit::SystemFitOutcome fit_coarse_to_fine(const SystemDeclaration& d, Effe
       *stage += fmt::format("; dBIC {:+.1f} after {} polish it: polished to convergence", full_bic,
                             polish.solver.max_iterations);
       polish.solver.max_iterations = full_iterations;
-      for (auto& spec : polish.parameters) {
-        const auto i = d.find_parameter(spec.name);
-        if (!spec.free || !i || !spec.lower || !spec.upper) continue;
-        spec.start = inside_bounds(probe.result.estimate[*i], *spec.lower, *spec.upper);
-      }
+      start_at(d, probe.result.estimate, &polish);
     }
   } else {
     *stage += "coarse stage failed (" + rough.result.message + "): fitted on the whole records";

@@ -82,6 +82,10 @@ struct DiagnoseOptions {
   /// actuator's mount compliance without a compliant mount: 35 more iterations at 4 RK4 steps per
   /// sample, ending at dBIC +4e3); its dBIC is then that of the stopped polish, an upper bound.
   int polish_probe_iterations = 5;
+  /// The polish's RK4 step rule looks at a box of +-this around its start (SystemFitOptions::
+  /// step_box) instead of the search range's corners, which made friction and compliance
+  /// candidates integrate at 4-6 steps per sample; 0 = the search range.
+  double polish_step_box = 0.5;
   /// At the noise floor: validation mean square <= this [sigma^2]. Control baselines sit at 0.95
   /// sigma^2 (tests/diagnosis, both systems) and extended fits of found effects at 0.96-1.27 (the
   /// boom's flow effects highest: RK4 on sampled inputs); 1.5 keeps them at the floor, above the

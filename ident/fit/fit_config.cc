@@ -284,12 +284,22 @@ FitConfig parse_fit_config(const std::string& text, const std::string& path) {
       s.name = name;
       s.pointer = p;
       s.sigma_given = false;
-      r.keys(spec, p, {"sigma", "weight"});
+      r.keys(spec, p, {"sigma", "weight", "anti_alias_cutoff"});
       if (spec.contains("sigma")) {
         s.sigma = r.positive(spec["sigma"], json_pointer(p, "sigma"));
         s.sigma_given = true;
       }
       if (spec.contains("weight")) s.weight = r.positive(spec["weight"], json_pointer(p, "weight"));
+      if (spec.contains("anti_alias_cutoff")) {
+        const std::string at = json_pointer(p, "anti_alias_cutoff");
+        if (c.model != "system")
+          throw loc.error(at, "\"anti_alias_cutoff\" is read by whole-system fits (\"model\": \"system\") only");
+        const SiQuantity f = read_quantity(spec["anti_alias_cutoff"], loc, at);
+        if (!f.si_unit.empty() && f.si_unit != "Hz")
+          throw loc.error(at, "expected a frequency (a number in Hz or [value, \"Hz\"]), got a unit of " + f.si_unit);
+        if (!(f.value > 0.0) || !std::isfinite(f.value)) throw loc.error(at, "expected a corner frequency > 0");
+        s.anti_alias_cutoff = f.value;
+      }
       c.signals.push_back(s);
     }
   }

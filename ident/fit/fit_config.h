@@ -26,6 +26,7 @@
 //   },
 //   "fixed": {"moving_mass": 250.0},                       // held at this value (SI)
 //   "signals": {"friction_force": {"sigma": 20.0, "weight": 1.0}},   // residual = weight (yh - y) / sigma
+//          // whole-system fits also "anti_alias_cutoff": [400, "Hz"] (the sensor's first-order filter)
 //   "loss": {"type": "huber", "scale": 3.0},              // squared | huber | cauchy; scale in sigma units
 //   "global": {"method": "multistart", "starts": 16, "seed": 1},
 //          // or {"method": "nlopt", "algorithm": "GN_CRS2_LM", "max_evaluations": 3000, "local": "ceres"}
@@ -69,6 +70,9 @@ struct SignalSpec {
   std::string name;
   double sigma = 1.0;   ///< sensor noise [SI unit of the signal], > 0
   double weight = 1.0;  ///< extra weight, > 0
+  /// [Hz] corner of the sensor's first-order anti-alias filter ("anti_alias_cutoff"); the
+  /// system's prediction passes through the same filter; 0 = none (whole-system fits only).
+  double anti_alias_cutoff = 0.0;
   std::string pointer;
   bool sigma_given = true;  ///< false (configuration without "sigma"): the data sidecar's "noise" when stated, else 1
 };

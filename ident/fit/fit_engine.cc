@@ -314,6 +314,11 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
   job.locator = config.locator;
   const JsonLocator& loc = job.locator;
   std::unique_ptr<FitModel> model = make_fit_model(config.model, config.options, loc, "/model", "/options");
+  for (const auto& s : config.signals)
+    if (s.anti_alias_cutoff > 0.0)  // the per-signal FitModel interface carries no sensor model
+      throw loc.error(s.pointer + "/anti_alias_cutoff",
+                      "sensor filters are modelled by the whole-system fit (system_fit::run_system_fit, as hydroid fit "
+                      "runs \"model\": \"system\"), not by the fit engine's model adapter");
   model->adapt_to_data(estimation, &job.notes);
   job.model = std::move(model);
   job.estimation = std::move(estimation);

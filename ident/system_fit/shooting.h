@@ -194,18 +194,12 @@ bool ShootingCost<S>::fill(const Trajectory<T>& trajectory, const T* theta, cons
   const std::size_t written = trajectory.samples();
   const std::size_t n_ch = data_.channels.size();
   const T penalty(settings_.divergence_residual);
-  for (std::size_t k = 0; k < output_samples_; ++k) {
-    for (std::size_t j = 0; j < n_ch; ++j) {
-      const Channel& c = data_.channels[j];
-      T& out = r[k * n_ch + j];
-      if (k < written) {
-        T y = trajectory.output(k, c.output);
-        if (c.offset_parameter >= 0) y += theta[c.offset_parameter];
-        out = (y - T(c.measured[first_ + k])) * T(c.factor);
-      } else {
-        out = penalty;
-      }
-    }
+  for (std::size_t j = 0; j < n_ch; ++j) {
+    const Channel& c = data_.channels[j];
+    predict_channel(trajectory, c, theta, data_.time, first_, [&](std::size_t k, const T& y) {
+      if (k < output_samples_) r[k * n_ch + j] = (y - T(c.measured[first_ + k])) * T(c.factor);
+    });
+    for (std::size_t k = written; k < output_samples_; ++k) r[k * n_ch + j] = penalty;
   }
   const bool complete = written == times_.size();
   if (next_block_) {

@@ -38,6 +38,7 @@ std::string SystemFitOptions::Validate() const {
   if (!(segment_duration >= 0.0)) return "segment_duration must be >= 0 (0 = automatic)";
   if (!(continuity_tolerance > 0.0)) return "continuity_tolerance must be > 0";
   if (!(step >= 0.0) || !std::isfinite(step)) return "step must be a finite number >= 0 (0 = automatic)";
+  if (!(step_box >= 0.0) || !std::isfinite(step_box)) return "step_box must be a finite number >= 0 (0 = the bounds)";
   if (!(stability_limit > 0.0 && stability_limit <= 2.6)) return "stability_limit must be in (0, 2.6]";
   if (!(divergence_factor > 1.0)) return "divergence_factor must be > 1";
   if (!(divergence_residual > 0.0) || !std::isfinite(divergence_residual)) return "divergence_residual must be finite and > 0";
@@ -75,7 +76,7 @@ SystemFitOptions parse_system_fit_options(const nlohmann::json& j, const fit::Js
   SystemFitOptions o;
   if (!j.is_object()) throw located(loc, pointer, "expected an object of system-fit options");
   std::vector<std::string> keys{"system", "mode", "effects", "inputs", "offsets", "offset_bound_sigmas", "method",
-                                "segment_duration", "continuity_tolerance", "measured_initial_states", "step",
+                                "segment_duration", "continuity_tolerance", "measured_initial_states", "step", "step_box",
                                 "stability_limit", "max_corner_checks", "divergence_factor", "divergence_residual",
                                 "reject_divergence", "auto_time_constants", "lightly_damped_ratio"};
   // The system's declaration (when registered): its structure options are model options too, and
@@ -191,6 +192,7 @@ SystemFitOptions parse_system_fit_options(const nlohmann::json& j, const fit::Js
   number("continuity_tolerance", o.continuity_tolerance);
   boolean("measured_initial_states", o.measured_initial_states);
   number("step", o.step);
+  number("step_box", o.step_box);
   number("stability_limit", o.stability_limit);
   double corners = o.max_corner_checks;
   number("max_corner_checks", corners);
@@ -384,6 +386,7 @@ PreparedExperiment prepare_experiment(const SystemDeclaration& d, const Experime
     c.name = s.name;
     c.output = d.output_index(s.name);
     c.factor = s.weight / s.sigma;
+    c.filter_time_constant = anti_alias_time_constant(s.anti_alias_cutoff);
     const auto it = offset_index.find(s.name);
     c.offset_parameter = it == offset_index.end() ? -1 : it->second;
     const Signal* m = e.bind(s.name, "system " + d.name + " (fitted signal, configuration " + locator.file() +

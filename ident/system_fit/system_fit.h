@@ -75,6 +75,13 @@
 //                      derivative.
 // Unknown modes, inputs and states and units of the wrong dimension are InputErrors at the entry's
 // key (file:line:column and JSON pointer), with the nearest declared name suggested.
+//
+// Sensor dynamics: a fitted signal read through a first-order anti-alias filter states its corner,
+//   "signals": {"pA": {"sigma": 5e3, "anti_alias_cutoff": [400, "Hz"]}}
+// (number in Hz or [value, "unit"] of a frequency); the system's prediction of that signal passes
+// through the same filter before it is compared, in fits, validation and diagnosis
+// (models/sensor/anti_alias_filter.h). Without it, a filter's lag tau = 1/(2 pi f_c) on fast
+// pressures looks like a model error: 0.4 ms at 400 Hz imitates a transport delay (docs/diagnose.md).
 
 #include <complex>
 #include <map>
@@ -88,7 +95,9 @@
 #include "ident/fit/fit_engine.h"
 #include "ident/params/parameter_set.h"
 #include "models/system/declaration.h"
+#include "models/sensor/anti_alias_filter.h"
 #include "models/system/input_source.h"
+#include "models/system/trajectory.h"
 
 namespace hydroid::system_fit {
 
@@ -111,12 +120,22 @@ struct SystemFitOptions {
   /// Signals that get a free sensor offset parameter "offset.<signal>" (start 0, bounds +-offset_bound x sigma).
   std::vector<std::string> offsets;
   double offset_bound_sigmas = 1e3;  ///< offset bounds in units of the signal's sigma
+  /// Signal -> corner [Hz] of its sensor's anti-alias filter (the signals' "anti_alias_cutoff";
+  /// fit_system fills it from the setup's signals), so that every prediction of the model, also
+  /// through the fit engine's per-signal interface, passes through it.
+  std::map<std::string, double> anti_alias_cutoffs;
 
   Method method = Method::kAutomatic;
   double segment_duration = 0.0;        ///< [s] multiple shooting; 0 = automatic (see choose_method)
   double continuity_tolerance = 1e-4;   ///< [-] a defect of tol x state scale weighs like one sigma
   bool measured_initial_states = true;  ///< multiple shooting: start segments at measured states
   double step = 0.0;                    ///< [s] largest RK4 step; 0 = the worst-case rule above
+  /// The step rule's corners: 0 = the free parameters' bounds; b > 0 = a box around the start,
+  /// start -+ b max(|start|, 1e-2 (upper - lower)) within the bounds, for a refit that starts near
+  /// its optimum (a diagnosis polish): a far bound corner can force several times the steps the
+  /// fit ever needs (a friction force at 10x the nominal value: 6 RK4 steps per sample instead
+  /// of 1). Leaving the box is caught by the divergence guard (the trust region steps back).
+  double step_box = 0.0;
   double stability_limit = 2.0;         ///< |lambda| h of the step rule, (0, 2.6]
   int max_corner_checks = 1024;         ///< parameter-bound corners examined by the step rule
   double divergence_factor = 1e6;       ///< simulation guard: |x_i| > factor x scale_i
@@ -230,8 +249,25 @@ struct Channel {
   std::size_t output = 0;        ///< index in declaration().outputs
   double factor = 1.0;           ///< weight / sigma
   int offset_parameter = -1;     ///< index of "offset.<name>" in the extended parameter vector, -1 = none
+  /// [s] the sensor's first-order anti-alias filter (models/sensor/anti_alias_filter.h) that the
+  /// prediction passes through before it is compared; 0 = none.
+  double filter_time_constant = 0.0;
   std::vector<double> measured;  ///< SI, one per sample
 };
+
+/// The prediction of channel `c` along `trajectory` (samples at `time`, `first` its first sample):
+/// the output, through the sensor's filter (at rest on the first sample), plus the sensor offset.
+/// Calls `sink(k, prediction)` for every written sample k.
+template <typename T, typename Sink>
+void predict_channel(const Trajectory<T>& trajectory, const Channel& c, const T* theta, const std::vector<double>& time,
+                     std::size_t first, Sink&& sink) {
+  AntiAliasFilter<T> sensor(c.filter_time_constant);
+  for (std::size_t k = 0; k < trajectory.samples(); ++k) {
+    T y = sensor(trajectory.output(k, c.output), time[first + k]);
+    if (c.offset_parameter >= 0) y += theta[c.offset_parameter];
+    sink(k, y);
+  }
+}
 
 /// An experiment prepared for one system: its mode, inputs as an InputTable in declaration order,
 /// the stated initial states, the matched outputs as channels.

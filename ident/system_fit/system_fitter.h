@@ -78,6 +78,11 @@ class SystemFitModel final : public fit::FitModel {
   std::map<std::string, int> offset_index() const;
 
  private:
+  /// [Hz] the sensor filter of `signal` (options' anti_alias_cutoffs), 0 = none.
+  double anti_alias_cutoff(const std::string& signal) const {
+    const auto it = options_.anti_alias_cutoffs.find(signal);
+    return it == options_.anti_alias_cutoffs.end() ? 0.0 : it->second;
+  }
   SystemFitOptions options_;
   ModeInfo default_mode_;
   std::vector<std::pair<std::string, S>> systems_;  ///< (mode name, instance), one per declared mode
@@ -223,7 +228,8 @@ template <typename S>
 void SystemFitModel<S>::add_residuals(const Experiment& experiment, const std::string& signal,
                                       double weight_over_sigma, const fit::ScaledParameters& scaling,
                                       const fit::ResidualSink& sink) const {
-  const fit::SignalSpec spec = signal_spec(signal, 1.0 / weight_over_sigma);
+  fit::SignalSpec spec = signal_spec(signal, 1.0 / weight_over_sigma);
+  spec.anti_alias_cutoff = anti_alias_cutoff(signal);
   prepared_.push_back(std::make_unique<PreparedExperiment>(prepare(experiment, {spec})));
   auto map = std::make_unique<BlockMap>();
   for (std::size_t i = 0; i < table_.size(); ++i) {
@@ -248,18 +254,17 @@ fit::SignalComparison SystemFitModel<S>::compare(const Experiment& experiment, c
   fit::SignalComparison c;
   const SystemDeclaration& d = S::declaration();
   if (!d.find_output(signal) || experiment.find(signal) == nullptr) return c;
-  const PreparedExperiment data = prepare(experiment, {signal_spec(signal, 1.0)});
+  fit::SignalSpec spec = signal_spec(signal, 1.0);
+  spec.anti_alias_cutoff = anti_alias_cutoff(signal);
+  const PreparedExperiment data = prepare(experiment, {spec});
   Trajectory<double> out;
   simulate(data, theta, &out);
   const Channel& ch = data.channels.front();
   c.measured = ch.measured;
   c.predicted.resize(c.measured.size());
-  double last = 0.0;
-  for (std::size_t k = 0; k < c.predicted.size(); ++k) {
-    // After a divergence the prediction holds its last value (quality metrics stay finite).
-    if (k < out.samples()) last = out.output(k, ch.output) + (ch.offset_parameter >= 0 ? theta[static_cast<std::size_t>(ch.offset_parameter)] : 0.0);
-    c.predicted[k] = last;
-  }
+  predict_channel(out, ch, theta.data(), data.time, 0, [&](std::size_t k, double y) { c.predicted[k] = y; });
+  // After a divergence the prediction holds its last value (quality metrics stay finite).
+  for (std::size_t k = out.samples(); k < c.predicted.size(); ++k) c.predicted[k] = k > 0 ? c.predicted[k - 1] : 0.0;
   for (const auto& in : data.mode.inputs) {
     if (const Signal* s = experiment.find(in)) {
       c.input_name = in;
@@ -363,7 +368,9 @@ template <typename S>
 SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   const auto wall_start = std::chrono::steady_clock::now();
   const SystemDeclaration& d = S::declaration();
-  const SystemFitOptions& options = setup.options;
+  SystemFitOptions options = setup.options;
+  for (const auto& s : setup.signals)
+    if (s.anti_alias_cutoff > 0.0) options.anti_alias_cutoffs[s.name] = s.anti_alias_cutoff;
   if (const std::string bad = options.Validate(); !bad.empty()) throw detail::setup_error(setup, "/options", bad);
   if (setup.estimation.empty()) throw detail::setup_error(setup, "/experiments", "a system fit needs at least one estimation experiment");
 
@@ -504,8 +511,15 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   // the real step follows).
   std::vector<double> lower, upper;
   for (std::size_t i : free) {
-    lower.push_back(job.parameters[i].lower);
-    upper.push_back(job.parameters[i].upper);
+    const double lo = job.parameters[i].lower, hi = job.parameters[i].upper;
+    if (options.step_box > 0.0) {
+      const double reach = options.step_box * std::max(std::abs(start[i]), 1e-2 * (hi - lo));
+      lower.push_back(std::max(lo, start[i] - reach));
+      upper.push_back(std::min(hi, start[i] + reach));
+    } else {
+      lower.push_back(lo);
+      upper.push_back(hi);
+    }
   }
   const std::size_t n_states = d.states.size();
   auto sample_states = [&](const Trajectory<double>& t) {
@@ -543,9 +557,12 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
       }
       step = std::min(step, h);
     }
-    report.step_reason = fmt::format("|lambda|max = {:.4g} 1/s at the {} (worst over {} bound corners and the start trajectory)",
-                                     std::abs(report.fastest_eigenvalue), report.step_reason,
-                                     free.size() <= 10 ? (1 << free.size()) : options.max_corner_checks);
+    report.step_reason = fmt::format(
+        "|lambda|max = {:.4g} 1/s at the {} (worst over {} {} and the start trajectory)",
+        std::abs(report.fastest_eigenvalue), report.step_reason,
+        free.size() <= 10 ? (1 << free.size()) : options.max_corner_checks,
+        options.step_box > 0.0 ? fmt::format("corners of the box +-{:g} around the start", options.step_box)
+                               : std::string("bound corners"));
   }
   report.step = step;
   report.substeps = rk4_substeps(period, step);

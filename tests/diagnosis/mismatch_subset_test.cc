@@ -6,8 +6,7 @@
 // matrix (discretisation of the fit's RK4 on sampled inputs against a finer reference, above the
 // standard errors of 1-3 %), not widened for the model-form mismatch.
 // Time: the actuator rows try every candidate but mount_compliance, whose refit alone takes 60-90 s
-// on 2 cores (the long matrix runs the whole library); the boom row needs configuration keys that
-// hydroid may not read yet (skipped then, see run_and_check).
+// on 2 cores (the long matrix runs the whole library).
 
 #include <gtest/gtest.h>
 
@@ -28,7 +27,7 @@ class MismatchSubset : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(MismatchSubset, Diagnose) {
   const auto& spec = testing::mismatch_spec(GetParam());
-  testing::run_and_check(spec, 0.15, candidates_of(spec.rig), false);
+  testing::run_and_check(spec, 0.15, candidates_of(spec.rig));
 }
 
 INSTANTIATE_TEST_SUITE_P(DefaultLabel, MismatchSubset, ::testing::ValuesIn(testing::default_label_cases()),

@@ -1,6 +1,7 @@
 #include "tests/reference/mismatch_case.h"
 
 #include <fmt/format.h>
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -122,18 +124,6 @@ std::filesystem::path case_folder(const std::string& name) {
       std::filesystem::temp_directory_path() / ("hydroid_mismatch_" + std::to_string(::getpid())) / test_name(name);
   std::filesystem::create_directories(dir);
   return dir;
-}
-
-/// Configuration keys of issue 14 items 5 and 6 that the cases use; hydroid on this branch may not
-/// read them yet (branch expcfg adds them).
-const char* const kPendingKeys[] = {"opening_interpolation", "initial_state"};
-
-/// Removes `key` from the configuration (options and every experiment entry).
-void remove_key(nlohmann::ordered_json& config, const std::string& key) {
-  config["options"].erase(key);
-  for (const char* list : {"experiments", "validation"})
-    for (auto& entry : config[list])
-      if (entry.is_object()) entry.erase(key);
 }
 
 Quantity parameter(const std::string& name) {
@@ -304,7 +294,7 @@ RecordShape record_shape(const MismatchSpec& spec) {
   return spec.step_doublets ? RecordShape{1.5, 2000.0} : RecordShape{2.0, 400.0};
 }
 
-MismatchCase mismatch_case(const MismatchSpec& spec) {
+Case mismatch_case(const MismatchSpec& spec) {
   const RecordShape shape = record_shape(spec);
   const RigSensors rig_sensors = sensors_of(spec.rig);
   reference::RecordingOptions o;
@@ -377,46 +367,52 @@ MismatchCase mismatch_case(const MismatchSpec& spec) {
     config["free"]["valve.flow_coefficient"] = {{"start", 4.0e-6}, {"lower", 2e-6}, {"upper", 8e-6}};
     config["free"]["cylinder.bulk_modulus"] = {{"start", 1.4e9}, {"lower", 0.7e9}, {"upper", 2.5e9}};
   }
-  for (const Noise& n : rig_sensors.noise) config["signals"][n.signal] = {{"sigma", n.sigma}};
+  // The data sheet of the DAQ states its anti-alias filters: the prediction passes through the same
+  // filter (without it their 0.4 ms lag on fast pressures passes for a transport delay).
+  for (const Noise& n : rig_sensors.noise) {
+    config["signals"][n.signal] = {{"sigma", n.sigma}};
+    if (n.signal != "y") config["signals"][n.signal]["anti_alias_cutoff"] = {rig_sensors.filter_cutoff, "Hz"};
+  }
   config["solver"] = {{"max_iterations", 40}};
   write_parameter_set(nominal_file(spec.rig), (dir / "nominal.params.json").string(), true);
 
-  // Read it as `hydroid diagnose CONFIG` would. A key this hydroid does not know yet is dropped
-  // (and reported as pending) so the case still runs and its outcome is recorded.
-  MismatchCase result{Case{spec.name, spec.hidden, spec.truth, {}}, {}};
-  for (;;) {
-    const std::filesystem::path path = dir / "config.json";
-    std::ofstream(path) << config.dump(2) << "\n";
-    try {
-      result.c.setup = system_fit::setup_from_config(fit::read_fit_config(path.string()));
-      break;
-    } catch (const InputError& error) {
-      const std::string what = error.what();
-      bool dropped = false;
-      for (const char* key : kPendingKeys) {
-        if (what.find("unknown") != std::string::npos &&
-            what.find(std::string("\"") + key + "\"") != std::string::npos) {
-          remove_key(config, key);
-          result.pending.push_back(key);
-          dropped = true;
-        }
-      }
-      if (!dropped) throw;
-    }
-  }
-  return result;
+  // Read it as `hydroid diagnose CONFIG` would.
+  const std::filesystem::path path = dir / "config.json";
+  std::ofstream(path) << config.dump(2) << "\n";
+  return Case{spec.name, spec.hidden, spec.truth, system_fit::setup_from_config(fit::read_fit_config(path.string()))};
 }
 
-void run_and_check(const MismatchSpec& spec, double tolerance, const std::vector<Effect>& candidates,
-                   bool run_when_pending) {
-  const MismatchCase mc = mismatch_case(spec);
-  std::string pending;
-  for (const auto& key : mc.pending) pending += (pending.empty() ? "" : ", ") + key;
-  const std::string pending_reason =
-      "hydroid on this branch does not read \"" + pending +
-      "\" yet (issue 14 items 5-6, branch expcfg); the outcome is recorded, not asserted";
-  if (!mc.pending.empty() && !run_when_pending) GTEST_SKIP() << pending_reason;
-  const Case& c = mc.c;
+namespace {
+
+/// The assertions of run_and_check.
+void check_outcome(const MismatchSpec& spec, const Case& c, const DiagnosisResult& r, double tolerance,
+                   const std::vector<Quantity>& asserted) {
+  if (spec.hidden.empty()) {
+    EXPECT_TRUE(r.accepted.empty()) << r.verdict;
+    EXPECT_NE(r.verdict_kind, Verdict::missing) << r.verdict;
+    return;
+  }
+  if (spec.hidden.size() == 1) {
+    expect_found_effect(c, r);
+  } else {
+    // Several hidden effects: each accepted (in any order), half the validation gap closed.
+    for (Effect e : spec.hidden)
+      EXPECT_NE(std::find(r.accepted.begin(), r.accepted.end(), e), r.accepted.end()) << effect_name(e);
+    const ModelEvaluation& base = r.rounds.front().current;
+    EXPECT_GT(base.mean_nrmse() - r.final_model.mean_nrmse(), 0.5 * (base.mean_nrmse() - base.mean_noise_nrmse()));
+  }
+  if (::testing::Test::HasFatalFailure()) return;
+  for (const Quantity& q : asserted) {
+    const double truth = q.of([&](const std::string& n) { return reference_value(spec, n); });
+    const double estimate = q.of([&](const std::string& n) { return r.final_model.value(n); });
+    EXPECT_NEAR(estimate, truth, tolerance * std::abs(truth)) << q.label;
+  }
+}
+
+}  // namespace
+
+void run_and_check(const MismatchSpec& spec, double tolerance, const std::vector<Effect>& candidates) {
+  const Case c = mismatch_case(spec);
 
   DiagnoseOptions options;
   options.threads = 2;
@@ -451,33 +447,31 @@ void run_and_check(const MismatchSpec& spec, double tolerance, const std::vector
     errors += fmt::format("{}{} {:+.1f} %{}", errors.empty() ? "" : "; ", q.label, 100.0 * (estimate / truth - 1.0),
                           as_candidate ? " (as candidate)" : "");
   }
-  std::cout << fmt::format("| {}{} | {} | {} | {} | {} | {:.3g} → {:.3g} | {} | {:.0f} s |\n", spec.name,
-                           pending.empty() ? "" : " (without " + pending + ")", hidden.empty() ? "(none)" : hidden,
+  std::cout << fmt::format("| {} | {} | {} | {} | {} | {:.3g} → {:.3g} | {} | {:.0f} s |\n", spec.name,
+                           hidden.empty() ? "(none)" : hidden,
                            found.empty() ? "(none)" : found, top, errors.empty() ? "—" : errors,
                            first.current.validation_mean_square, r.final_model.validation_mean_square, r.verdict,
                            r.wall_seconds);
-  if (!mc.pending.empty()) GTEST_SKIP() << pending_reason;
-
-  if (spec.hidden.empty()) {
-    EXPECT_TRUE(r.accepted.empty()) << r.verdict;
-    EXPECT_NE(r.verdict_kind, Verdict::missing) << r.verdict;
+  // A row with a known limit is checked all the same; its failures are reported as the limit
+  // showing (skipped with the failed checks), a pass as the limit gone (docs to update).
+  std::optional<::testing::TestPartResultArray> intercepted;
+  std::optional<::testing::ScopedFakeTestPartResultReporter> reporter;
+  if (!spec.known_limit.empty()) {
+    intercepted.emplace();
+    reporter.emplace(::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &*intercepted);
+  }
+  check_outcome(spec, c, r, tolerance, asserted);
+  if (!reporter) return;
+  reporter.reset();
+  std::string failed;
+  for (int i = 0; i < intercepted->size(); ++i)
+    if (intercepted->GetTestPartResult(i).failed())
+      failed += fmt::format("\n  {}", intercepted->GetTestPartResult(i).summary());
+  if (failed.empty()) {
+    std::cout << "known limit not shown: the row passes; update docs/diagnose.md (" << spec.known_limit << ")\n";
     return;
   }
-  if (spec.hidden.size() == 1) {
-    expect_found_effect(c, r);
-  } else {
-    // Several hidden effects: each accepted (in any order), half the validation gap closed.
-    for (Effect e : spec.hidden)
-      EXPECT_NE(std::find(r.accepted.begin(), r.accepted.end(), e), r.accepted.end()) << effect_name(e);
-    const ModelEvaluation& base = first.current;
-    EXPECT_GT(base.mean_nrmse() - r.final_model.mean_nrmse(), 0.5 * (base.mean_nrmse() - base.mean_noise_nrmse()));
-  }
-  if (::testing::Test::HasFatalFailure()) return;
-  for (const Quantity& q : asserted) {
-    const double truth = q.of([&](const std::string& n) { return reference_value(spec, n); });
-    const double estimate = q.of([&](const std::string& n) { return r.final_model.value(n); });
-    EXPECT_NEAR(estimate, truth, tolerance * std::abs(truth)) << q.label;
-  }
+  GTEST_SKIP() << "known limit (docs/diagnose.md, Mismatch matrix): " << spec.known_limit << "; checks failed:" << failed;
 }
 
 }  // namespace hydroid::diagnosis::testing

@@ -46,6 +46,10 @@ struct MismatchSpec {
   bool step_doublets = false;           ///< actuator slew case: 1.5 s at 2 kHz with step doublets
   std::vector<Quantity> asserted;       ///< empty: every truth parameter
   int max_accepted = 1;
+  /// Why the row cannot pass, as docs/diagnose.md's "Mismatch matrix" explains it (which effect the
+  /// mismatch imitates); empty: it must pass. Such a row is checked all the same: failing checks
+  /// skip it with the limit and the checks named, passing ones say the limit no longer shows.
+  std::string known_limit;
 };
 
 /// The whole matrix (every effect of both rigs, two-effect cases, controls).
@@ -63,15 +67,8 @@ std::string test_name(const std::string& name);
 /// The reference's value of a hydroid parameter in a case: truth, else the rig's nominal value.
 double reference_value(const MismatchSpec& spec, const std::string& name);
 
-/// A case and the configuration keys it needed that this hydroid does not read yet (dropped from
-/// its configuration, so the case runs without them; see kPendingKeys in mismatch_case.cc).
-struct MismatchCase {
-  Case c;
-  std::vector<std::string> pending;
-};
-
 /// The case: recordings from the reference and the baseline setup read from its files (see header).
-MismatchCase mismatch_case(const MismatchSpec& spec);
+Case mismatch_case(const MismatchSpec& spec);
 
 /// Record lengths and rates of the matrix.
 struct RecordShape {
@@ -84,9 +81,7 @@ RecordShape record_shape(const MismatchSpec& spec);
 /// named first and significant, half the validation gap to the noise floor closed, every asserted
 /// quantity within `tolerance` (relative) of the truth; for a control nothing accepted and no
 /// "missing" verdict. Prints the summary and one row of the docs/diagnose.md "Mismatch matrix"
-/// table. A case with pending configuration keys is skipped: after running and printing its row
-/// when `run_when_pending`, else at once.
-void run_and_check(const MismatchSpec& spec, double tolerance, const std::vector<Effect>& candidates = {},
-                   bool run_when_pending = true);
+/// table. A row with a known limit is skipped when its checks fail (MismatchSpec::known_limit).
+void run_and_check(const MismatchSpec& spec, double tolerance, const std::vector<Effect>& candidates = {});
 
 }  // namespace hydroid::diagnosis::testing

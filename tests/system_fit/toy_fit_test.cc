@@ -193,6 +193,34 @@ TEST(ToySystemFit, MultipleShootingRecoversTheSameParameters) {
   expect_validated(o);
 }
 
+// A refit that starts at the optimum (as a diagnosis polish does) with the step rule's corners in a
+// box of +-50 % around that start: the bound corners (Coulomb force up to 300 N, mass down to 25 kg)
+// set 3 RK4 steps per sample, the box fewer; both end at the same estimate within 0.1 standard
+// errors (only the RK4 discretisation differs).
+TEST(ToySystemFit, StepBoxAroundTheStartTakesFewerStepsToTheSameEstimate) {
+  ASSERT_TRUE(ensure_registered());
+  SystemFitSetup s = toy_setup(1.5);
+  s.options.method = Method::kSingleShooting;
+  const SystemFitOutcome first = run_system_fit(s);
+  ASSERT_TRUE(first.result.success) << first.result.message;
+  for (auto& p : s.parameters) p.start = first.result.estimate[static_cast<std::size_t>(first.job.index(p.name))];
+  const SystemFitOutcome bounds = run_system_fit(s);
+  s.options.step_box = 0.5;
+  const SystemFitOutcome box = run_system_fit(s);
+  ASSERT_TRUE(bounds.result.success && box.result.success);
+  std::cout << "RK4 steps per sample: bound corners " << bounds.report.substeps << ", box " << box.report.substeps
+            << " (" << box.report.step_reason << ")\n";
+  EXPECT_LT(box.report.substeps, bounds.report.substeps);
+  EXPECT_THAT(box.report.step_reason, HasSubstr("box +-0.5 around the start"));
+  std::size_t a = 0;
+  for (std::size_t i = 0; i < bounds.job.parameters.size(); ++i) {
+    if (!bounds.job.parameters[i].free) continue;
+    EXPECT_NEAR(box.result.estimate[i], bounds.result.estimate[i], 0.1 * *bounds.result.standard_error[a])
+        << bounds.job.parameters[i].info.name;
+    ++a;
+  }
+}
+
 TEST(ToySystemFit, AutomaticMethodIsReportedAndFollowsTheRecordLength) {
   ASSERT_TRUE(ensure_registered());
   // Slowest lightly damped mode: the oil column, tau = 1/(zeta wn) ~ 0.05-0.1 s at the start.
