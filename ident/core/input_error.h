@@ -1,7 +1,7 @@
 #pragma once
 // User input that cannot be used (a file, a configuration, a parameter outside its domain).
 // The message names where (file, line, column when known), what was expected, and what was found.
-// Only apps/ catches it; the command line prints it and exits with code 2.
+// Only apps/ catches it (exit code 2). Control characters but line breaks and tabs print as \u00XX.
 
 #include <stdexcept>
 #include <string>

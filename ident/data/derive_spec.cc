@@ -3,20 +3,19 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ident/core/json_document.h"
 #include "ident/data/signal_filters.h"
 #include "ident/data/units.h"
-#include "ident/fit/json_locator.h"
 
 namespace hydroid {
 namespace {
 
 using nlohmann::json;
-using fit::json_pointer;
 
 /// Form checks with located errors ("file:line:col: at /derive/2/filter/window: ...").
 class SpecReader {
  public:
-  SpecReader(const fit::JsonLocator& locator, std::string origin) : loc_(locator), origin_(std::move(origin)) {}
+  SpecReader(const JsonDocument& locator, std::string origin) : loc_(locator), origin_(std::move(origin)) {}
 
   [[noreturn]] void fail(const std::string& pointer, const std::string& message) const {
     throw loc_.error(pointer, origin_ + ": " + message);
@@ -58,7 +57,7 @@ class SpecReader {
   }
 
  private:
-  const fit::JsonLocator& loc_;
+  const JsonDocument& loc_;
   std::string origin_;
 };
 
@@ -166,7 +165,7 @@ bool is_signal_processing_key(const std::string& key) {
 }
 
 SignalProcessing parse_signal_processing(const json& entry, const std::string& pointer,
-                                         const fit::JsonLocator& locator, const std::string& origin) {
+                                         const JsonDocument& locator, const std::string& origin) {
   const SpecReader r(locator, origin);
   SignalProcessing out;
   if (entry.contains("resample")) {

@@ -25,9 +25,7 @@
 
 namespace hydroid {
 
-namespace fit {
-class JsonLocator;
-}
+class JsonDocument;
 
 enum class DeriveKind { gain, sum, difference, derivative };
 enum class DerivativeFilterType { butterworth, savitzky_golay };
@@ -71,7 +69,7 @@ struct SignalProcessing {
 /// located at JSON pointer `pointer` of the text `locator` scanned. `origin` names the source in
 /// descriptions ("sidecar", "configuration"). Throws InputError at the offending key.
 SignalProcessing parse_signal_processing(const nlohmann::json& entry, const std::string& pointer,
-                                         const fit::JsonLocator& locator, const std::string& origin);
+                                         const JsonDocument& locator, const std::string& origin);
 
 /// True for the keys parse_signal_processing reads.
 bool is_signal_processing_key(const std::string& key);

@@ -1,51 +1,23 @@
 #include "ident/data/sidecar.h"
 
-#include <cctype>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <regex>
 
 #include "ident/data/raw_table.h"
-#include "ident/fit/json_locator.h"
 #include "models/system/input_hold.h"
 
 namespace hydroid {
 namespace {
-
-SourceLocation location_of_offset(const std::string& path, const std::string& text, std::size_t offset) {
-  int line = 1;
-  int column = 1;
-  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return {path, line, column};
-}
-
-/// Offset of the JSON key `"key"` (followed by ':') at or after `from`, or npos.
-std::size_t find_key(const std::string& text, const std::string& key, std::size_t from) {
-  const std::string quoted = "\"" + key + "\"";
-  for (std::size_t at = text.find(quoted, from); at != std::string::npos; at = text.find(quoted, at + 1)) {
-    std::size_t after = at + quoted.size();
-    while (after < text.size() && std::isspace(static_cast<unsigned char>(text[after]))) ++after;
-    if (after < text.size() && text[after] == ':') return at;
-  }
-  return std::string::npos;
-}
 
 std::string type_name(const nlohmann::json& value) { return value.type_name(); }
 
 }  // namespace
 
 SourceLocation Sidecar::locate(const std::string& section, const std::string& key) const {
-  const std::size_t section_at = find_key(text, section, 0);
-  if (section_at == std::string::npos) return {path, 0, 0};
-  const std::size_t key_at = key.empty() ? std::string::npos : find_key(text, key, section_at + 1);
-  return location_of_offset(path, text, key_at == std::string::npos ? section_at : key_at);
+  const std::string section_pointer = json_pointer("", section);
+  if (!document.contains(section_pointer)) return {path, 0, 0};
+  const std::string key_pointer = json_pointer(section_pointer, key);
+  return document.key_at(!key.empty() && document.contains(key_pointer) ? key_pointer : section_pointer);
 }
 
 std::string sidecar_path_for(const std::string& data_path) {
@@ -55,34 +27,16 @@ std::string sidecar_path_for(const std::string& data_path) {
 Sidecar read_sidecar(const std::string& path) {
   Sidecar sidecar;
   sidecar.path = path;
-  sidecar.text = data_detail::read_whole_file(path, "sidecar");
-
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(sidecar.text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // nlohmann's message carries "at line L, column C"; reuse its position for the location prefix.
-    SourceLocation where{path, 0, 0};
-    std::smatch match;
-    const std::string message = e.what();
-    if (std::regex_search(message, match, std::regex("line ([0-9]+), column ([0-9]+)"))) {
-      where.line = std::stoi(match[1]);
-      where.column = std::stoi(match[2]);
-    } else if (e.byte > 0) {
-      where = location_of_offset(path, sidecar.text, e.byte - 1);
-    }
-    throw InputError(where, "sidecar is not valid JSON: " + message);
-  }
+  const ParsedJson<nlohmann::json> parsed =
+      parse_json(data_detail::read_whole_file(path, "sidecar"), path, {"sidecar", {}});
+  const nlohmann::json& root = parsed.value;
+  sidecar.document = parsed.document;
   if (!root.is_object()) {
     throw InputError({path, 1, 1}, "sidecar: expected a JSON object {...} at the top level, found " +
                                        type_name(root));
   }
 
-  auto location_of = [&](const std::string& key) {
-    const std::size_t at = find_key(sidecar.text, key, 0);
-    return at == std::string::npos ? SourceLocation{path, 0, 0}
-                                   : location_of_offset(path, sidecar.text, at);
-  };
+  auto location_of = [&](const std::string& key) { return sidecar.document.key_at(json_pointer("", key)); };
   auto read_string = [&](const std::string& key, const nlohmann::json& value) {
     if (!value.is_string()) {
       throw InputError(location_of(key), "sidecar: \"" + key + "\" must be a string, found " + type_name(value));
@@ -148,7 +102,7 @@ Sidecar read_sidecar(const std::string& path) {
                                              "hold, resample, derive, decimate");
     }
   }
-  sidecar.processing = parse_signal_processing(root, "", fit::JsonLocator(sidecar.text, path), "sidecar");
+  sidecar.processing = parse_signal_processing(root, "", sidecar.document, "sidecar");
   return sidecar;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "ident/core/input_error.h"
+#include "ident/core/json_document.h"
 #include "ident/data/derive_spec.h"
 
 namespace hydroid {
@@ -22,7 +23,7 @@ struct Sidecar {
   std::map<std::string, double> noise;          ///< file column -> noise std in the column's file unit
   std::map<std::string, std::string> hold;      ///< file column -> "zero_order" | "linear" (checked)
   SignalProcessing processing;                  ///< "resample", "derive", "decimate" (ident/data/derive_spec.h)
-  std::string text;                             ///< raw JSON text, to locate keys in messages
+  JsonDocument document;                        ///< where the keys are, for messages
 
   /// file:line:column of `"key"` inside the `section` object ("units", "columns", "noise", "hold"); falls
   /// back to the section, then to the file.
@@ -32,8 +33,8 @@ struct Sidecar {
 /// NAME.json for NAME.csv / NAME.mat (same folder, extension replaced).
 std::string sidecar_path_for(const std::string& data_path);
 
-/// Reads and validates the sidecar at `path`. Throws InputError (with the JSON parser's line and
-/// column) for malformed JSON, a non-object top level, unknown keys or values of the wrong type.
+/// Reads and validates the sidecar at `path` (ident/core/json_document.h). Throws InputError at
+/// file:line:column for malformed JSON, a non-object top level, unknown keys or values of the wrong type.
 Sidecar read_sidecar(const std::string& path);
 
 }  // namespace hydroid

@@ -18,7 +18,7 @@
 #include <optional>
 #include <string>
 
-#include "ident/fit/json_locator.h"
+#include "ident/core/json_document.h"
 #include "models/system/declaration.h"
 
 namespace hydroid::diagnosis {
@@ -33,6 +33,6 @@ using CandidateSettings = std::map<Effect, std::map<std::string, ParameterSearch
 /// Reads the "diagnose" block `block` (at JSON pointer `pointer` of the file `locator` knows)
 /// against the system `d`. An absent/null block gives no settings.
 CandidateSettings read_candidate_settings(const nlohmann::json& block, const SystemDeclaration& d,
-                                          const fit::JsonLocator& locator, const std::string& pointer = "/diagnose");
+                                          const JsonDocument& locator, const std::string& pointer = "/diagnose");
 
 }  // namespace hydroid::diagnosis

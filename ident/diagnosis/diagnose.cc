@@ -157,37 +157,25 @@ struct Evaluator {
         const double off = ch.offset_parameter >= 0 ? m.estimate[static_cast<std::size_t>(ch.offset_parameter)] : 0.0;
         std::vector<double> pred(n, std::numeric_limits<double>::quiet_NaN()), res(n);
         for (std::size_t k = 0; k < n && k < traj.samples(); ++k) pred[k] = traj.output(k, ch.output) + off;
-        double ymin = ch.measured.empty() ? 0.0 : ch.measured[0], ymax = ymin, ybar = 0.0;
-        for (double y : ch.measured) {
-          ymin = std::min(ymin, y);
-          ymax = std::max(ymax, y);
-          ybar += y;
-        }
-        ybar /= std::max<std::size_t>(1, n);
-        double se = 0.0, sy = 0.0, ms = 0.0;
         for (std::size_t k = 0; k < n; ++k) {
-          double r = ch.measured[k] - pred[k];
-          if (!std::isfinite(r)) r = 1e3 * sigma;  // the divergence residual of the fit, in SI
-          res[k] = r;
-          se += r * r;
-          sy += (ch.measured[k] - ybar) * (ch.measured[k] - ybar);
-          ms += r * r / (sigma * sigma);
+          const double r = ch.measured[k] - pred[k];
+          res[k] = std::isfinite(r) ? r : 1e3 * sigma;  // the divergence residual of the fit, in SI
         }
-        const double range = ymax > ymin ? ymax - ymin : 1.0;
+        const quality::ErrorMetrics em = quality::error_metrics(ch.measured, res, sigma);
+        const double range = em.range > 0.0 ? em.range : 1.0;
         if (validation) {
           SignalMetrics q;
           q.experiment = e.path;
           q.signal = ch.name;
           q.unit = d.outputs[ch.output].unit;
-          q.nrmse = std::sqrt(se / n) / range;
-          q.without_variance = quality::has_no_variance(std::sqrt(sy / std::max<std::size_t>(1, n)), sigma);
-          q.fit_percent = q.without_variance ? std::numeric_limits<double>::quiet_NaN()
-                                             : 100.0 * (1.0 - std::sqrt(se / sy));
+          q.nrmse = em.rmse / range;
+          q.without_variance = em.without_variance;
+          q.fit_percent = em.fit_percent;
           q.noise_nrmse = sigma / range;
-          q.mean_square = ms / n;
+          q.mean_square = em.mean_square;
           m.validation.push_back(q);
           m.predictions.push_back({e.path, ch.name, q.unit, p.time, ch.measured, pred});
-          total += ms;
+          total += em.mean_square * static_cast<double>(n);
           count += n;
         }
         if (diag) {
@@ -936,7 +924,7 @@ DiagnosisResult diagnose(const system_fit::SystemFitSetup& setup, const Diagnose
 }
 
 CandidateSettings candidate_settings_from_config(const nlohmann::json& config, const std::string& system,
-                                                 const fit::JsonLocator& locator) {
+                                                 const JsonDocument& locator) {
   if (!config.is_object() || !config.contains("diagnose")) return {};
   const nlohmann::json& block = config["diagnose"];
   if (system == "boom") return read_candidate_settings(block, BoomSystem::declaration(), locator);

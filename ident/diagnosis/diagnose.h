@@ -225,7 +225,7 @@ DiagnosisResult diagnose(const system_fit::SystemFitSetup& setup, const Diagnose
 /// The "diagnose" block of a configuration's JSON `config` (absent: none) read against the system
 /// `system` (boom or actuator; candidate_settings.h). Throws InputError located by `locator`.
 CandidateSettings candidate_settings_from_config(const nlohmann::json& config, const std::string& system,
-                                                 const fit::JsonLocator& locator);
+                                                 const JsonDocument& locator);
 
 /// The experiment that separates two candidate effects (a sentence).
 std::string separating_experiment(Effect a, Effect b);

@@ -1,5 +1,6 @@
 #include "ident/fit/chamber_pressure_fit.h"
 
+#include "ident/core/nearest_name.h"
 #include "models/cylinder/differential_cylinder.h"
 #include "models/cylinder/symmetric_cylinder.h"
 #include "models/system/declaration.h"
@@ -248,7 +249,7 @@ class ChamberPressureModel final : public FitModel {
 
 }  // namespace
 
-std::unique_ptr<FitModel> make_chamber_pressure_model(const nlohmann::json& options, const JsonLocator& locator,
+std::unique_ptr<FitModel> make_chamber_pressure_model(const nlohmann::json& options, const JsonDocument& locator,
                                                       const std::string& options_pointer) {
   Settings s{{Cylinder::kSymmetric, Flows::kClosed}, 0.0, 0.0};
   const std::vector<std::string> allowed{"cylinder", "flows", "max_step", "tank_pressure"};

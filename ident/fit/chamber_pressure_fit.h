@@ -27,7 +27,7 @@
 
 namespace hydroid::fit {
 
-std::unique_ptr<FitModel> make_chamber_pressure_model(const nlohmann::json& options, const JsonLocator& locator,
+std::unique_ptr<FitModel> make_chamber_pressure_model(const nlohmann::json& options, const JsonDocument& locator,
                                                       const std::string& options_pointer);
 
 }  // namespace hydroid::fit

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "ident/core/nearest_name.h"
 #include "ident/data/derive_spec.h"
 #include "ident/data/units.h"
 #include "ident/fit/fit_model.h"
@@ -20,7 +21,7 @@ using nlohmann::json;
 
 class Reader {
  public:
-  Reader(const JsonLocator& locator) : loc_(locator) {}
+  Reader(const JsonDocument& locator) : loc_(locator) {}
 
   void keys(const json& j, const std::string& pointer, const std::vector<std::string>& allowed) const {
     if (!j.is_object()) throw loc_.error(pointer, "expected an object, found " + std::string(j.type_name()));
@@ -66,7 +67,7 @@ class Reader {
   }
 
  private:
-  const JsonLocator& loc_;
+  const JsonDocument& loc_;
 };
 
 std::string resolve(const std::string& config_path, const std::string& path) {
@@ -78,7 +79,7 @@ std::string resolve(const std::string& config_path, const std::string& path) {
 
 /// An entry's "mode", "constant_inputs" and "initial_state" (whole-system fits only; names are
 /// checked against the system when the experiment is prepared for it).
-ExperimentConditions read_conditions(const Reader& r, const JsonLocator& loc, const json& entry, const std::string& p,
+ExperimentConditions read_conditions(const Reader& r, const JsonDocument& loc, const json& entry, const std::string& p,
                                      const std::string& model) {
   ExperimentConditions c;
   for (const char* key : {"mode", "constant_inputs", "initial_state"}) {
@@ -117,7 +118,7 @@ ExperimentConditions read_conditions(const Reader& r, const JsonLocator& loc, co
   return c;
 }
 
-std::vector<ExperimentSpec> read_experiments(const Reader& r, const JsonLocator& loc, const json& j,
+std::vector<ExperimentSpec> read_experiments(const Reader& r, const JsonDocument& loc, const json& j,
                                              const std::string& pointer, const std::string& config_path,
                                              const std::string& model) {
   if (!j.is_array() || j.empty()) throw loc.error(pointer, "expected a non-empty array of experiments");
@@ -157,7 +158,7 @@ std::vector<ExperimentSpec> read_experiments(const Reader& r, const JsonLocator&
 
 }  // namespace
 
-SiQuantity read_quantity(const nlohmann::json& j, const JsonLocator& locator, const std::string& pointer) {
+SiQuantity read_quantity(const nlohmann::json& j, const JsonDocument& locator, const std::string& pointer) {
   const std::string expected = "expected a number (SI) or [value, \"unit\"] (e.g. [200, \"bar\"])";
   if (j.is_number()) {
     const double v = j.get<double>();
@@ -178,14 +179,10 @@ SiQuantity read_quantity(const nlohmann::json& j, const JsonLocator& locator, co
 FitConfig parse_fit_config(const std::string& text, const std::string& path) {
   FitConfig c;
   c.path = path;
-  try {
-    c.json = json::parse(text);
-  } catch (const json::parse_error& e) {
-    const auto [line, column] = line_column(text, e.byte > 0 ? e.byte - 1 : 0);
-    throw InputError(SourceLocation{path, line, column}, std::string("not valid JSON: ") + e.what());
-  }
-  c.locator = JsonLocator(text, path);
-  const JsonLocator& loc = c.locator;
+  ParsedJson<json> parsed = parse_json(text, path, {"fit configuration", {}});
+  c.json = std::move(parsed.value);
+  c.locator = std::move(parsed.document);
+  const JsonDocument& loc = c.locator;
   const Reader r(loc);
   const json& j = c.json;
   r.keys(j, "", {"model", "options", "experiments", "validation", "start", "free", "fixed", "signals", "loss",
@@ -366,7 +363,7 @@ FitConfig parse_fit_config(const std::string& text, const std::string& path) {
   return c;
 }
 
-ParameterSet read_start_file(const StartFile& file, const JsonLocator& locator) {
+ParameterSet read_start_file(const StartFile& file, const JsonDocument& locator) {
   if (!std::filesystem::is_regular_file(file.path))
     throw locator.error(file.pointer, "start parameter file not found: " + file.path);
   ParameterSet set = read_parameter_set(file.path);

@@ -42,7 +42,7 @@
 #include <vector>
 
 #include "ident/data/experiment.h"
-#include "ident/fit/json_locator.h"
+#include "ident/core/json_document.h"
 #include "ident/params/parameter_set.h"
 
 namespace hydroid::fit {
@@ -117,7 +117,7 @@ struct StartFile {
 struct FitConfig {
   std::string path;  ///< configuration file
   nlohmann::json json;
-  JsonLocator locator;
+  JsonDocument locator;  ///< where each value of the text is (ident/core/json_document.h), for messages
   std::string model;
   nlohmann::json options = nlohmann::json::object();
   std::vector<ExperimentSpec> experiments;
@@ -140,7 +140,7 @@ FitConfig read_fit_config(const std::string& path);
 
 /// One start file, its parameters renamed (strip_prefix, then prefix). Throws InputError at the
 /// configuration entry when the file is missing, and the parameter-file reader's errors.
-ParameterSet read_start_file(const StartFile& file, const JsonLocator& locator);
+ParameterSet read_start_file(const StartFile& file, const JsonDocument& locator);
 
 /// The start values: every start file read (in order, later values win), names prefixed; the
 /// result's model is the first file's. nullopt when the configuration names none. Throws
@@ -149,7 +149,7 @@ std::optional<ParameterSet> read_start_parameters(const FitConfig& config);
 
 /// A quantity of a configuration: a number (SI) or [value, "unit"] converted by the unit table
 /// (ident/data/units.h). InputError at `pointer` otherwise.
-SiQuantity read_quantity(const nlohmann::json& j, const JsonLocator& locator, const std::string& pointer);
+SiQuantity read_quantity(const nlohmann::json& j, const JsonDocument& locator, const std::string& pointer);
 
 /// Configuration -> JSON as stored in the parameter file's "fit_configuration".
 nlohmann::json to_json(const FitConfig& config);

@@ -5,12 +5,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <nlopt.hpp>
 #include <numeric>
 #include <random>
 #include <set>
 
+#include "ident/core/nearest_name.h"
+#include "ident/core/utc_time.h"
 #include "ident/io/sha256.h"
 
 namespace hydroid::fit {
@@ -258,15 +259,6 @@ void global_nlopt(const FitJob& job, const std::vector<bool>& held, std::vector<
 
 std::string format_value(double v) { return fmt::format("{:.6g}", v); }
 
-std::string iso_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
-}
-
 bool satisfied(const Experiment& e, const std::string& alternative) {
   std::size_t start = 0;
   while (true) {
@@ -312,7 +304,7 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
   FitJob job;
   job.config_path = config.path;
   job.locator = config.locator;
-  const JsonLocator& loc = job.locator;
+  const JsonDocument& loc = job.locator;
   std::unique_ptr<FitModel> model = make_fit_model(config.model, config.options, loc, "/model", "/options");
   model->adapt_to_data(estimation, &job.notes);
   job.model = std::move(model);
@@ -725,7 +717,7 @@ ParameterSet to_parameter_set(const FitJob& job, const FitResult& result) {
   set.effects = job.model->effects();
   set.structure = job.model->structure();
   set.hydroid_version = HYDROID_VERSION;
-  set.created = iso_now();
+  set.created = iso8601_utc_now();
   for (const auto* list : {&job.estimation, &job.validation})
     for (const auto& e : *list) set.datasets.push_back({e.path, e.sha256});
   set.fit_configuration = job.configuration;

@@ -40,7 +40,7 @@ struct ParameterState {
 
 struct FitJob {
   std::string config_path;
-  JsonLocator locator;
+  JsonDocument locator;
   std::shared_ptr<const FitModel> model;
   std::vector<Experiment> estimation;
   std::vector<Experiment> validation;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "ident/core/nearest_name.h"
 #include "ident/fit/chamber_pressure_fit.h"
 #include "ident/fit/friction_fit.h"
 #include "ident/fit/valve_dynamics_fit.h"
@@ -29,7 +30,7 @@ std::vector<std::pair<std::string, std::string>> fit_model_names() {
 }
 
 std::unique_ptr<FitModel> make_fit_model(const std::string& name, const nlohmann::json& options,
-                                         const JsonLocator& locator, const std::string& name_pointer,
+                                         const JsonDocument& locator, const std::string& name_pointer,
                                          const std::string& options_pointer) {
   if (name == "friction_force_balance") return make_friction_force_balance(options, locator, options_pointer);
   if (name == "nominal_flow") return make_nominal_flow_model(options, locator, options_pointer);
@@ -58,36 +59,6 @@ std::unique_ptr<FitModel> make_fit_model(const std::string& name, const nlohmann
   const std::string near = nearest_name(name, names);
   throw locator.error(name_pointer, "unknown model \"" + name + "\"" +
                                         (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; known:" + list);
-}
-
-std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates) {
-  auto distance = [](const std::string& a, const std::string& b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-      std::size_t diagonal = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= b.size(); ++j) {
-        const std::size_t up = row[j];
-        const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                          std::tolower(static_cast<unsigned char>(b[j - 1]));
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
-        diagonal = up;
-      }
-    }
-    return row[b.size()];
-  };
-  std::string best;
-  std::size_t best_distance = static_cast<std::size_t>(-1);
-  for (const auto& c : candidates) {
-    const std::size_t d = distance(name, c);
-    if (d < best_distance) {
-      best_distance = d;
-      best = c;
-    }
-  }
-  // "Reasonably close": at most a third of the name wrong (and at least 2 edits allowed).
-  return best_distance <= std::max<std::size_t>(2, name.size() / 3) ? best : std::string();
 }
 
 std::vector<double> differentiate(const std::vector<double>& t, const std::vector<double>& x) {

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "ident/data/experiment.h"
-#include "ident/fit/json_locator.h"
+#include "ident/core/json_document.h"
 #include "models/core/parameter_info.h"
 
 namespace hydroid::fit {
@@ -130,14 +130,12 @@ class FitModel {
 /// `locator` and `pointer` locate it for errors). Throws InputError for an unknown name (suggesting
 /// the nearest) or bad options.
 std::unique_ptr<FitModel> make_fit_model(const std::string& name, const nlohmann::json& options,
-                                         const JsonLocator& locator, const std::string& name_pointer,
+                                         const JsonDocument& locator, const std::string& name_pointer,
                                          const std::string& options_pointer);
 
 /// Names accepted by make_fit_model, with a one-line description each.
 std::vector<std::pair<std::string, std::string>> fit_model_names();
 
-/// The candidate nearest to `name` by edit distance ("" if none is reasonably close).
-std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates);
 
 /// Central-difference derivative of x over time t (one-sided at the ends), for signals a model may
 /// derive when they are not recorded (e.g. acceleration from velocity).

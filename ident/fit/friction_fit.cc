@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 
+#include "ident/core/nearest_name.h"
 #include "models/cylinder/differential_cylinder.h"
 #include "models/friction/friction.h"
 
@@ -258,7 +259,7 @@ std::unique_ptr<FitModel> make_variant(bool stribeck, double eps, double minimum
 
 }  // namespace
 
-std::unique_ptr<FitModel> make_friction_force_balance(const nlohmann::json& options, const JsonLocator& locator,
+std::unique_ptr<FitModel> make_friction_force_balance(const nlohmann::json& options, const JsonDocument& locator,
                                                       const std::string& options_pointer) {
   const std::vector<std::string> known{"variant", "stribeck", "regularisation_velocity", "minimum_speed"};
   std::string variant = "symmetric";

@@ -24,7 +24,7 @@
 
 namespace hydroid::fit {
 
-std::unique_ptr<FitModel> make_friction_force_balance(const nlohmann::json& options, const JsonLocator& locator,
+std::unique_ptr<FitModel> make_friction_force_balance(const nlohmann::json& options, const JsonDocument& locator,
                                                       const std::string& options_pointer);
 
 }  // namespace hydroid::fit

@@ -1,5 +1,6 @@
 #include "ident/fit/valve_dynamics_fit.h"
 
+#include "ident/core/nearest_name.h"
 #include "models/system/declaration.h"
 #include "models/system/input_source.h"
 #include "models/system/rk4.h"
@@ -143,7 +144,7 @@ class ValveDynamicsModel final : public FitModel {
   std::vector<FitParameter> table_;
 };
 
-bool option_bool(const nlohmann::json& options, const std::string& key, bool fallback, const JsonLocator& loc,
+bool option_bool(const nlohmann::json& options, const std::string& key, bool fallback, const JsonDocument& loc,
                  const std::string& pointer) {
   if (!options.contains(key)) return fallback;
   if (!options[key].is_boolean()) throw loc.error(json_pointer(pointer, key), "expected true or false");
@@ -152,7 +153,7 @@ bool option_bool(const nlohmann::json& options, const std::string& key, bool fal
 
 }  // namespace
 
-std::unique_ptr<FitModel> make_valve_dynamics_model(const nlohmann::json& options, const JsonLocator& locator,
+std::unique_ptr<FitModel> make_valve_dynamics_model(const nlohmann::json& options, const JsonDocument& locator,
                                                     const std::string& options_pointer) {
   const std::vector<std::string> allowed{"table", "slew_rate_limit", "spool_saturation", "max_step"};
   for (const auto& [key, value] : options.items()) {

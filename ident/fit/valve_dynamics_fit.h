@@ -25,7 +25,7 @@
 
 namespace hydroid::fit {
 
-std::unique_ptr<FitModel> make_valve_dynamics_model(const nlohmann::json& options, const JsonLocator& locator,
+std::unique_ptr<FitModel> make_valve_dynamics_model(const nlohmann::json& options, const JsonDocument& locator,
                                                     const std::string& options_pointer);
 
 }  // namespace hydroid::fit

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "ident/core/nearest_name.h"
 #include "models/valve/directional_valve.h"
 
 namespace hydroid::fit {
@@ -54,7 +55,7 @@ class PortFlowResidual {
   const ScaledParameters* scaling_;
 };
 
-double option_number(const nlohmann::json& options, const std::string& key, double fallback, const JsonLocator& loc,
+double option_number(const nlohmann::json& options, const std::string& key, double fallback, const JsonDocument& loc,
                      const std::string& pointer) {
   if (!options.contains(key)) return fallback;
   const auto& v = options[key];
@@ -64,7 +65,7 @@ double option_number(const nlohmann::json& options, const std::string& key, doub
 }
 
 void check_option_keys(const nlohmann::json& options, const std::vector<std::string>& allowed, const std::string& model,
-                       const JsonLocator& loc, const std::string& pointer) {
+                       const JsonDocument& loc, const std::string& pointer) {
   for (const auto& [key, value] : options.items()) {
     (void)value;
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
@@ -318,7 +319,7 @@ class OpeningTableModel final : public FitModel {
 
 }  // namespace
 
-std::unique_ptr<FitModel> make_nominal_flow_model(const nlohmann::json& options, const JsonLocator& locator,
+std::unique_ptr<FitModel> make_nominal_flow_model(const nlohmann::json& options, const JsonDocument& locator,
                                                   const std::string& options_pointer) {
   check_option_keys(options, {"spool_position", "tank_pressure"}, "nominal_flow", locator, options_pointer);
   Constants c;
@@ -329,7 +330,7 @@ std::unique_ptr<FitModel> make_nominal_flow_model(const nlohmann::json& options,
   return std::make_unique<NominalFlowModel>(c);
 }
 
-std::unique_ptr<FitModel> make_opening_table_model(const nlohmann::json& options, const JsonLocator& locator,
+std::unique_ptr<FitModel> make_opening_table_model(const nlohmann::json& options, const JsonDocument& locator,
                                                    const std::string& options_pointer) {
   check_option_keys(options, {"path", "breakpoints", "tank_pressure"}, "opening_table", locator, options_pointer);
   if (!options.contains("path") || !options["path"].is_string())

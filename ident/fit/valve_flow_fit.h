@@ -33,9 +33,9 @@
 
 namespace hydroid::fit {
 
-std::unique_ptr<FitModel> make_nominal_flow_model(const nlohmann::json& options, const JsonLocator& locator,
+std::unique_ptr<FitModel> make_nominal_flow_model(const nlohmann::json& options, const JsonDocument& locator,
                                                   const std::string& options_pointer);
-std::unique_ptr<FitModel> make_opening_table_model(const nlohmann::json& options, const JsonLocator& locator,
+std::unique_ptr<FitModel> make_opening_table_model(const nlohmann::json& options, const JsonDocument& locator,
                                                    const std::string& options_pointer);
 
 }  // namespace hydroid::fit

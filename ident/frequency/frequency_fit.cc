@@ -9,6 +9,8 @@
 #include <fstream>
 #include <map>
 
+#include "ident/core/nearest_name.h"
+#include "ident/core/utc_time.h"
 #include "ident/data/experiment.h"
 #include "ident/fit/fit_model.h"
 #include "ident/frequency/frf_io.h"
@@ -64,11 +66,11 @@ bool looks_like_frf_file(const std::string& path) {
 
 class OptionReader {
  public:
-  OptionReader(const json& options, const fit::JsonLocator& locator) : o_(options), loc_(locator) {}
+  OptionReader(const json& options, const JsonDocument& locator) : o_(options), loc_(locator) {}
 
-  std::string pointer(const std::string& key) const { return fit::json_pointer("/options", key); }
+  std::string pointer(const std::string& key) const { return json_pointer("/options", key); }
   bool has(const std::string& key) const { return o_.contains(key); }
-  fit::JsonLocator const& locator() const { return loc_; }
+  JsonDocument const& locator() const { return loc_; }
 
   std::string string(const std::string& key) const {
     const json& v = o_.at(key);
@@ -91,7 +93,7 @@ class OptionReader {
 
  private:
   const json& o_;
-  const fit::JsonLocator& loc_;
+  const JsonDocument& loc_;
 };
 
 /// Known values: "fixed" entries, then the parameter files in order.
@@ -122,7 +124,7 @@ std::string si_unit_of(const Experiment& e, const std::string& name) {
   return s == nullptr ? "" : s->si_unit;
 }
 
-void require_signal(const Experiment& e, const std::string& name, const fit::JsonLocator& loc,
+void require_signal(const Experiment& e, const std::string& name, const JsonDocument& loc,
                     const std::string& pointer) {
   if (e.find(name) != nullptr) return;
   std::vector<std::string> names;
@@ -220,7 +222,7 @@ const char* stage_name(Stage stage) {
 }
 
 FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
-  const fit::JsonLocator& loc = config.locator;
+  const JsonDocument& loc = config.locator;
   if (config.model != "frequency")
     throw loc.error("/model", "a frequency-domain fit needs \"model\": \"frequency\" (found \"" + config.model + "\")");
   FrequencyFitSetup s;

@@ -34,7 +34,7 @@
 // frequency column (f_Hz, f, freq, frequency; case-insensitive); otherwise it is time data (contract
 // CSV with sidecar, or .mat) and the FRF is estimated from "input" and "output".
 //
-// Configuration errors throw InputError naming the configuration's file:line:column (JsonLocator);
+// Configuration errors throw InputError naming the configuration's file:line:column (JsonDocument);
 // numerical failures of a fit are returned statuses (ok == false with a reason).
 
 #include <complex>

@@ -10,13 +10,13 @@
 #include <sstream>
 
 #include "ident/core/input_error.h"
+#include "ident/core/json_document.h"
 #include "ident/core/run_failure.h"
 #include "ident/data/csv_writer.h"
 #include "ident/data/units.h"
 #include "ident/generate/random.h"
 #include "ident/io/output_file.h"
 #include "ident/io/sha256.h"
-#include "ident/params/json_locations.h"
 #include "ident/simulation/simulate_experiment.h"
 
 namespace hydroid {
@@ -42,28 +42,12 @@ std::string join(const std::vector<std::string>& names) {
 /// Typed access to the spec's JSON with file:line:column in every message.
 class SpecReader {
  public:
-  SpecReader(const std::string& text, const std::string& path)
-      : text_(text), path_(path), locations_(scan_json_locations(text)) {}
+  explicit SpecReader(JsonDocument document) : document_(std::move(document)) {}
 
-  SourceLocation at(const std::string& pointer) const {
-    const auto it = locations_.value_offset.find(pointer);
-    if (it != locations_.value_offset.end()) return location_of_offset(text_, it->second, path_);
-    return {path_, 0, 0};
-  }
-  SourceLocation key_at(const std::string& pointer) const {
-    const auto it = locations_.key_offset.find(pointer);
-    if (it != locations_.key_offset.end()) return location_of_offset(text_, it->second, path_);
-    return at(pointer);
-  }
+  SourceLocation at(const std::string& pointer) const { return document_.at(pointer); }
+  SourceLocation key_at(const std::string& pointer) const { return document_.key_at(pointer); }
   [[noreturn]] void fail(const std::string& pointer, const std::string& message) const {
     throw InputError(at(pointer), message + " (at " + (pointer.empty() ? std::string("/") : pointer) + ")");
-  }
-  void check_duplicates() const {
-    if (locations_.duplicates.empty()) return;
-    const auto& d = locations_.duplicates.front();
-    throw InputError(location_of_offset(text_, d.second_key, path_),
-                     "duplicate key (also at " + format_location(location_of_offset(text_, d.first_key, path_)) +
-                         "the later one would silently win) (at " + d.pointer + ")");
   }
 
   void require_object(const ojson& j, const std::string& pointer, const std::string& what) const {
@@ -75,7 +59,7 @@ class SpecReader {
       bool known = false;
       for (const auto& a : allowed) known = known || a == item.key();
       if (!known) {
-        const std::string member = json_pointer_append(pointer, item.key());
+        const std::string member = json_pointer(pointer, item.key());
         throw InputError(key_at(member), "unknown key '" + item.key() + "' in " + what + "; expected one of: " +
                                              join(allowed) + " (at " + member + ")");
       }
@@ -83,7 +67,7 @@ class SpecReader {
   }
   double number(const ojson& parent, const std::string& pointer, const std::string& key, const std::string& what,
                 std::optional<double> fallback = std::nullopt) const {
-    const std::string member = json_pointer_append(pointer, key);
+    const std::string member = json_pointer(pointer, key);
     if (!parent.contains(key)) {
       if (fallback) return *fallback;
       fail(pointer, what + ": missing required key '" + key + "'");
@@ -96,7 +80,7 @@ class SpecReader {
   }
   std::string string(const ojson& parent, const std::string& pointer, const std::string& key, const std::string& what,
                      std::optional<std::string> fallback = std::nullopt) const {
-    const std::string member = json_pointer_append(pointer, key);
+    const std::string member = json_pointer(pointer, key);
     if (!parent.contains(key)) {
       if (fallback) return *fallback;
       fail(pointer, what + ": missing required key '" + key + "'");
@@ -109,7 +93,7 @@ class SpecReader {
     if (!j.is_array()) fail(pointer, what + ": expected an array of numbers, found " + preview(j));
     std::vector<double> out;
     for (std::size_t i = 0; i < j.size(); ++i) {
-      const std::string element = json_pointer_append(pointer, std::to_string(i));
+      const std::string element = json_pointer(pointer, i);
       if (!j[i].is_number()) fail(element, what + ": expected a number, found " + preview(j[i]));
       out.push_back(j[i].get<double>());
       if (!std::isfinite(out.back())) fail(element, what + ": must be finite");
@@ -117,12 +101,10 @@ class SpecReader {
     return out;
   }
 
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return document_.file(); }
 
  private:
-  const std::string& text_;
-  std::string path_;
-  JsonLocations locations_;
+  JsonDocument document_;
 };
 
 SignalSpec parse_signal(const SpecReader& r, const ojson& j, const std::string& pointer, const std::string& what,
@@ -131,7 +113,7 @@ SignalSpec parse_signal(const SpecReader& r, const ojson& j, const std::string& 
   const std::string type_name = r.string(j, pointer, "type", what);
   const std::optional<SignalType> type = signal_type_from_name(type_name);
   if (!type) {
-    r.fail(json_pointer_append(pointer, "type"),
+    r.fail(json_pointer(pointer, "type"),
            what + ": unknown signal type '" + type_name + "'; known types: " + signal_type_names());
   }
   SignalSpec s;
@@ -155,7 +137,7 @@ SignalSpec parse_signal(const SpecReader& r, const ojson& j, const std::string& 
       allow({"levels", "dwell", "start"});
       if (s.type == SignalType::reference) allow({"ramp"});
       if (!j.contains("levels")) r.fail(pointer, label + ": missing required key 'levels'");
-      s.levels = r.numbers(j.at("levels"), json_pointer_append(pointer, "levels"), label + " levels");
+      s.levels = r.numbers(j.at("levels"), json_pointer(pointer, "levels"), label + " levels");
       s.dwell = r.number(j, pointer, "dwell", label);
       s.start = r.number(j, pointer, "start", label, 0.0);
       if (s.type == SignalType::reference) s.ramp = r.number(j, pointer, "ramp", label, 0.0);
@@ -175,7 +157,7 @@ SignalSpec parse_signal(const SpecReader& r, const ojson& j, const std::string& 
       s.duration = r.number(j, pointer, "duration", label, 0.0);
       const std::string sweep = r.string(j, pointer, "sweep", label, std::string("linear"));
       if (sweep != "linear" && sweep != "logarithmic")
-        r.fail(json_pointer_append(pointer, "sweep"), label + ": sweep must be \"linear\" or \"logarithmic\"");
+        r.fail(json_pointer(pointer, "sweep"), label + ": sweep must be \"linear\" or \"logarithmic\"");
       s.logarithmic = sweep == "logarithmic";
       break;
     }
@@ -189,11 +171,11 @@ SignalSpec parse_signal(const SpecReader& r, const ojson& j, const std::string& 
       break;
     case SignalType::sum: {
       allow({"terms"});
-      const std::string terms = json_pointer_append(pointer, "terms");
+      const std::string terms = json_pointer(pointer, "terms");
       if (!j.contains("terms") || !j.at("terms").is_array())
         r.fail(j.contains("terms") ? terms : pointer, label + ": 'terms' must be an array of signals");
       for (std::size_t i = 0; i < j.at("terms").size(); ++i) {
-        s.terms.push_back(parse_signal(r, j.at("terms")[i], json_pointer_append(terms, std::to_string(i)),
+        s.terms.push_back(parse_signal(r, j.at("terms")[i], json_pointer(terms, i),
                                        what + " term " + std::to_string(i), duration));
       }
       break;
@@ -202,7 +184,7 @@ SignalSpec parse_signal(const SpecReader& r, const ojson& j, const std::string& 
   r.check_keys(j, pointer, keys, label);
   s.offset = r.number(j, pointer, "offset", label, 0.0);
   if (j.contains("limits")) {
-    const std::string lp = json_pointer_append(pointer, "limits");
+    const std::string lp = json_pointer(pointer, "limits");
     const std::vector<double> l = r.numbers(j.at("limits"), lp, label + " limits");
     if (l.size() != 2 || !(l[0] < l[1])) r.fail(lp, label + ": limits must be [lo, hi] with lo < hi");
     s.limits = std::make_pair(l[0], l[1]);
@@ -242,20 +224,9 @@ std::string g(double x) {
 }  // namespace
 
 GenerateSpec parse_generate_spec(const std::string& text, const std::string& path) {
-  ojson j;
-  try {
-    j = ojson::parse(text);
-  } catch (const ojson::parse_error& e) {
-    const std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
-    std::string what = e.what();
-    const std::size_t colon = what.find(": ", what.find("parse error"));
-    if (colon != std::string::npos) what = what.substr(colon + 2);
-    throw InputError(location_of_offset(text, offset, path), "generate spec is not valid JSON: " + what);
-  } catch (const ojson::out_of_range&) {
-    throw InputError({path, 0, 0}, "generate spec: a number is out of the range of a double");
-  }
-  const SpecReader r(text, path);
-  r.check_duplicates();
+  const ParsedJson<ojson> parsed = parse_ordered_json(text, path, {"generate spec", {}});
+  const ojson& j = parsed.value;
+  const SpecReader r(parsed.document);
   r.require_object(j, "", "generate spec");
   // Top-level keys: the spec's own, and the structure options of the registered systems (checked
   // against the spec's system in generate_dataset).
@@ -310,7 +281,7 @@ GenerateSpec parse_generate_spec(const std::string& text, const std::string& pat
       file_model = spec.parameters.model;
     } else if (p.is_object()) {
       for (const auto& item : p.items()) {
-        const std::string member = json_pointer_append("/parameters", item.key());
+        const std::string member = json_pointer("/parameters", item.key());
         if (!item.value().is_number() || !std::isfinite(item.value().get<double>()))
           r.fail(member, "generate spec: parameter '" + item.key() + "' must be a finite number (SI), found " +
                              preview(item.value()));
@@ -341,7 +312,7 @@ GenerateSpec parse_generate_spec(const std::string& text, const std::string& pat
     r.require_object(e, "/effects", "generate spec effects");
     for (const auto& item : e.items()) {
       if (!item.value().is_boolean())
-        r.fail(json_pointer_append("/effects", item.key()),
+        r.fail(json_pointer("/effects", item.key()),
                "generate spec: effect '" + item.key() + "' must be true or false, found " + preview(item.value()));
       spec.effects[item.key()] = item.value().get<bool>();
     }
@@ -352,7 +323,7 @@ GenerateSpec parse_generate_spec(const std::string& text, const std::string& pat
   if (!j.contains("inputs")) r.fail("", "generate spec: missing required key 'inputs' (one signal per system input)");
   r.require_object(j.at("inputs"), "/inputs", "generate spec inputs");
   for (const auto& item : j.at("inputs").items()) {
-    const std::string member = json_pointer_append("/inputs", item.key());
+    const std::string member = json_pointer("/inputs", item.key());
     spec.inputs.emplace_back(item.key(),
                              parse_signal(r, item.value(), member, "input '" + item.key() + "'", spec.duration));
     spec.input_locations[item.key()] = r.key_at(member);
@@ -362,7 +333,7 @@ GenerateSpec parse_generate_spec(const std::string& text, const std::string& pat
   if (j.contains("hold")) {
     r.require_object(j.at("hold"), "/hold", "generate spec hold");
     for (const auto& item : j.at("hold").items()) {
-      const std::string member = json_pointer_append("/hold", item.key());
+      const std::string member = json_pointer("/hold", item.key());
       bool input = false;
       for (const auto& [name, signal] : spec.inputs) input = input || name == item.key();
       if (!input) r.fail(member, "generate spec: hold names '" + item.key() + "', which is not one of the inputs");
@@ -379,7 +350,7 @@ GenerateSpec parse_generate_spec(const std::string& text, const std::string& pat
   if (j.contains("sensors")) {
     r.require_object(j.at("sensors"), "/sensors", "generate spec sensors");
     for (const auto& item : j.at("sensors").items()) {
-      const std::string member = json_pointer_append("/sensors", item.key());
+      const std::string member = json_pointer("/sensors", item.key());
       spec.sensors.emplace_back(item.key(), parse_sensor(r, item.value(), member, "sensor '" + item.key() + "'"));
       spec.sensor_locations[item.key()] = r.key_at(member);
     }
@@ -389,7 +360,7 @@ GenerateSpec parse_generate_spec(const std::string& text, const std::string& pat
     if (!o.is_array()) r.fail("/outputs", "generate spec: outputs must be an array of output names");
     for (std::size_t i = 0; i < o.size(); ++i) {
       if (!o[i].is_string())
-        r.fail(json_pointer_append("/outputs", std::to_string(i)), "generate spec: output names are strings");
+        r.fail(json_pointer("/outputs", i), "generate spec: output names are strings");
       spec.outputs.push_back(o[i].get<std::string>());
     }
     spec.outputs_location = r.at("/outputs");
@@ -630,11 +601,11 @@ GeneratedDataset generate_dataset(const GenerateSpec& spec) {
   generated["integrator"] = integrator_name(spec.integrator);
   generated["tolerance"] = spec.tolerance;
   generated["oversampling"] = spec.oversampling;
-  generated["inputs"] = nlohmann::json::parse(spec.json.at("inputs").dump());
+  generated["inputs"] = nlohmann::json(spec.json.at("inputs"));
   nlohmann::json generated_holds = nlohmann::json::object();
   for (const auto& name : mode.inputs) generated_holds[name] = input_hold_name(spec.hold_of(name));
   generated["hold"] = generated_holds;
-  generated["sensors"] = spec.json.contains("sensors") ? nlohmann::json::parse(spec.json.at("sensors").dump())
+  generated["sensors"] = spec.json.contains("sensors") ? nlohmann::json(spec.json.at("sensors"))
                                                        : nlohmann::json::object();
   generated["parameter_file"] = spec.parameter_file;
   truth.fit_configuration = {{"generated_by", generated}};

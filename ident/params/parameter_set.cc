@@ -4,14 +4,15 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <ctime>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "ident/io/output_file.h"
-#include "ident/params/json_locations.h"
+#include "ident/core/json_document.h"
+#include "ident/core/nearest_name.h"
+#include "ident/core/utc_time.h"
 #include "ident/params/unit_string.h"
 
 #ifndef HYDROID_VERSION
@@ -47,27 +48,20 @@ std::string number_text(double x) {
   return s.str();
 }
 
-std::string parent_pointer(const std::string& pointer) {
-  const std::size_t slash = pointer.rfind('/');
-  return slash == std::string::npos ? std::string() : pointer.substr(0, slash);
-}
-
 // Validates parsed JSON and builds the set; every message names the file and, when the text is
 // known, the line and column of the offending value or key (otherwise its JSON pointer).
 class Reader {
  public:
-  Reader(std::string file, const std::string* text, const JsonLocations* locations)
-      : file_(std::move(file)), text_(text), locations_(locations) {}
+  explicit Reader(JsonDocument document) : file_(document.file()), document_(std::move(document)) {}
 
   ParameterSet read(const ojson& j) const {
-    if (locations_ != nullptr) report_duplicates();
     if (!j.is_object()) {
       fail("", "expected a JSON object {\"hydroid_parameter_file\": 1, \"model\": ..., \"parameters\": {...}}"
                " at the top level, found " + std::string(j.type_name()));
     }
     for (const auto& item : j.items()) {
       if (std::find(kTopLevelKeys.begin(), kTopLevelKeys.end(), item.key()) == kTopLevelKeys.end()) {
-        fail_at_key(json_pointer_append("", item.key()),
+        fail_at_key(json_pointer("", item.key()),
                     "unknown key \"" + item.key() + "\" (a parameter file has only: " + joined(kTopLevelKeys) + ")");
       }
     }
@@ -109,17 +103,7 @@ class Reader {
 
  private:
   SourceLocation locate(const std::string& pointer, bool key) const {
-    if (locations_ == nullptr) return {file_, 0, 0};
-    if (key) {
-      const auto it = locations_->key_offset.find(pointer);
-      if (it != locations_->key_offset.end()) return location_of_offset(*text_, it->second, file_);
-    }
-    for (std::string p = pointer;; p = parent_pointer(p)) {
-      const auto it = locations_->value_offset.find(p);
-      if (it != locations_->value_offset.end()) return location_of_offset(*text_, it->second, file_);
-      if (p.empty()) break;
-    }
-    return {file_, 0, 0};
+    return key ? document_.key_at(pointer) : document_.at(pointer);
   }
 
   [[noreturn]] void fail_located(const std::string& pointer, bool key, const std::string& message) const {
@@ -135,25 +119,11 @@ class Reader {
     fail_located(pointer, true, message);
   }
 
-  void report_duplicates() const {
-    if (locations_->duplicates.empty()) return;
-    const auto& d = locations_->duplicates.front();
-    const SourceLocation first = location_of_offset(*text_, d.first_key, file_);
-    const SourceLocation second = location_of_offset(*text_, d.second_key, file_);
-    const std::string parent = parent_pointer(d.pointer);
-    const std::string key = nlohmann::json::json_pointer(d.pointer).back();
-    const std::string first_at = "line " + std::to_string(first.line) + ", column " + std::to_string(first.column);
-    if (parent == "/parameters") {
-      throw InputError(second, "duplicate parameter '" + key + "' (first given at " + first_at + ")");
-    }
-    throw InputError(second, "duplicate key \"" + key + "\" (first given at " + first_at + ")");
-  }
-
   void check_keys(const ojson& object, const std::string& pointer, const std::vector<std::string>& allowed,
                   const std::string& context) const {
     for (const auto& item : object.items()) {
       if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end()) {
-        fail_at_key(json_pointer_append(pointer, item.key()),
+        fail_at_key(json_pointer(pointer, item.key()),
                     context + "unknown key \"" + item.key() + "\" (allowed: " + joined(allowed) + ")");
       }
     }
@@ -188,7 +158,7 @@ class Reader {
     }
     std::map<std::string, bool> out;
     for (const auto& item : e.items()) {
-      const std::string pointer = json_pointer_append("/effects", item.key());
+      const std::string pointer = json_pointer("/effects", item.key());
       if (item.key().empty()) fail_at_key(pointer, "empty effect name");
       if (!item.value().is_boolean()) {
         fail(pointer, "effect '" + item.key() + "': expected true or false, found " + item.value().type_name());
@@ -205,7 +175,7 @@ class Reader {
     }
     std::map<std::string, std::string> out;
     for (const auto& item : e.items()) {
-      const std::string pointer = json_pointer_append("/structure", item.key());
+      const std::string pointer = json_pointer("/structure", item.key());
       if (item.key().empty()) fail_at_key(pointer, "empty structure option name");
       if (!item.value().is_string()) {
         fail(pointer, "structure option '" + item.key() + "': expected a string (the choice), found " +
@@ -224,7 +194,7 @@ class Reader {
     std::vector<Parameter> out;
     for (const auto& item : ps.items()) {
       const std::string& name = item.key();
-      const std::string pointer = json_pointer_append("/parameters", name);
+      const std::string pointer = json_pointer("/parameters", name);
       if (name.empty()) fail_at_key(pointer, "empty parameter name");
       const std::string context = "parameter '" + name + "': ";
       const ojson& p = item.value();
@@ -344,32 +314,8 @@ class Reader {
   }
 
   std::string file_;
-  const std::string* text_;
-  const JsonLocations* locations_;
+  JsonDocument document_;
 };
-
-std::string strip_nlohmann_prefix(const std::string& what) {
-  // "[json.exception.parse_error.101] parse error at line 2, column 8: syntax error ..." -> "syntax error ..."
-  const std::size_t at = what.find("parse error");
-  if (at == std::string::npos) return what;
-  const std::size_t colon = what.find(": ", at);
-  return colon == std::string::npos ? what : what.substr(colon + 2);
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t k = 0; k <= b.size(); ++k) row[k] = k;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t k = 1; k <= b.size(); ++k) {
-      const std::size_t up = row[k];
-      row[k] = std::min({row[k] + 1, row[k - 1] + 1, diagonal + (a[i - 1] == b[k - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
 
 }  // namespace
 
@@ -448,7 +394,7 @@ nlohmann::ordered_json to_json(const ParameterSet& set) {
 }
 
 ParameterSet parameter_set_from_json(const nlohmann::ordered_json& j, const std::string& source_path) {
-  return Reader(source_path, nullptr, nullptr).read(j);
+  return Reader(JsonDocument(source_path)).read(j);
 }
 
 ParameterSet parameter_set_from_json(const nlohmann::json& j, const std::string& source_path) {
@@ -456,27 +402,9 @@ ParameterSet parameter_set_from_json(const nlohmann::json& j, const std::string&
 }
 
 ParameterSet parameter_set_from_text(const std::string& text, const std::string& source_path) {
-  ojson j;
-  try {
-    j = ojson::parse(text);
-  } catch (const ojson::parse_error& e) {
-    // e.byte is the 1-based index of the last character read. A lexer error ("invalid string:
-    // ...; last read: ...") is at that character; an unexpected token is reported at its end, so
-    // point at its start instead.
-    std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
-    const std::string what = e.what();
-    if (what.find("last read:") == std::string::npos) offset = json_token_start(text, offset);
-    throw InputError(location_of_offset(text, offset, source_path), "not valid JSON: " + strip_nlohmann_prefix(e.what()));
-  } catch (const ojson::out_of_range&) {
-    // nlohmann rejects a number literal beyond the range of a double without a position.
-    const JsonLocations locations = scan_json_locations(text);
-    const SourceLocation where = locations.non_finite_number
-                                     ? location_of_offset(text, *locations.non_finite_number, source_path)
-                                     : SourceLocation{source_path, 0, 0};
-    throw InputError(where, "number out of the range of a double (parameter files hold finite SI values)");
-  }
-  const JsonLocations locations = scan_json_locations(text);
-  return Reader(source_path, &text, &locations).read(j);
+  const ParsedJson<ojson> parsed =
+      parse_ordered_json(text, source_path, {"parameter file", {{"/parameters", "parameter"}}});
+  return Reader(parsed.document).read(parsed.value);
 }
 
 ParameterSet read_parameter_set(const std::string& path) {
@@ -512,15 +440,6 @@ void write_parameter_set(const ParameterSet& set, const std::string& path, bool 
   write_file_atomically(path, parameter_set_text(set), force);
 }
 
-std::string iso8601_utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return buffer;
-}
-
 ParameterSet make_parameter_set(const std::string& model, const ParameterInfo* rows, std::size_t n) {
   ParameterSet set;
   set.model = model;
@@ -546,19 +465,6 @@ ParameterSet make_parameter_set(const std::string& model, const ParameterInfo* r
   return set;
 }
 
-std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_distance = 0;
-  for (const auto& c : candidates) {
-    const std::size_t d = edit_distance(name, c);
-    if (best.empty() || d < best_distance) {
-      best = c;
-      best_distance = d;
-    }
-  }
-  return best;
-}
-
 void check_against_table(const ParameterSet& set, const ParameterInfo* rows, std::size_t n) {
   std::vector<std::string> known;
   for (std::size_t i = 0; i < n; ++i) known.push_back(rows[i].name);
@@ -574,8 +480,9 @@ void check_against_table(const ParameterSet& set, const ParameterInfo* rows, std
     if (row == nullptr) {
       const std::string nearest = nearest_name(p.name, known);
       problems.push_back({where, "unknown parameter '" + p.name + "' for model '" + set.model + "'" +
-                                     (nearest.empty() ? " (the model has no parameters)"
-                                                      : " (nearest known name: '" + nearest + "')")});
+                                     (known.empty()      ? " (the model has no parameters)"
+                                      : nearest.empty() ? " (no known name is close to it)"
+                                                        : " (nearest known name: '" + nearest + "')")});
       continue;
     }
     if (!same_unit(p.unit, row->unit)) {

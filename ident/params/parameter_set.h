@@ -110,9 +110,6 @@ void write_parameter_set(const ParameterSet& set, const std::string& path, bool 
 /// The text write_parameter_set writes.
 std::string parameter_set_text(const ParameterSet& set);
 
-/// Current UTC time as "YYYY-MM-DDTHH:MM:SSZ".
-std::string iso8601_utc_now();
-
 /// A set holding the defaults of a parameter table: every row in table order, value =
 /// default_value, unit, bounds [lower, upper] (finite ends only) and description from the row, free = false;
 /// hydroid_version and created filled in. A table with a repeated name is a bug (std::logic_error).
@@ -124,8 +121,5 @@ ParameterSet make_parameter_set(const std::string& model, const ParameterInfo* r
 /// outside the table's domain [lower, upper]. Parameters of the table missing from the set are not
 /// an error here (ParameterSet::value reports them when they are needed).
 void check_against_table(const ParameterSet& set, const ParameterInfo* rows, std::size_t n);
-
-/// Levenshtein distance nearest entry of `candidates` to `name` ("" if none), for suggestions.
-std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates);
 
 }  // namespace hydroid

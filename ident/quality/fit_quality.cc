@@ -52,33 +52,21 @@ std::vector<double> cross_correlation(const std::vector<double>& x, const std::v
   return r;
 }
 
-bool has_no_variance(double std_dev, double sigma) {
-  return !(std_dev > 0.0) || (sigma > 0.0 && std_dev <= kNoVarianceFactor * sigma);
-}
-
 SignalQuality compute_signal_quality(const std::vector<double>& measured, const std::vector<double>& predicted,
                                      const std::vector<double>& input, const QualityOptions& options) {
   assert(measured.size() == predicted.size() && measured.size() >= 2);
   SignalQuality q;
   const std::size_t n = measured.size();
   q.samples = n;
-  const double ybar = mean(measured);
-  double sse = 0.0, sst = 0.0, ymin = measured[0], ymax = measured[0];
   std::vector<double> e(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    e[i] = measured[i] - predicted[i];
-    sse += e[i] * e[i];
-    sst += (measured[i] - ybar) * (measured[i] - ybar);
-    ymin = std::min(ymin, measured[i]);
-    ymax = std::max(ymax, measured[i]);
-    q.max_abs_error = std::max(q.max_abs_error, std::abs(e[i]));
-  }
-  q.rmse = std::sqrt(sse / static_cast<double>(n));
-  q.nrmse = ymax > ymin ? q.rmse / (ymax - ymin) : std::nan("");
-  q.without_variance = has_no_variance(std::sqrt(sst / static_cast<double>(n)), options.noise_sigma);
-  if (q.without_variance) sst = 0.0;  // fit % and R^2 of noise against noise say nothing
-  q.fit_percent = sst > 0.0 ? 100.0 * (1.0 - std::sqrt(sse) / std::sqrt(sst)) : std::nan("");
-  q.r_squared = sst > 0.0 ? 1.0 - sse / sst : std::nan("");
+  for (std::size_t i = 0; i < n; ++i) e[i] = measured[i] - predicted[i];
+  const ErrorMetrics m = error_metrics(measured, e, options.noise_sigma);
+  q.rmse = m.rmse;
+  q.nrmse = m.nrmse;
+  q.without_variance = m.without_variance;
+  q.fit_percent = m.fit_percent;
+  q.r_squared = m.r_squared;
+  q.max_abs_error = m.max_abs_error;
 
   const int lags = std::min<int>(options.max_lag, static_cast<int>(n) - 1);
   q.band = options.band_z / std::sqrt(static_cast<double>(n));

@@ -2,13 +2,7 @@
 // Fit-quality metrics of one predicted signal against its measurement, the table a person reads at a
 // glance, and the JSON stored as a parameter file's "fit_quality".
 //
-// Definitions (y measured, yh predicted, e = y - yh, N samples, ybar = mean(y)):
-//   RMSE      = sqrt(sum e^2 / N)
-//   NRMSE     = RMSE / (max(y) - min(y))                     (range-normalised; 0 = perfect)
-//   fit %     = 100 (1 - ||e|| / ||y - ybar||)                (MATLAB System Identification Toolbox,
-//                                                               `compare`; 100 = perfect, can be < 0)
-//   R^2       = 1 - sum e^2 / sum (y - ybar)^2
-//   max |e|   = max_k |e_k|
+// RMSE, NRMSE, fit %, R^2, max |e| and the no-variance rule: error_metrics.h. Also here:
 //   rel. error = ||e|| / ||tau||, when the model names a reference tau (an inverse model's measured
 //              force: the relative error figure of identification benchmarks such as EMPS)
 //   whiteness: r_e(k) = sum_t (e_t - ebar)(e_{t+k} - ebar) / sum_t (e_t - ebar)^2 for lags k = 1..25;
@@ -17,10 +11,6 @@
 //              probability for white noise, so 0 or 1 excursions are expected).
 //   independence of input u: r_eu(k) = sum_t (e_t - ebar)(u_{t-k} - ubar) / sqrt(sum (e-ebar)^2 sum (u-ubar)^2)
 //              for k = -25..25, same band; independent when at most one of the 51 lags lies outside.
-//   no variance: a signal whose measured standard deviation is at most kNoVarianceFactor x its sensor
-//              noise sigma (or exactly constant) carries no excursion beyond its noise: its fit % and
-//              R^2 compare noise with noise (a held supply pressure scores ~0 % under a perfect
-//              model). Such a row is flagged, its fit % and R^2 are NaN, and means over signals skip it.
 // Residual tests only say something when samples are not oversampled far beyond the dynamics; they
 // are reported, never used to reject a fit.
 
@@ -28,6 +18,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "ident/quality/error_metrics.h"
 
 namespace hydroid::quality {
 
@@ -38,16 +30,6 @@ struct QualityOptions {
   double noise_sigma = 0.0;   ///< the signal's sensor noise [unit]; 0 = unknown (only exact constants flagged)
 };
 
-/// Standard deviation of a signal, in its noise sigmas, up to which it has no variance beyond its
-/// noise: white noise alone gives 1; 2 leaves room for the scatter of a short record's estimate and
-/// for a slow drift of the size of the noise, while any channel the model is fitted to move lies
-/// far above (the diagnosis cases' pressures swing by 100 sigma and more).
-constexpr double kNoVarianceFactor = 2.0;
-
-/// True when a signal with standard deviation `std_dev` has no variance beyond its noise `sigma`
-/// (sigma <= 0: only when it is exactly constant).
-bool has_no_variance(double std_dev, double sigma);
-
 struct SignalQuality {
   std::string experiment;  ///< experiment path (or label)
   std::string signal;      ///< signal name
@@ -56,7 +38,7 @@ struct SignalQuality {
   double rmse = 0.0;           ///< [unit]
   double nrmse = 0.0;          ///< [-]
   double fit_percent = 0.0;    ///< [%]; NaN when without_variance
-  bool without_variance = false;  ///< no variance beyond its noise (see above): fit % and R^2 not meaningful
+  bool without_variance = false;  ///< no variance beyond its noise (error_metrics.h): fit % and R^2 not meaningful
   double r_squared = 0.0;      ///< [-]
   double max_abs_error = 0.0;  ///< [unit]
   // Residual whiteness.

@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -21,7 +20,9 @@
 #include <sstream>
 
 #include "ident/core/input_error.h"
+#include "ident/core/utc_time.h"
 #include "ident/data/units.h"
+#include "ident/quality/error_metrics.h"
 #include "ident/report/decimate.h"
 #include "ident/report/report_builder.h"
 
@@ -112,35 +113,16 @@ bool any_finite(const std::vector<double>& v) {
   return std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
 
-// RMS of the finite residual samples and the fit 100·(1 - |e| / |y - mean y|) over the samples where
-// both measured and simulated are finite.
-struct FitMetrics {
-  std::size_t samples = 0;
-  double rms = std::nan("");
-  double fit_percent = std::nan("");
-};
-
-FitMetrics fit_metrics(const std::vector<double>& measured, const std::vector<double>& simulated) {
-  FitMetrics m;
-  const std::size_t n = std::min(measured.size(), simulated.size());
-  double sum_y = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (std::isfinite(measured[i]) && std::isfinite(simulated[i])) {
-      sum_y += measured[i];
-      ++m.samples;
-    }
-  }
-  if (m.samples == 0) return m;
-  const double mean = sum_y / static_cast<double>(m.samples);
-  double see = 0.0, syy = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
+// RMS error and fit % (ident/quality/error_metrics.h) over the samples where both measured and
+// simulated are finite (a simulation that diverged part way is shown up to where it did).
+quality::ErrorMetrics fit_metrics(const std::vector<double>& measured, const std::vector<double>& simulated) {
+  std::vector<double> kept, residual;
+  for (std::size_t i = 0; i < std::min(measured.size(), simulated.size()); ++i) {
     if (!(std::isfinite(measured[i]) && std::isfinite(simulated[i]))) continue;
-    see += (measured[i] - simulated[i]) * (measured[i] - simulated[i]);
-    syy += (measured[i] - mean) * (measured[i] - mean);
+    kept.push_back(measured[i]);
+    residual.push_back(measured[i] - simulated[i]);
   }
-  m.rms = std::sqrt(see / static_cast<double>(m.samples));
-  if (syy > 0.0) m.fit_percent = 100.0 * (1.0 - std::sqrt(see / syy));
-  return m;
+  return quality::error_metrics(kept, residual);
 }
 
 std::vector<double> scaled(const std::vector<double>& v, double factor) {
@@ -159,14 +141,6 @@ std::vector<double> difference(const std::vector<double>& a, const std::vector<d
 // Two-sided confidence of a ±z band for a standard normal statistic, in percent.
 double band_confidence_percent(double z) { return 100.0 * std::erf(z / std::sqrt(2.0)); }
 
-std::string now_iso8601_utc() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return buffer;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Plots: each is one data file, one gnuplot script and one image; the page refers to it by a
@@ -384,10 +358,10 @@ class ReportBuilder {
             "<th>RMS residual</th><th>Fit [%]</th></tr>\n";
     for (const TimeSeriesComparison& c : data_.time_series) {
       const DisplayUnit unit = display_unit(c.unit);
-      const FitMetrics m = fit_metrics(c.measured, c.simulated);
+      const quality::ErrorMetrics m = fit_metrics(c.measured, c.simulated);
       html << "<tr><td>" << html_escape(c.experiment) << "</td><td>" << to_string(c.role) << "</td><td>"
            << html_escape(c.signal) << "</td><td class=\"num\">" << m.samples << "</td><td class=\"num\">"
-           << table_number(m.rms / unit.factor, "%.4g") << " " << html_escape(unit.name)
+           << table_number(m.rmse / unit.factor, "%.4g") << " " << html_escape(unit.name)
            << "</td><td class=\"num\">" << table_number(m.fit_percent, "%.2f") << "</td></tr>\n";
     }
     html << "</table>\n<p class=\"meta\">Fit = 100&middot;(1 &minus; &Vert;y &minus; &ycirc;&Vert; / "
@@ -844,10 +818,10 @@ class ReportBuilder {
     for (const BeforeAfterComparison& c : data_.before_after) {
       const DisplayUnit unit = display_unit(c.unit);
       for (int which = 0; which < 2; ++which) {
-        const FitMetrics m = fit_metrics(c.measured, which == 0 ? c.before : c.after);
+        const quality::ErrorMetrics m = fit_metrics(c.measured, which == 0 ? c.before : c.after);
         html << "<tr><td>" << html_escape(c.experiment) << "</td><td>" << html_escape(c.signal) << "</td><td>"
              << html_escape(which == 0 ? c.before_label : c.after_label) << "</td><td class=\"num\">"
-             << table_number(m.rms / unit.factor, "%.4g") << " " << html_escape(unit.name)
+             << table_number(m.rmse / unit.factor, "%.4g") << " " << html_escape(unit.name)
              << "</td><td class=\"num\">" << table_number(m.fit_percent, "%.2f") << "</td></tr>\n";
       }
     }
@@ -905,7 +879,7 @@ class ReportBuilder {
     html << "<table class=\"provenance\">"
          << "<tr><th>hydroid version</th><td>"
          << html_escape(p.hydroid_version.empty() ? HYDROID_VERSION : p.hydroid_version) << "</td></tr>"
-         << "<tr><th>Created</th><td>" << html_escape(p.created.empty() ? now_iso8601_utc() : p.created) << "</td></tr>";
+         << "<tr><th>Created</th><td>" << html_escape(p.created.empty() ? iso8601_utc_now() : p.created) << "</td></tr>";
     if (!p.command_line.empty()) {
       html << "<tr><th>Command</th><td><code>" << html_escape(p.command_line) << "</code></td></tr>";
     }
@@ -1144,7 +1118,7 @@ ReportResult write_report(const ReportData& data, const std::string& dir_argumen
          << "<meta name=\"generator\" content=\"hydroid " << HYDROID_VERSION << "\">\n"
          << "<title>" << html_escape(title) << "</title>\n<style>" << css() << "</style>\n</head>\n<body>\n"
          << "<header><h1>" << html_escape(title) << "</h1>\n<p class=\"meta\">hydroid " << kind_heading << " &middot; "
-         << html_escape(data.provenance.created.empty() ? now_iso8601_utc() : data.provenance.created)
+         << html_escape(data.provenance.created.empty() ? iso8601_utc_now() : data.provenance.created)
          << "</p></header>\n";
     if (!builder.warnings().empty()) {
       html << "<div class=\"warning\" id=\"warnings\"><b>Warning:</b><ul>\n";

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <map>
 
+#include "ident/core/nearest_name.h"
+
 namespace hydroid::system_fit {
 namespace {
 
@@ -14,7 +16,7 @@ std::map<std::string, SystemFitEntry>& registry() {
   return entries;
 }
 
-InputError located(const fit::JsonLocator& locator, const std::string& pointer, const std::string& message) {
+InputError located(const JsonDocument& locator, const std::string& pointer, const std::string& message) {
   if (locator.file().empty()) return InputError(message);
   return locator.error(pointer, message);
 }
@@ -71,7 +73,7 @@ std::string registered_system_fit_names() {
   return out.empty() ? "(none)" : out;
 }
 
-SystemFitOptions parse_system_fit_options(const nlohmann::json& j, const fit::JsonLocator& loc, const std::string& pointer) {
+SystemFitOptions parse_system_fit_options(const nlohmann::json& j, const JsonDocument& loc, const std::string& pointer) {
   SystemFitOptions o;
   if (!j.is_object()) throw located(loc, pointer, "expected an object of system-fit options");
   std::vector<std::string> keys{"system", "mode", "effects", "inputs", "offsets", "offset_bound_sigmas", "method",
@@ -90,15 +92,15 @@ SystemFitOptions parse_system_fit_options(const nlohmann::json& j, const fit::Js
   for (const auto& [key, value] : j.items()) {
     (void)value;
     if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
-      const std::string near = fit::nearest_name(key, keys);
+      const std::string near = nearest_name(key, keys);
       std::string list;
       for (const auto& k : keys) list += " " + k;
-      throw located(loc, fit::json_pointer(pointer, key), "unknown system-fit option \"" + key + "\"" +
+      throw located(loc, json_pointer(pointer, key), "unknown system-fit option \"" + key + "\"" +
                                                               (near.empty() ? "" : " (did you mean \"" + near + "\"?)") +
                                                               "; known:" + list);
     }
   }
-  auto at = [&](const char* key) { return fit::json_pointer(pointer, key); };
+  auto at = [&](const char* key) { return json_pointer(pointer, key); };
   auto number = [&](const char* key, double& into) {
     if (!j.contains(key)) return;
     if (!j[key].is_number()) throw located(loc, at(key), std::string("expected a number for \"") + key + "\"");
@@ -126,13 +128,13 @@ SystemFitOptions parse_system_fit_options(const nlohmann::json& j, const fit::Js
     };
     if (e.is_array()) {
       for (std::size_t k = 0; k < e.size(); ++k) {
-        if (!e[k].is_string()) throw located(loc, fit::json_pointer(at("effects"), k), "expected an effect name");
-        add(e[k].get<std::string>(), true, fit::json_pointer(at("effects"), k));
+        if (!e[k].is_string()) throw located(loc, json_pointer(at("effects"), k), "expected an effect name");
+        add(e[k].get<std::string>(), true, json_pointer(at("effects"), k));
       }
     } else if (e.is_object()) {
       for (const auto& [name, on] : e.items()) {
-        if (!on.is_boolean()) throw located(loc, fit::json_pointer(at("effects"), name), "expected true or false");
-        add(name, on.get<bool>(), fit::json_pointer(at("effects"), name));
+        if (!on.is_boolean()) throw located(loc, json_pointer(at("effects"), name), "expected true or false");
+        add(name, on.get<bool>(), json_pointer(at("effects"), name));
       }
     } else {
       throw located(loc, at("effects"), "expected an array of effect names or an object of booleans");
@@ -141,11 +143,11 @@ SystemFitOptions parse_system_fit_options(const nlohmann::json& j, const fit::Js
   if (declaration != nullptr) {
     for (const auto& option : declaration->structure) {
       if (!j.contains(option.name)) continue;
-      const std::string p = fit::json_pointer(pointer, option.name);
+      const std::string p = json_pointer(pointer, option.name);
       if (!j[option.name].is_string()) throw located(loc, p, "expected a string (one of the choices) for \"" + option.name + "\"");
       const std::string choice = j[option.name].get<std::string>();
       if (std::find(option.choices.begin(), option.choices.end(), choice) == option.choices.end()) {
-        const std::string near = fit::nearest_name(choice, option.choices);
+        const std::string near = nearest_name(choice, option.choices);
         std::string list;
         for (const auto& c : option.choices) list += " " + c;
         throw located(loc, p, "unknown " + option.name + " \"" + choice + "\"" +
@@ -158,7 +160,7 @@ SystemFitOptions parse_system_fit_options(const nlohmann::json& j, const fit::Js
     if (!j["inputs"].is_object())
       throw located(loc, at("inputs"), "expected an object: input name -> constant, a number (SI) or [value, \"unit\"]");
     for (const auto& [name, value] : j["inputs"].items()) {
-      const std::string p = fit::json_pointer(at("inputs"), name);
+      const std::string p = json_pointer(at("inputs"), name);
       const SiQuantity q = fit::read_quantity(value, loc, p);
       if (declaration != nullptr && !q.si_unit.empty())
         if (const auto i = declaration->find_input(name); i && declaration->inputs[*i].unit != q.si_unit)
@@ -170,7 +172,7 @@ SystemFitOptions parse_system_fit_options(const nlohmann::json& j, const fit::Js
   if (j.contains("offsets")) {
     if (!j["offsets"].is_array()) throw located(loc, at("offsets"), "expected an array of output names");
     for (std::size_t k = 0; k < j["offsets"].size(); ++k) {
-      if (!j["offsets"][k].is_string()) throw located(loc, fit::json_pointer(at("offsets"), k), "expected an output name");
+      if (!j["offsets"][k].is_string()) throw located(loc, json_pointer(at("offsets"), k), "expected an output name");
       o.offsets.push_back(j["offsets"][k].get<std::string>());
     }
   }
@@ -275,7 +277,7 @@ ParameterSet to_parameter_set(const SystemFitOutcome& o) {
 }
 
 ModeInfo experiment_mode(const SystemDeclaration& d, const Experiment& e, const SystemFitOptions& options,
-                         const fit::JsonLocator& locator, const std::string& pointer) {
+                         const JsonDocument& locator, const std::string& pointer) {
   const bool own = !e.conditions.mode.empty();
   const std::string& name = own ? e.conditions.mode : options.mode;
   try {
@@ -283,8 +285,8 @@ ModeInfo experiment_mode(const SystemDeclaration& d, const Experiment& e, const 
   } catch (const std::out_of_range&) {
     std::vector<std::string> known;
     for (const auto& m : d.modes) known.push_back(m.name);
-    const std::string near = fit::nearest_name(name, known);
-    throw located(locator, own ? fit::json_pointer(pointer, "mode") : "/options/mode",
+    const std::string near = nearest_name(name, known);
+    throw located(locator, own ? json_pointer(pointer, "mode") : "/options/mode",
                   (own ? "experiment " + e.path + ": " : std::string()) + "system " + d.name + " has no mode \"" + name +
                       "\"" + (near.empty() ? "" : " (did you mean \"" + near + "\"?)") + "; modes: " + d.mode_names());
   }
@@ -294,7 +296,7 @@ namespace {
 
 /// `q` checked against the declared `unit` (a plain number is taken as SI).
 double in_declared_unit(const SiQuantity& q, const std::string& what, const std::string& unit,
-                        const fit::JsonLocator& locator, const std::string& pointer, const std::string& path) {
+                        const JsonDocument& locator, const std::string& pointer, const std::string& path) {
   if (!q.si_unit.empty() && q.si_unit != unit)
     throw located(locator, pointer, "experiment " + path + ": " + what + " is in " + unit +
                                         "; the unit given converts to " + q.si_unit);
@@ -305,13 +307,13 @@ double in_declared_unit(const SiQuantity& q, const std::string& what, const std:
 /// `pointer` ("<context>system boom has no state "thetta" (did you mean "theta"?); its states: ...").
 template <typename Rows>
 std::size_t declared_index(const Rows& rows, const std::string& kind, const std::string& name, const SystemDeclaration& d,
-                           const fit::JsonLocator& locator, const std::string& pointer, const std::string& context) {
+                           const JsonDocument& locator, const std::string& pointer, const std::string& context) {
   std::vector<std::string> known;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (rows[i].name == name) return i;
     known.push_back(rows[i].name);
   }
-  const std::string near = fit::nearest_name(name, known);
+  const std::string near = nearest_name(name, known);
   std::string list;
   for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
   throw located(locator, pointer, context + "system " + d.name + " has no " + kind + " \"" + name + "\"" +
@@ -323,7 +325,7 @@ std::size_t declared_index(const Rows& rows, const std::string& kind, const std:
 
 PreparedExperiment prepare_experiment(const SystemDeclaration& d, const Experiment& e, const SystemFitOptions& options,
                                       const std::vector<fit::SignalSpec>& signals,
-                                      const std::map<std::string, int>& offset_index, const fit::JsonLocator& locator,
+                                      const std::map<std::string, int>& offset_index, const JsonDocument& locator,
                                       const std::string& pointer) {
   PreparedExperiment p;
   p.path = e.path;
@@ -334,7 +336,7 @@ PreparedExperiment prepare_experiment(const SystemDeclaration& d, const Experime
   // The experiment's own constants: declared inputs its mode reads, in the input's unit.
   std::map<std::string, double> own_constants;
   for (const auto& [name, q] : e.conditions.constant_inputs) {
-    const std::string at = fit::json_pointer(fit::json_pointer(pointer, "constant_inputs"), name);
+    const std::string at = json_pointer(json_pointer(pointer, "constant_inputs"), name);
     const std::size_t i = declared_index(d.inputs, "input", name, d, locator, at, "experiment " + e.path + ": ");
     if (std::find(mode.inputs.begin(), mode.inputs.end(), name) == mode.inputs.end()) {
       std::string reads;
@@ -345,7 +347,7 @@ PreparedExperiment prepare_experiment(const SystemDeclaration& d, const Experime
     own_constants[name] = in_declared_unit(q, "input " + name, d.inputs[i].unit, locator, at, e.path);
   }
   for (const auto& [name, q] : e.conditions.initial_state) {
-    const std::string at = fit::json_pointer(fit::json_pointer(pointer, "initial_state"), name);
+    const std::string at = json_pointer(json_pointer(pointer, "initial_state"), name);
     const std::size_t i =
         declared_index(d.states, "state", name, d, locator, at, "experiment " + e.path + ": initial_state: ");
     p.initial_state.emplace_back(i, in_declared_unit(q, "state " + name, d.states[i].unit, locator, at, e.path));

@@ -140,7 +140,7 @@ struct SystemFitSetup {
   std::vector<Experiment> validation;
   std::optional<ParameterSet> start;  ///< start values (a previous fit or a nominal set)
   std::string config_path;            ///< for messages and provenance
-  fit::JsonLocator locator;           ///< locates configuration errors ("" file = programmatic setup)
+  JsonDocument locator;           ///< locates configuration errors ("" file = programmatic setup)
   nlohmann::json configuration;       ///< stored in the parameter file
 };
 
@@ -192,7 +192,7 @@ std::string registered_system_fit_names();
 
 /// Reads the model options of a "model": "system" configuration (throws InputError at the option's
 /// file:line:column for unknown keys, effects, methods or bad values).
-SystemFitOptions parse_system_fit_options(const nlohmann::json& options, const fit::JsonLocator& locator,
+SystemFitOptions parse_system_fit_options(const nlohmann::json& options, const JsonDocument& locator,
                                           const std::string& pointer = "/options");
 
 /// A setup from a parsed configuration: options, specs, and the experiments and start file loaded.
@@ -248,7 +248,7 @@ struct PreparedExperiment {
 /// The mode `experiment` is simulated in: its conditions' "mode", else options.mode, else the
 /// system's default. InputError at `pointer`/mode (or /options/mode) naming the known modes.
 ModeInfo experiment_mode(const SystemDeclaration& declaration, const Experiment& experiment,
-                         const SystemFitOptions& options, const fit::JsonLocator& locator, const std::string& pointer);
+                         const SystemFitOptions& options, const JsonDocument& locator, const std::string& pointer);
 
 /// Builds the input table (the mode's inputs: the experiment's "constant_inputs", else its recorded
 /// column, else the "inputs" option), the initial-state overrides and the channels. `offset_index`
@@ -257,7 +257,7 @@ ModeInfo experiment_mode(const SystemDeclaration& declaration, const Experiment&
 /// unknown or missing, a unit has the wrong dimension, or the time has < 3 samples.
 PreparedExperiment prepare_experiment(const SystemDeclaration& declaration, const Experiment& experiment,
                                       const SystemFitOptions& options, const std::vector<fit::SignalSpec>& signals,
-                                      const std::map<std::string, int>& offset_index, const fit::JsonLocator& locator,
+                                      const std::map<std::string, int>& offset_index, const JsonDocument& locator,
                                       const std::string& pointer);
 
 /// Eigenvalue summary used by the automatic method choice.

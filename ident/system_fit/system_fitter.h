@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "ident/core/nearest_name.h"
 #include "ident/simulation/step_choice.h"
 #include "ident/system_fit/shooting.h"
 #include "ident/system_fit/system_fit.h"
@@ -66,7 +67,7 @@ class SystemFitModel final : public fit::FitModel {
   const SystemFitOptions& options() const { return options_; }
   /// `experiment` prepared for this model (its mode, inputs, stated initial states, `signals`).
   PreparedExperiment prepare(const Experiment& experiment, const std::vector<fit::SignalSpec>& signals,
-                             const fit::JsonLocator& locator = {}, const std::string& pointer = "") const {
+                             const JsonDocument& locator = {}, const std::string& pointer = "") const {
     return prepare_experiment(S::declaration(), experiment, options_, signals, offset_index(), locator, pointer);
   }
   /// Whole-record simulation of `data` with doubles at the model's step (states recorded).
@@ -119,7 +120,7 @@ inline InputError setup_error(const SystemFitSetup& setup, const std::string& po
 
 /// The options' mode, after checking effects and structure against S (InputError at /options/...).
 template <typename S>
-ModeInfo checked_mode(const SystemFitOptions& options, const fit::JsonLocator& locator) {
+ModeInfo checked_mode(const SystemFitOptions& options, const JsonDocument& locator) {
   const SystemDeclaration& d = S::declaration();
   const std::string unsupported = options.effects.unsupported_by(d);
   auto fail = [&](const std::string& pointer, const std::string& message) -> InputError {
@@ -156,7 +157,7 @@ SimulationStatus simulate_prepared(const S& system, const PreparedExperiment& da
 
 template <typename S>
 SystemFitModel<S>::SystemFitModel(const SystemFitOptions& options)
-    : options_(options), default_mode_(detail::checked_mode<S>(options, fit::JsonLocator())) {
+    : options_(options), default_mode_(detail::checked_mode<S>(options, JsonDocument())) {
   const SystemDeclaration& d = S::declaration();
   if (d.modes.empty()) {
     systems_.emplace_back(d.mode("").name, make_system<S>(options.effects, "", options.structure));
@@ -407,7 +408,7 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
     if (!d.find_output(s.name)) {
       std::vector<std::string> names;
       for (const auto& o : d.outputs) names.push_back(o.name);
-      const std::string near = fit::nearest_name(s.name, names);
+      const std::string near = nearest_name(s.name, names);
       throw detail::setup_error(setup, s.pointer, "unknown signal \"" + s.name + "\" of system " + d.name +
                                                       (near.empty() ? "" : " (did you mean \"" + near + "\"?)") +
                                                       "; outputs: " + d.output_names());
@@ -443,7 +444,7 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   for (const auto& spec : setup.parameters) {
     const int i = job.index(spec.name);
     if (i < 0) {
-      const std::string near = fit::nearest_name(spec.name, names);
+      const std::string near = nearest_name(spec.name, names);
       throw detail::setup_error(setup, spec.pointer, "unknown parameter \"" + spec.name + "\" of system " + d.name +
                                                          (near.empty() ? "" : " (did you mean \"" + near + "\"?)") +
                                                          "; declared: " + d.parameter_names());
@@ -483,9 +484,9 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   // Prepared experiments.
   std::vector<PreparedExperiment> estimation;
   for (std::size_t k = 0; k < setup.estimation.size(); ++k)
-    estimation.push_back(model->prepare(setup.estimation[k], job.signals, setup.locator, fit::json_pointer("/experiments", k)));
+    estimation.push_back(model->prepare(setup.estimation[k], job.signals, setup.locator, json_pointer("/experiments", k)));
   for (std::size_t k = 0; k < setup.validation.size(); ++k)
-    model->prepare(setup.validation[k], job.signals, setup.locator, fit::json_pointer("/validation", k));
+    model->prepare(setup.validation[k], job.signals, setup.locator, json_pointer("/validation", k));
   // The first estimation experiment of every mode in use: the step rule and the modes of the
   // method choice look at each (a closed loop's controller moves the eigenvalues).
   std::vector<const PreparedExperiment*> mode_representatives;

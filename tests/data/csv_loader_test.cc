@@ -185,7 +185,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"time_unit_wrong_dimension", "t,u\n0,1\n1,2\n", "{\"units\": {\"t\": \"bar\"}}", {}, {},
                 ".json:1:12: ", {"unit 'bar' (Pa) does not fit the time column 't'", "needs a unit of s"}},
         BadCase{"bad_json", "t,u\n0,1\n1,2\n", "{\n  \"units\": {\"u\": \"1\",}\n}", {}, {}, ".json:2:",
-                {"sidecar is not valid JSON", "parse error"}},
+                {"sidecar is not valid JSON", "syntax error while parsing object key"}},
         BadCase{"sidecar_not_object", "t,u\n0,1\n1,2\n", "[1, 2]", {}, {}, ".json:1:1: ", {"expected a JSON object"}},
         BadCase{"sidecar_unknown_key", "t,u\n0,1\n1,2\n", "{\"unit\": {}}", {}, {}, ".json:1:2: ",
                 {"unknown key \"unit\""}},

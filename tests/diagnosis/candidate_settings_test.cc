@@ -19,7 +19,7 @@ namespace {
 using ::testing::HasSubstr;
 
 CandidateSettings read(const std::string& text, const std::string& system = "actuator") {
-  return candidate_settings_from_config(nlohmann::json::parse(text), system, fit::JsonLocator(text, "cfg.json"));
+  return candidate_settings_from_config(nlohmann::json::parse(text), system, JsonDocument(text, "cfg.json"));
 }
 
 std::string error_of(const std::string& text, const std::string& system = "actuator") {

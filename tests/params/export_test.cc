@@ -493,7 +493,8 @@ TEST(ExportCommand, BadParameterFileExits2NamingFileLineColumn) {
   write_text(params, "{\"hydroid_parameter_file\": 1,\n\"model\": \"boom\" \"parameters\": {}}");
   const CommandRun syntax = run_hydroid("export '" + params + "' --format json", dir);
   EXPECT_EQ(syntax.exit_code, 2);
-  EXPECT_THAT(syntax.err, HasSubstr(params + ":2:17: not valid JSON: syntax error while parsing object - unexpected string literal"));
+  EXPECT_THAT(syntax.err, HasSubstr(params + ":2:17: parameter file is not valid JSON: syntax error while parsing "
+                                              "object - unexpected string literal"));
 
   const CommandRun missing = run_hydroid("export '" + dir.file("absent.json") + "' --format json", dir);
   EXPECT_EQ(missing.exit_code, 2);

@@ -17,6 +17,8 @@
 #include <unistd.h>
 
 #include "ident/core/input_error.h"
+#include "ident/core/nearest_name.h"
+#include "ident/core/utc_time.h"
 
 namespace hydroid {
 namespace {

@@ -126,7 +126,7 @@ TEST(OpeningInterpolationFit, BadChoicesAreLocated) {
   // The model options of a configuration: {"model": "system", "options": {...}}.
   auto parse = [](const std::string& options) {
     const std::string text = "{\"options\": " + options + "}";
-    return parse_system_fit_options(nlohmann::json::parse(text)["options"], fit::JsonLocator(text, "cfg.json"));
+    return parse_system_fit_options(nlohmann::json::parse(text)["options"], JsonDocument(text, "cfg.json"));
   };
   try {
     parse(R"({"system": "boom",

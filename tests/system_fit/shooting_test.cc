@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "ident/fit/json_locator.h"
+#include "ident/core/json_document.h"
 #include "ident/system_fit/system_fitter.h"
 #include "tests/system_fit/fit_data.h"
 #include "tests/system_fit/toy_cylinder.h"
@@ -39,7 +39,7 @@ PreparedExperiment toy_data(double duration, unsigned seed) {
   const Experiment e = testing::make_synthetic(system, defaults(), spec);
   SystemFitOptions options;
   return prepare_experiment(ToyCylinder::declaration(), e, options,
-                            {signal_spec("y", 2e-5), signal_spec("pA", 5e4), signal_spec("pB", 5e4)}, {}, fit::JsonLocator(), "");
+                            {signal_spec("y", 2e-5), signal_spec("pA", 5e4), signal_spec("pB", 5e4)}, {}, JsonDocument(), "");
 }
 
 BlockMap map_of(const std::vector<std::string>& names) {
@@ -228,7 +228,7 @@ TEST(MethodChoice, FromRecordLengthStabilityAndDivergence) {
 
 TEST(SystemFitOptions, ConfigurationErrorsNameTheLocation) {
   const std::string text = R"({"model": "system", "options": {"system": "toy_cylinder", "methd": "auto"}})";
-  const fit::JsonLocator locator(text, "fit.json");
+  const JsonDocument locator(text, "fit.json");
   const nlohmann::json j = nlohmann::json::parse(text);
   try {
     parse_system_fit_options(j["options"], locator);
@@ -239,7 +239,7 @@ TEST(SystemFitOptions, ConfigurationErrorsNameTheLocation) {
   }
   auto error_of = [&](const std::string& options) {
     const std::string t = R"({"model": "system", "options": )" + options + "}";
-    const fit::JsonLocator l(t, "fit.json");
+    const JsonDocument l(t, "fit.json");
     try {
       parse_system_fit_options(nlohmann::json::parse(t)["options"], l);
     } catch (const InputError& e) {
@@ -254,7 +254,7 @@ TEST(SystemFitOptions, ConfigurationErrorsNameTheLocation) {
   const SystemFitOptions ok = parse_system_fit_options(
       nlohmann::json::parse(R"({"system": "toy_cylinder", "effects": {"coulomb_friction": true}, "inputs": {"pS": 1e7},
                                 "method": "multiple_shooting", "segment_duration": 0.2, "offsets": ["pA"]})"),
-      fit::JsonLocator());
+      JsonDocument());
   EXPECT_TRUE(ok.effects.has(Effect::coulomb_friction));
   EXPECT_EQ(ok.method, Method::kMultipleShooting);
   EXPECT_EQ(ok.constant_inputs.at("pS"), 1e7);
