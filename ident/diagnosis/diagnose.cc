@@ -34,6 +34,7 @@ std::string DiagnoseOptions::Validate() const {
   if (!(noise_floor_factor >= 1.0)) return "noise_floor_factor must be >= 1 (the noise floor is 1 sigma^2)";
   if (!(missing_gap_share > 0.0 && missing_gap_share <= 1.0)) return "missing_gap_share must lie in (0, 1]";
   if (!(polish_step_box >= 0.0) || !std::isfinite(polish_step_box)) return "polish_step_box must be a finite number >= 0";
+  if (!(magnitude_sigmas >= 0.0)) return "magnitude_sigmas must be >= 0";
   return "";
 }
 
@@ -485,9 +486,11 @@ std::map<std::string, double> multistart_point(const system_fit::SystemFitSetup&
 std::string compensation(const SystemDeclaration& d, const CandidateResult& c, const system_fit::SystemFitSetup& used) {
   for (const auto& p : c.parameters) {
     const ParameterInfo& row = d.parameters[d.parameter_index(p.name)];
-    if (p.value < row.lower || p.value > row.upper)
-      return fmt::format("{} = {:.4g} {} lies outside its physical range [{:.4g}, {:.4g}]", p.name, p.value, p.unit,
-                         row.lower, row.upper);
+    // Outside by more than rounding: a value on the range's end is "on its bound" (below), not outside.
+    const double slack = 1e-9 * (row.upper - row.lower);
+    if (p.value < row.lower - slack || p.value > row.upper + slack)
+      return fmt::format("{} = {:.6g} {} lies {} its physical range [{:.4g}, {:.4g}]", p.name, p.value, p.unit,
+                         p.value < row.lower ? "below" : "above", row.lower, row.upper);
     for (const auto& spec : used.parameters) {
       if (spec.name != p.name || !spec.lower || !spec.upper) continue;
       const double lo = *spec.lower, hi = *spec.upper;
@@ -500,6 +503,21 @@ std::string compensation(const SystemDeclaration& d, const CandidateResult& c, c
     }
   }
   return "";
+}
+
+/// Why a candidate's size is not resolved (DiagnoseOptions::magnitude_sigmas), "" if it is: every
+/// parameter at which the effect vanishes lies within k standard errors of 0.
+std::string unresolved_magnitude(const CandidateResult& c, const DiagnoseOptions& o) {
+  std::string within;
+  for (const EffectParameter& p : c.parameters) {
+    if (!p.vanishes_at_zero) continue;
+    if (!p.standard_error || !(std::abs(p.value) < o.magnitude_sigmas * *p.standard_error)) return "";
+    within += fmt::format("{}{} = {:.4g} ± {:.2g} {}", within.empty() ? "" : ", ", p.name, p.value, *p.standard_error,
+                          p.unit);
+  }
+  if (within.empty()) return "";
+  return fmt::format("its size is not resolved: {} (within {:g} standard errors of 0, where the effect vanishes)",
+                     within, o.magnitude_sigmas);
 }
 
 void fill_statistics(const ModelEvaluation& cur, CandidateResult* c, const DiagnoseOptions& o) {
@@ -529,6 +547,8 @@ void fill_statistics(const ModelEvaluation& cur, CandidateResult* c, const Diagn
     c->reason = fmt::format("validation gain {:.3g} sigma^2 is within the noise ({:.3g})", c->validation_gain, o.min_gain);
   } else if (!(c->gap_closed > o.min_gap_closed)) {
     c->reason = fmt::format("closes only {:.0f} % of the validation gap", 100 * c->gap_closed);
+  } else if (const std::string unresolved = unresolved_magnitude(*c, o); !unresolved.empty()) {
+    c->reason = unresolved;
   } else {
     c->significant = true;
     c->reason = fmt::format("dBIC = {:+.1f}, validation gain {:.3g} sigma^2 ({:.0f} % of the gap)", c->delta_bic,
@@ -715,6 +735,7 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
             if (spec.name == name && spec.start) p.start = *spec.start;
           p.value = c->model.value(name);
           p.standard_error = c->model.error(name);
+          p.vanishes_at_zero = d.parameters[d.parameter_index(name)].lower == 0.0;
           c->parameters.push_back(p);
         }
       } catch (const std::exception& ex) {

@@ -59,6 +59,11 @@ struct DiagnoseOptions {
   double bic_threshold = 10.0;            ///< significant: dBIC < -bic_threshold
   double min_gain = 0.05;                 ///< significant: validation MS gain > this [sigma^2]
   double min_gap_closed = 0.1;            ///< significant: gain > this share of (MS_current - 1)
+  /// Significant also needs the effect's size resolved: not every parameter at which it vanishes
+  /// (value 0) lies within this many standard errors of 0. The likelihood ratio and the Wald test
+  /// disagree there (a 128 +- 72 N static friction bump in a closed-loop control record without
+  /// friction dropped chi^2 by 730: a shape near v = 0 that fits other model error, not friction).
+  double magnitude_sigmas = 2.0;
   double indistinguishable_bic = 10.0;    ///< |dBIC_a - dBIC_b| below: not separable
   double indistinguishable_gain = 0.05;   ///< relative difference of validation gains below: not separable
   /// Restart a candidate whose refit ends with chi^2 above the current model's chi^2_c by more
@@ -160,6 +165,7 @@ struct EffectParameter {
   double start = 0.0;
   double value = 0.0;
   std::optional<double> standard_error;
+  bool vanishes_at_zero = false;  ///< the effect is absent at value 0 (delay, leakage, friction force)
 };
 
 /// One restart of a candidate whose first refit did not converge.

@@ -145,13 +145,21 @@ MismatchSpec row(std::string name, std::string rig, std::vector<Effect> hidden, 
   return s;
 }
 
+/// `s` with a known limit (MismatchSpec::known_limit; docs/diagnose.md, "Mismatch matrix").
+MismatchSpec limited(MismatchSpec s, std::string why) {
+  s.known_limit = std::move(why);
+  return s;
+}
+
 std::vector<MismatchSpec> build_cases() {
   std::vector<MismatchSpec> c;
   auto add = [&](MismatchSpec s) { c.push_back(std::move(s)); };
   // Boom: open loop with measured pS = 200 bar, pT = 2 bar, 3 s at 250 Hz; magnitudes drawn as in
   // tests/diagnosis/diagnose_boom_test.cc. Flow effects on 5x the standard command.
-  add(row("boom coulomb", "boom", {Effect::coulomb_friction}, {{"friction.coulomb_force", draw(111, 4000.0, 8000.0)}},
-          111));
+  add(limited(row("boom coulomb", "boom", {Effect::coulomb_friction},
+                  {{"friction.coulomb_force", draw(111, 4000.0, 8000.0)}}, 111),
+              "the reference's friction sign is tanh(v / 0.5 mm/s), hydroid's v / sqrt(v^2 + (1 mm/s)^2) with a "
+              "slow tail; stribeck_friction's low-speed peak imitates the difference and is accepted"));
   add(row("boom delay", "boom", {Effect::transport_delay}, {{"valve.delay", draw(112, 0.015, 0.04)}}, 112));
   {
     const double scale = draw(113, 0.8, 1.6);
@@ -162,21 +170,26 @@ std::vector<MismatchSpec> build_cases() {
              {"valve.null_leakage_BT", 1.15e-3 * scale}},
             113));
   }
-  add(row(
-      "boom stribeck", "boom", {Effect::stribeck_friction},
-      {{"friction.static_force", draw(114, 6000.0, 10000.0)}, {"friction.stribeck_velocity", draw(115, 0.006, 0.015)}},
-      114));
+  add(limited(row("boom stribeck", "boom", {Effect::stribeck_friction},
+                  {{"friction.static_force", draw(114, 6000.0, 10000.0)},
+                   {"friction.stribeck_velocity", draw(115, 0.006, 0.015)}},
+                  114),
+              "the friction sign's form (see boom coulomb): found first, the Stribeck velocity -17 %"));
   add(row("boom viscous", "boom", {Effect::viscous_friction}, {{"friction.viscous_coefficient", draw(116, 2e4, 4e4)}},
           116));
   {
     const double modulus = draw(117, 3e8, 5e8);
-    add(row("boom hose compliance", "boom", {Effect::hose_compliance},
-            {{"hose_A.bulk_modulus", modulus}, {"hose_B.bulk_modulus", modulus}}, 117));
+    add(limited(row("boom hose compliance", "boom", {Effect::hose_compliance},
+                    {{"hose_A.bulk_modulus", modulus}, {"hose_B.bulk_modulus", modulus}}, 117),
+                "the reference's hoses are volumes behind their own orifices, hydroid lumps them into the "
+                "chambers: the lumped modulus comes out +45 % and closes nothing of the gap"));
   }
   {
     const double K = draw(118, 1.2e-6, 2e-6);
-    add(row("boom pressure losses", "boom", {Effect::pressure_losses},
-            {{"hose_A.flow_coefficient", K}, {"hose_B.flow_coefficient", K}}, 118, 5.0));
+    add(limited(row("boom pressure losses", "boom", {Effect::pressure_losses},
+                    {{"hose_A.flow_coefficient", K}, {"hose_B.flow_coefficient", K}}, 118, 5.0),
+                "found and accepted, but hose A's coefficient -27 %: the reference's orifice sits between a "
+                "hose volume and the chamber, hydroid's in series with the valve"));
   }
   add(row("boom internal leakage", "boom", {Effect::internal_leakage},
           {{"cylinder.internal_leakage", draw(119, 4e-13, 8e-13)}}, 119));
@@ -194,6 +207,8 @@ std::vector<MismatchSpec> build_cases() {
         {{"friction.coulomb_force", draw(123, 4000.0, 8000.0)}, {"cylinder.internal_leakage", draw(124, 4e-13, 8e-13)}},
         123);
     s.max_accepted = 2;
+    s.known_limit = "the friction sign's form (see boom coulomb): stribeck_friction accepted for the Coulomb "
+                    "friction, then the leakage";
     add(s);
   }
 
@@ -206,11 +221,16 @@ std::vector<MismatchSpec> build_cases() {
   add(row("actuator viscous", "actuator", {Effect::viscous_friction},
           {{"friction.viscous_coefficient", draw(104, 1.2e4, 1.8e4)}}, 104));
   add(row("actuator control", "actuator", {}, {}, 105));
-  add(row("actuator null leakage", "actuator", {Effect::valve_null_leakage},
-          {{"valve.null_opening", draw(203, 4e-3, 8e-3)}}, 203));
+  add(limited(row("actuator null leakage", "actuator", {Effect::valve_null_leakage},
+                  {{"valve.null_opening", draw(203, 4e-3, 8e-3)}}, 203),
+              "the reference's clearance leak sqrt(xv+^2 + xn^2) rounds the flow gain at null like an overlap: "
+              "valve_overlap is named first"));
   add(row("actuator bleed", "actuator", {Effect::cross_port_bleed},
           {{"cylinder.bleed_coefficient", draw(204, 1.5e-7, 3e-7)}}, 204));
-  add(row("actuator overlap", "actuator", {Effect::valve_overlap}, {{"valve.overlap", draw(205, 0.02, 0.04)}}, 205));
+  add(limited(row("actuator overlap", "actuator", {Effect::valve_overlap}, {{"valve.overlap", draw(205, 0.02, 0.04)}},
+                  205),
+              "the reference's overlap is a dead band with rounded edges, hydroid's law is quadratic over the "
+              "band: found first, L off by more than 15 %"));
   {
     MismatchSpec s = row("actuator slew limit", "actuator", {Effect::slew_rate_limit},
                          {{"valve.slew_rate_limit", draw(207, 100.0, 200.0)}}, 207);
@@ -243,6 +263,8 @@ std::vector<MismatchSpec> build_cases() {
                      return v("accumulator.polytropic_index") * ps /
                             (v("accumulator.precharge_pressure") * v("accumulator.volume") / ps);
                    }}};
+    s.known_limit = "hydroid's accumulator slows its refill over the last ~4.7 bar (gate w_v = 1e-4 m^3); "
+                    "pressure_losses imitates the lower supply";
     add(s);
   }
   add(row("actuator control 2", "actuator", {}, {}, 206));
@@ -274,7 +296,8 @@ const MismatchSpec& mismatch_spec(const std::string& name) {
 }
 
 const std::vector<std::string>& default_label_cases() {
-  static const std::vector<std::string> names{"boom control", "actuator control", "actuator coulomb"};
+  static const std::vector<std::string> names{"boom control", "boom control, closed loop", "actuator control",
+                                                "actuator coulomb"};
   return names;
 }
 

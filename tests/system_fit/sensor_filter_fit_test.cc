@@ -23,14 +23,8 @@ namespace {
 using testing::ToyCylinder;
 
 constexpr double kCutoff = 250.0;  // [Hz]
-const EffectSet kEffects{Effect::coulomb_friction, Effect::internal_leakage};
-
-std::vector<double> truth() {
-  std::vector<double> p;
-  for (const auto& row : ToyCylinder::declaration().parameters) p.push_back(row.default_value);
-  p[ToyCylinder::kLeakage] = 2e-12;
-  return p;
-}
+const EffectSet& kEffects = testing::kToyEffects;
+using testing::toy_truth;
 
 /// The recording: 20 kHz reference, pressures filtered, 2 kHz kept, noise 20 um / 0.5 bar.
 Experiment filtered_experiment(const std::string& label, double duration, const std::vector<double>& frequencies,
@@ -42,7 +36,7 @@ Experiment filtered_experiment(const std::string& label, double duration, const 
   spec.inputs["pS"] = {10e6};
   spec.outputs = {"y", "pA", "pB"};
   spec.seed = seed;
-  const Experiment fine = testing::make_synthetic(ToyCylinder(kEffects), truth(), spec);
+  const Experiment fine = testing::make_synthetic(ToyCylinder(kEffects), toy_truth(), spec);
 
   const double tau = 1.0 / (2.0 * M_PI * kCutoff);
   Experiment e = fine;
@@ -75,7 +69,7 @@ SystemFitSetup setup(bool declared) {
   s.options.effects = kEffects;
   s.options.method = Method::kSingleShooting;
   s.options.constant_inputs = {{"pS", 10e6}};
-  const std::vector<double> t = truth();
+  const std::vector<double> t = toy_truth();
   for (const auto& [name, factor] : {std::pair{"valve.flow_coefficient", 0.7}, std::pair{"oil.bulk_modulus", 0.7},
                                      std::pair{"load.mass", 1.4}, std::pair{"cylinder.leakage_coefficient", 0.5}}) {
     fit::ParameterSpec p;
@@ -108,7 +102,7 @@ TEST(SensorFilterFit, DeclaredFilterRecoversTheParametersAtTheNoiseFloor) {
   const SystemFitOutcome o = run_system_fit(setup(true));
   std::cout << format_system_fit_summary(o);
   ASSERT_TRUE(o.result.success) << o.result.message;
-  const std::vector<double> t = truth();
+  const std::vector<double> t = toy_truth();
   std::size_t a = 0;
   for (std::size_t i = 0; i < o.job.parameters.size(); ++i) {
     if (!o.job.parameters[i].free) continue;
@@ -132,7 +126,7 @@ TEST(SensorFilterFit, UndeclaredFilterBiasesTheBulkModulus) {
   std::cout << format_system_fit_summary(ignored);
   ASSERT_TRUE(declared.result.success && ignored.result.success);
   const std::size_t i = ToyCylinder::declaration().parameter_index("oil.bulk_modulus");
-  const double truth_b = truth()[i];
+  const double truth_b = toy_truth()[i];
   const double sigma_b = *ignored.result.standard_error[1];  // free order: Kv, B, m, Cl
   std::cout << "bulk modulus: truth " << truth_b << ", declared " << declared.result.estimate[i] << ", ignored "
             << ignored.result.estimate[i] << " +- " << sigma_b << "; residual variance " << declared.result.residual_variance

@@ -22,6 +22,7 @@
 // (the tests start their commands and references at 0).
 
 #include <string>
+#include <vector>
 
 #include "models/numerics/smooth.h"
 #include "models/system/declaration.h"
@@ -123,5 +124,16 @@ class ToyCylinder {
  private:
   bool coulomb_, leakage_, closed_loop_;
 };
+
+/// Effects and truth of the toy fit tests: Coulomb friction and leakage on, the declared defaults
+/// with the leakage at 2e-12 (twice its default, so a fit from the defaults has to move it).
+inline const EffectSet kToyEffects{Effect::coulomb_friction, Effect::internal_leakage};
+
+inline std::vector<double> toy_truth() {
+  std::vector<double> p;
+  for (const auto& row : ToyCylinder::declaration().parameters) p.push_back(row.default_value);
+  p[ToyCylinder::kLeakage] = 2e-12;
+  return p;
+}
 
 }  // namespace hydroid::testing

@@ -19,14 +19,8 @@ namespace {
 using testing::ToyCylinder;
 using ::testing::HasSubstr;
 
-const EffectSet kEffects{Effect::coulomb_friction, Effect::internal_leakage};
-
-std::vector<double> truth() {
-  std::vector<double> p;
-  for (const auto& row : ToyCylinder::declaration().parameters) p.push_back(row.default_value);
-  p[ToyCylinder::kLeakage] = 2e-12;
-  return p;
-}
+const EffectSet& kEffects = testing::kToyEffects;
+using testing::toy_truth;
 
 // Noise: 20 um on y, 0.5 bar on the pressures, 0.2 bar on the measured pS; offsets +0.3 bar on pA
 // (fitted as offset.pA) and -0.05 bar on pB (not fitted: a bias of 1/10 sigma, absorbed in the
@@ -44,7 +38,7 @@ Experiment experiment(const std::string& label, double duration, const std::vect
   spec.noise = {{"y", 2e-5}, {"pA", 5e4}, {"pB", 5e4}, {"pS", 2e4}};
   spec.offsets = {{"pA", 3e4}, {"pB", -5e3}};
   spec.seed = seed;
-  return testing::make_synthetic(ToyCylinder(kEffects, closed_loop ? "closed_loop" : ""), truth(), spec);
+  return testing::make_synthetic(ToyCylinder(kEffects, closed_loop ? "closed_loop" : ""), toy_truth(), spec);
 }
 
 bool ensure_registered() {
@@ -54,7 +48,7 @@ bool ensure_registered() {
 
 /// Truth of the extended parameter vector (declared parameters, then offset.pA).
 std::vector<double> extended_truth() {
-  std::vector<double> t = truth();
+  std::vector<double> t = toy_truth();
   t.push_back(3e4);
   return t;
 }
@@ -68,7 +62,7 @@ SystemFitSetup toy_setup(double duration) {
   s.options.system = "toy_cylinder";
   s.options.effects = kEffects;
   s.options.offsets = {"pA"};
-  const std::vector<double> t = truth();
+  const std::vector<double> t = toy_truth();
   // Bounds narrower than the declared domains where the domain's corners would force tiny RK4
   // steps: the Coulomb regularisation acts as a damper Fc / (1 mm/s) at v = 0, a real pole at
   // -Fc / (1e-3 m) = -1.2e4 1/s at (Fc = 300 N, m = 25 kg), which sets the step (3 per sample).
@@ -113,7 +107,7 @@ void expect_validated(const SystemFitOutcome& o, double pressure_floor = 50.0) {
 }
 
 void expect_recovered(const SystemFitOutcome& o) {
-  const std::vector<double> t = truth();
+  const std::vector<double> t = toy_truth();
   const auto& job = o.job;
   std::size_t a = 0;
   for (std::size_t i = 0; i < job.parameters.size(); ++i) {
@@ -246,7 +240,7 @@ TEST(ToySystemFit, ClosedLoopWithTheControllerInsideTheSystem) {
   s.options.mode = "closed_loop";
   s.options.effects = kEffects;
   s.options.offsets = {"pA"};
-  const std::vector<double> t = truth();
+  const std::vector<double> t = toy_truth();
   for (auto [name, factor] : std::vector<std::pair<const char*, double>>{
            {"valve.flow_coefficient", 0.6}, {"oil.bulk_modulus", 1.7}, {"load.mass", 0.6}, {"friction.viscous_coefficient", 1.9}}) {
     fit::ParameterSpec p;
