@@ -432,6 +432,20 @@ system_fit::SystemFitOutcome fit_coarse_to_fine(const SystemDeclaration& d, Effe
                                   std::log(std::max(1, reference.residuals));
     *stage += fmt::format("coarse stage on the leading {:.3g} s: dBIC {:+.1f}, {} it", reference.duration, coarse_bic,
                          rough.report.iterations);
+    // Lost likelihood against the model it extends (which it contains) on the leading part: its
+    // search ended in a worse basin, and the longer record is a harder surface for the same start.
+    // Evaluated on the whole records at that estimate, not crawled on (the actuator's mount
+    // compliance without a compliant mount: chi^2 +3e3 on the leading 2.5 s, then 5 polish
+    // iterations at 3 RK4 steps per sample for 45 % of the diagnosis' wall time, ending at dBIC
+    // +1.6e4). Its dBIC is then an upper bound, as a stopped polish's is.
+    if (o.skip_polish_after_coarse_loss && 2.0 * rough.result.cost > reference.chi2) {
+      polish.solver.max_iterations = 0;
+      *stage += fmt::format("; chi^2 {:+.1f} against the current model there: evaluated on the whole records, not polished",
+                            2.0 * rough.result.cost - reference.chi2);
+      system_fit::SystemFitOutcome at_coarse = system_fit::fit_system<S>(polish);
+      *setup = std::move(polish);
+      return at_coarse;
+    }
     if (o.polish_probe_iterations > 0 && o.polish_probe_iterations < polish.solver.max_iterations) {
       const int full_iterations = polish.solver.max_iterations;
       polish.solver.max_iterations = o.polish_probe_iterations;

@@ -87,6 +87,10 @@ struct DiagnoseOptions {
   /// actuator's mount compliance without a compliant mount: 35 more iterations at 4 RK4 steps per
   /// sample, ending at dBIC +4e3); its dBIC is then that of the stopped polish, an upper bound.
   int polish_probe_iterations = 5;
+  /// A candidate whose coarse fit ends with more chi^2 than the current model on the leading part
+  /// (it contains that model, so its search ended in a worse basin) is evaluated on the whole
+  /// records at its coarse estimate instead of polished; false: polished like any other.
+  bool skip_polish_after_coarse_loss = true;
   /// The polish's RK4 step rule looks at a box of +-this around its start (SystemFitOptions::
   /// step_box) instead of the search range's corners, which made friction and compliance
   /// candidates integrate at 4-6 steps per sample; 0 = the search range.
