@@ -68,17 +68,15 @@ ceres::Solver::Options solver_options(const FitOptions& o) {
   return options;
 }
 
-std::vector<double> covariance_diagonal(ceres::Problem& problem, double* block, int size) {
+std::optional<Eigen::MatrixXd> covariance_matrix(ceres::Problem& problem, double* block, int size) {
   ceres::Covariance::Options options;
   options.algorithm_type = ceres::DENSE_SVD;
   ceres::Covariance covariance(options);
   std::vector<std::pair<const double*, const double*>> blocks{{block, block}};
-  if (!covariance.Compute(blocks, &problem)) return {};
-  std::vector<double> c(static_cast<std::size_t>(size * size));
-  if (!covariance.GetCovarianceBlock(block, block, c.data())) return {};
-  std::vector<double> d(static_cast<std::size_t>(size));
-  for (int i = 0; i < size; ++i) d[std::size_t(i)] = std::sqrt(std::max(0.0, c[std::size_t(i * size + i)]));
-  return d;
+  if (!covariance.Compute(blocks, &problem)) return std::nullopt;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(size, size);
+  if (!covariance.GetCovarianceBlock(block, block, c.data())) return std::nullopt;
+  return Eigen::MatrixXd(c);
 }
 
 }  // namespace hydroid::frequency::detail

@@ -1,11 +1,13 @@
 #pragma once
 // The measured lines a frequency fit uses and what every stage's fit shares: selection by band and
 // coherence with each line's 1σ (frf_fit.h, "Weighting"), the chi-square cost, the solver settings
-// and the covariance diagonal. Private to ident/frequency (namespace detail).
+// and the covariance. Private to ident/frequency (namespace detail).
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Dense>
 #include <complex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,9 +34,10 @@ std::vector<std::complex<double>> measured_of(const std::vector<Line>& lines);
 /// Levenberg-Marquardt, dense QR, tight tolerances, silent.
 ceres::Solver::Options solver_options(const FitOptions& o);
 
-/// Diagonal of the covariance of one parameter block at the solution: (J^T J)^-1, the residuals
-/// being already divided by their 1σ. Bounds are ignored (none is active at an interior optimum).
-/// Empty if the Jacobian is rank deficient (reciprocal condition number below Ceres' 1e-14).
-std::vector<double> covariance_diagonal(ceres::Problem& problem, double* block, int size);
+/// Covariance of one parameter block at the solution: (J^T J)^-1, the residuals being already
+/// divided by their 1σ. Bounds are ignored (none is active at an interior optimum). nullopt if the
+/// Jacobian is rank deficient (reciprocal condition number below Ceres' 1e-14): a stage reports
+/// that as not identified rather than taking a pseudo-inverse.
+std::optional<Eigen::MatrixXd> covariance_matrix(ceres::Problem& problem, double* block, int size);
 
 }  // namespace hydroid::frequency::detail

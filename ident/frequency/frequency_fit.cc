@@ -114,10 +114,71 @@ class KnownValues {
                                               sources + ")");
   }
 
+  /// Covariance of the known values `names` [SI]: each one's standard error in the file `get`
+  /// took it from, correlated as that file's correlation matrix says; 0 for a value in "fixed"
+  /// (declared exact) or a file without a standard error for it.
+  Eigen::MatrixXd covariance(const std::vector<std::string>& names) const {
+    const Eigen::Index n = static_cast<Eigen::Index>(names.size());
+    Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, n);
+    std::vector<const ParameterSet*> source(names.size(), nullptr);
+    std::vector<double> sd(names.size(), 0.0);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (in_fixed(names[i])) continue;
+      for (const auto& [path, set] : files_)
+        if (const Parameter* p = set.find(names[i])) {
+          source[i] = &set;
+          if (p->standard_error && std::isfinite(*p->standard_error)) sd[i] = *p->standard_error;
+          break;
+        }
+    }
+    for (std::size_t i = 0; i < names.size(); ++i)
+      for (std::size_t j = 0; j < names.size(); ++j) {
+        const double r = i == j ? 1.0 : source[i] != nullptr && source[i] == source[j]
+                                            ? correlation_in(*source[i], names[i], names[j])
+                                            : 0.0;
+        c(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = r * sd[i] * sd[j];
+      }
+    return c;
+  }
+
  private:
+  bool in_fixed(const std::string& name) const {
+    for (const auto& p : config_.parameters)
+      if (!p.free && p.name == name && p.start) return true;
+    return false;
+  }
+  /// The correlation of a and b in `set`'s {"names", "matrix"} (0 when either is not listed).
+  static double correlation_in(const ParameterSet& set, const std::string& a, const std::string& b) {
+    const nlohmann::json& c = set.correlation;
+    if (!c.is_object() || !c.contains("names") || !c.contains("matrix")) return 0.0;
+    const auto& names = c["names"];
+    std::ptrdiff_t ia = -1, ib = -1;
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      if (names[k] == a) ia = static_cast<std::ptrdiff_t>(k);
+      if (names[k] == b) ib = static_cast<std::ptrdiff_t>(k);
+    }
+    if (ia < 0 || ib < 0) return 0.0;
+    const nlohmann::json& v = c["matrix"][static_cast<std::size_t>(ia)][static_cast<std::size_t>(ib)];
+    return v.is_number() ? v.get<double>() : 0.0;
+  }
+
   const fit::FitConfig& config_;
   const std::vector<std::pair<std::string, ParameterSet>>& files_;
 };
+
+/// {"names": names, "matrix": the correlation of `covariance`} (rows/columns in names' order).
+nlohmann::json correlation_json(const std::vector<std::string>& names, const Eigen::MatrixXd& covariance) {
+  nlohmann::json matrix = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < covariance.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < covariance.cols(); ++j) {
+      const double d = std::sqrt(covariance(i, i) * covariance(j, j));
+      row.push_back(i == j ? 1.0 : d > 0.0 ? std::clamp(covariance(i, j) / d, -1.0, 1.0) : 0.0);
+    }
+    matrix.push_back(row);
+  }
+  return {{"names", names}, {"matrix", matrix}};
+}
 
 std::string si_unit_of(const Experiment& e, const std::string& name) {
   const Signal* s = e.find(name);
@@ -407,6 +468,9 @@ FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
                                 "nominal_pressure > 0 and supply_pressure > return_pressure >= 0");
     if (!(s.valve.natural_frequency > 0.0 && s.valve.damping_ratio > 0.0 && s.valve.delay >= 0.0))
       throw loc.error("/fixed", "known valve values need natural frequency > 0, damping > 0, delay >= 0");
+    s.upstream_covariance = known.covariance({"valve_natural_frequency", "valve_damping_ratio", "valve_delay",
+                                              "mount_stiffness", "mount_damping", "pushrod_stiffness",
+                                              "pushrod_damping"});
   }
   return s;
 }
@@ -449,6 +513,7 @@ FrequencyFitOutcome run_frequency_fit(const FrequencyFitSetup& s) {
     o.refined_error = f.error;
     o.lines = f.lines;
     o.warnings = v.warnings;
+    if (f.covariance_ok) o.correlation = correlation_json(f.names, f.covariance);
     o.valve_selection = v;
     json candidates = json::array();
     for (const auto& c : v.candidates) {
@@ -476,6 +541,10 @@ FrequencyFitOutcome run_frequency_fit(const FrequencyFitSetup& s) {
     o.ok = f.ok;
     o.reason = f.reason;
     if (!f.ok) return o;
+    o.warnings = f.warnings;
+    if (!f.refined_covariance.isZero())
+      o.correlation = correlation_json({"mount_stiffness", "mount_damping", "pushrod_stiffness", "pushrod_damping"},
+                                       f.refined_covariance);
     o.parameters = {
         row("mount_stiffness", f.linear.mount_stiffness, f.refined.mount_stiffness, f.refined_sigma.mount_stiffness, true),
         row("mount_damping", f.linear.mount_damping, f.refined.mount_damping, f.refined_sigma.mount_damping, true),
@@ -491,10 +560,15 @@ FrequencyFitOutcome run_frequency_fit(const FrequencyFitSetup& s) {
                        {"c", f.coefficients.c}, {"c_sigma", f.coefficient_sigma.c}};
     model_on_lines([&](double w) { return to_std(linear::piston_acceleration_response(w, f.refined)); });
   } else {
-    const HydraulicFit f = fit_hydraulic(s.measured, s.valve, s.mechanics, s.hydraulic, s.fit);
+    const bool chained = !s.upstream_covariance.isZero();
+    const HydraulicFit f =
+        fit_hydraulic(s.measured, s.valve, s.mechanics, s.hydraulic, s.fit, chained ? &s.upstream_covariance : nullptr);
     o.ok = f.ok;
     o.reason = f.reason;
     if (!f.ok) return o;
+    o.warnings = f.warnings;
+    if (!f.refined_covariance.isZero())
+      o.correlation = correlation_json({"flow_coefficient", "bulk_modulus", "bleed"}, f.refined_covariance);
     o.parameters = {
         row("flow_coefficient", f.linear.flow_coefficient, f.refined.flow_coefficient,
             f.refined_sigma.flow_coefficient, true),
@@ -519,6 +593,14 @@ FrequencyFitOutcome run_frequency_fit(const FrequencyFitSetup& s) {
                        {"g", f.coefficients.g}, {"g_sigma", f.coefficient_sigma.g},
                        {"d", f.coefficients.d}, {"d_sigma", f.coefficient_sigma.d},
                        {"e", f.coefficients.e}, {"e_sigma", f.coefficient_sigma.e}};
+    // The standard errors with V(s) and F(s) taken as exact, and whether the upstream stages'
+    // uncertainty is in the reported ones.
+    o.stage_details["standard_errors_without_upstream"] = {{"flow_coefficient", f.own_sigma.flow_coefficient},
+                                                           {"bulk_modulus", f.own_sigma.bulk_modulus},
+                                                           {"bleed", f.own_sigma.bleed}};
+    o.stage_details["upstream_uncertainty"] =
+        f.upstream_included ? "included (delta method) from the standard errors of the valve and mechanics values"
+                            : "none: the valve and mechanics values are exact (\"fixed\" or without standard errors)";
     linear::HydraulicParams<double> refined = s.hydraulic;
     refined.flow_coefficient = f.refined.flow_coefficient;
     refined.bulk_modulus = f.refined.bulk_modulus;
@@ -557,6 +639,7 @@ ParameterSet to_parameter_set(const FrequencyFitSetup& s, const FrequencyFitOutc
       refined_values[p.name] = p.refined;
     }
   }
+  set.correlation = o.correlation;
   set.datasets.push_back({s.experiment_path, s.sha256});
   for (const auto& f : s.parameter_files) set.datasets.push_back({f, sha256_of_file(f)});
   set.fit_configuration = s.configuration;
@@ -628,6 +711,8 @@ std::string format_frequency_fit_summary(const FrequencyFitSetup& s, const Frequ
       any_known = true;
     }
   if (any_known) out += "\n";
+  if (o.stage_details.is_object() && o.stage_details.contains("upstream_uncertainty"))
+    out += "  1 sigma: upstream uncertainty " + o.stage_details["upstream_uncertainty"].get<std::string>() + "\n";
   out += fmt::format("\n  {:<10} {:>14} {:>14} {:>14} {:>14} {:>12}\n", "model", "rms |H| [dB]", "max |H| [dB]",
                      "rms phase [deg]", "max phase [deg]", "cost");
   auto error_row = [&](const char* label, const ResponseError& e, double cost) {

@@ -78,6 +78,10 @@ struct FrequencyFitSetup {
   linear::MechanicalParams<double> mechanics{0.0, 0.0, 0.0, 0.0, 0.0};
   linear::HydraulicParams<double> hydraulic{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   std::vector<std::string> parameter_files;  ///< files known values came from (provenance)
+  /// Hydraulic stage: covariance of the known wnv, zeta_v, D, Km, Cm, Kp, Cp [SI] from the
+  /// standard errors (and correlations) of the parameter files they came from; values given in
+  /// "fixed" are exact. Propagated into the refined standard errors (frf_fit.h fit_hydraulic).
+  UpstreamCovariance upstream_covariance = UpstreamCovariance::Zero();
 
   std::string config_path;
   nlohmann::json configuration;  ///< stored in the parameter file
@@ -114,6 +118,9 @@ struct FrequencyFitOutcome {
   nlohmann::json stage_details;  ///< linear coefficients (a, b, c / g, d, e) with 1σ; valve: model choice
   /// Parameters the data do not constrain, and why (valve stage: valve_model_selection.h).
   std::vector<std::string> warnings;
+  /// Correlation of the refined free parameters, {"names": [...], "matrix": [[...]]} (null when
+  /// the covariance is not available): a chained stage reads it with the standard errors.
+  nlohmann::json correlation;
   /// Valve stage: every candidate model, the one chosen (whose parameters are `parameters`) and why.
   std::optional<ValveSelection> valve_selection;
 };

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "ident/fit/uncertainty.h"
 #include "ident/frequency/fit_lines.h"
 #include "ident/frequency/valve_model_selection.h"
 
@@ -18,7 +19,7 @@ using detail::measured_of;
 using detail::select_lines;
 using detail::solver_options;
 using detail::weighted_cost;
-using detail::covariance_diagonal;
+using detail::covariance_matrix;
 using linear::ComplexPair;
 constexpr double kPi = 3.14159265358979323846;
 /// Refinements move each log-scaled parameter at most this far from the linear answer
@@ -180,6 +181,7 @@ ValveFit fit_valve(const Frf& x_over_u, const FitOptions& options) {
   fit.scan = {f.start[0], f.start[1], f.start[2]};
   fit.refined = {f.value[0], f.value[1], f.value[2]};
   fit.refined_sigma = {f.sigma[0], f.sigma[1], f.sigma[2]};
+  fit.refined_covariance = f.covariance.topLeftCorner<3, 3>();
   if (f.free_gain) {
     fit.scan_gain = f.start[3];
     fit.refined_gain = f.value[3];
@@ -256,20 +258,36 @@ MechanicalFit fit_mechanical(const Frf& accel_over_yc, double table_mass, const 
   }
   fit.refined = {table_mass, start[0] * std::exp(theta[0]), start[1] * std::exp(theta[1]),
                  start[2] * std::exp(theta[2]), start[3] * std::exp(theta[3])};
-  // theta are log-parameters: sigma_p = p sigma_theta to first order.
-  const std::vector<double> sd = covariance_diagonal(problem, theta, 4);
-  if (!sd.empty())
-    fit.refined_sigma = {0.0, fit.refined.mount_stiffness * sd[0], fit.refined.mount_damping * sd[1],
-                         fit.refined.pushrod_stiffness * sd[2], fit.refined.pushrod_damping * sd[3]};
+  // theta are log-parameters: dp = p dtheta to first order.
+  const Eigen::Vector4d p(fit.refined.mount_stiffness, fit.refined.mount_damping, fit.refined.pushrod_stiffness,
+                          fit.refined.pushrod_damping);
+  if (const std::optional<Eigen::MatrixXd> c = covariance_matrix(problem, theta, 4)) {
+    fit.refined_covariance = p.asDiagonal() * Eigen::Matrix4d(*c) * p.asDiagonal();
+    const Eigen::Vector4d sd = fit.refined_covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+    fit.refined_sigma = {0.0, sd[0], sd[1], sd[2], sd[3]};
+  } else {
+    fit.warnings.push_back("mechanical refinement: the Jacobian is rank deficient, no standard errors");
+  }
+  for (auto& w : fit::rank_warnings(fit::problem_jacobian(&problem), {"mount_stiffness", "mount_damping",
+                                                                      "pushrod_stiffness", "pushrod_damping"}))
+    fit.warnings.push_back("mechanical refinement: " + w);
   fit.refined_cost = weighted_cost(lines, mechanical_model(lines, fit.refined));
   fit.refined_error = compare_response(mechanical_model(lines, fit.refined), measured_of(lines));
   fit.ok = true;
   return fit;
 }
 
+UpstreamCovariance upstream_covariance(const ValveFit& valve, const MechanicalFit& mechanics) {
+  UpstreamCovariance c = UpstreamCovariance::Zero();
+  c.topLeftCorner<3, 3>() = valve.refined_covariance;
+  c.bottomRightCorner<4, 4>() = mechanics.refined_covariance;
+  return c;
+}
+
 HydraulicFit fit_hydraulic(const Frf& yc_over_u, const linear::ValveDynamicsParams<double>& valve,
                            const linear::MechanicalParams<double>& mechanics,
-                           const linear::HydraulicParams<double>& known, const FitOptions& options) {
+                           const linear::HydraulicParams<double>& known, const FitOptions& options,
+                           const UpstreamCovariance* upstream) {
   HydraulicFit fit;
   fit.reason = options.Validate();
   if (!fit.reason.empty()) return fit;
@@ -353,16 +371,62 @@ HydraulicFit fit_hydraulic(const Frf& yc_over_u, const linear::ValveDynamicsPara
   const linear::ActuatorCoefficients<double> k = linear::actuator_coefficients(refined);
   fit.refined = values_from(k, known);
   fit.refined.bleed = refined.bleed;  // exact, not round-tripped through Ch
-  const std::vector<double> sd = covariance_diagonal(problem, theta, 3);
-  if (!sd.empty()) {
-    // Log-parameters: sigma_p = p sigma_theta. Kh is proportional to B (A23); Ch = A^2/(Cl + Cb')
-    // (A24) gives dCh/Ch = -Cb'/(Cl + Cb') dCb/Cb.
-    const double bleed_share = linear::linearised_bleed(refined) / (refined.leakage + linear::linearised_bleed(refined));
-    fit.refined_sigma.flow_coefficient = fit.refined.flow_coefficient * sd[0];
-    fit.refined_sigma.bulk_modulus = fit.refined.bulk_modulus * sd[1];
-    fit.refined_sigma.stiffness = fit.refined.stiffness * sd[1];
-    fit.refined_sigma.bleed = fit.refined.bleed * sd[2];
-    fit.refined_sigma.damping = fit.refined.damping * bleed_share * sd[2];
+  const Eigen::MatrixXd jacobian = fit::problem_jacobian(&problem);  // log-parameter columns
+  for (auto& w : fit::rank_warnings(jacobian, {"flow_coefficient", "bulk_modulus", "bleed"}))
+    fit.warnings.push_back("hydraulic refinement: " + w);
+  const std::optional<Eigen::MatrixXd> own = covariance_matrix(problem, theta, 3);
+  if (!own) fit.warnings.push_back("hydraulic refinement: the Jacobian is rank deficient, no standard errors");
+  // Log-parameters: sigma_p = p sigma_theta. Kh is proportional to B (A23); Ch = A^2/(Cl + Cb')
+  // (A24) gives dCh/Ch = -Cb'/(Cl + Cb') dCb/Cb.
+  const double bleed_share = linear::linearised_bleed(refined) / (refined.leakage + linear::linearised_bleed(refined));
+  const Eigen::Vector3d values(fit.refined.flow_coefficient, fit.refined.bulk_modulus, fit.refined.bleed);
+  auto sigmas = [&](const Eigen::MatrixXd& log_covariance) {
+    const Eigen::Vector3d sd = log_covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+    HydraulicValues out;
+    out.flow_coefficient = fit.refined.flow_coefficient * sd[0];
+    out.bulk_modulus = fit.refined.bulk_modulus * sd[1];
+    out.stiffness = fit.refined.stiffness * sd[1];
+    out.bleed = fit.refined.bleed * sd[2];
+    out.damping = fit.refined.damping * bleed_share * sd[2];
+    return out;
+  };
+  if (own) {
+    fit.own_sigma = sigmas(*own);
+    Eigen::MatrixXd total = *own;  // log units
+    if (upstream != nullptr) {
+      // J_u: weighted residuals at the estimate against wnv, zeta_v, D, Km, Cm, Kp, Cp [SI].
+      auto residuals_at = [&](const Eigen::Matrix<double, 7, 1>& u) {
+        const linear::ValveDynamicsParams<double> vu{u[0], u[1], u[2]};
+        linear::MechanicalParams<double> mu = mechanics;
+        mu.mount_stiffness = u[3];
+        mu.mount_damping = u[4];
+        mu.pushrod_stiffness = u[5];
+        mu.pushrod_damping = u[6];
+        Eigen::VectorXd r(static_cast<Eigen::Index>(2 * lines.size()));
+        for (std::size_t i = 0; i < lines.size(); ++i) {
+          const HydraulicResidual residual(lines[i], linear::valve_response(lines[i].w, vu),
+                                           linear::table_force_response(lines[i].w, mu), known, start);
+          residual(theta, r.data() + 2 * i);
+        }
+        return r;
+      };
+      Eigen::Matrix<double, 7, 1> u0;
+      u0 << valve.natural_frequency, valve.damping_ratio, valve.delay, mechanics.mount_stiffness,
+          mechanics.mount_damping, mechanics.pushrod_stiffness, mechanics.pushrod_damping;
+      Eigen::MatrixXd ju(jacobian.rows(), 7);
+      for (int j = 0; j < 7; ++j) {
+        // Relative step; the delay's from the valve period's scale (D may be 0).
+        const double h = j == 2 ? 1e-6 / std::max(valve.natural_frequency, 1.0) : 1e-6 * std::max(std::abs(u0[j]), 1e-300);
+        Eigen::Matrix<double, 7, 1> up = u0, down = u0;
+        up[j] += h;
+        down[j] -= h;
+        ju.col(j) = (residuals_at(up) - residuals_at(down)) / (2.0 * h);
+      }
+      total = fit::with_upstream_covariance(*own, jacobian, ju, *upstream);
+      fit.upstream_included = true;
+    }
+    fit.refined_sigma = sigmas(total);
+    fit.refined_covariance = values.asDiagonal() * Eigen::Matrix3d(total) * values.asDiagonal();
   }
   fit.refined_cost = weighted_cost(lines, model_of(k));
   fit.refined_error = compare_response(model_of(k), measured_of(lines));

@@ -23,6 +23,7 @@
 //
 // Functions return a status with a reason (ok == false) for numerical outcomes; they do not throw.
 
+#include <Eigen/Dense>
 #include <cstddef>
 #include <limits>
 #include <string>
@@ -67,6 +68,9 @@ struct ValveFit {
   /// 1σ of the refined values from the chi-square's curvature (ceres::Covariance); 0 if the
   /// covariance could not be computed (rank-deficient Jacobian).
   linear::ValveDynamicsParams<double> refined_sigma{0.0, 0.0, 0.0};
+  /// Covariance of the refined wnv, zeta_v, D [SI] (what a chained hydraulic stage propagates);
+  /// zero if it could not be computed.
+  Eigen::Matrix3d refined_covariance = Eigen::Matrix3d::Zero();
   double scan_gain = 1.0, refined_gain = 1.0, refined_gain_sigma = 0.0;  ///< K (1 unless free)
   double scan_cost = 0.0, refined_cost = 0.0;  ///< 0.5 sum |r_k|^2
   ResponseError scan_error, refined_error;
@@ -83,9 +87,12 @@ struct MechanicalFit {
   /// 1σ of the refined Km, Cm, Kp, Cp (table_mass field: 0, it is known); a large value for Cm is
   /// the weak identifiability the paper mentions. 0 if the covariance could not be computed.
   linear::MechanicalParams<double> refined_sigma{0.0, 0.0, 0.0, 0.0, 0.0};
+  /// Covariance of the refined Km, Cm, Kp, Cp [SI]; zero if it could not be computed.
+  Eigen::Matrix4d refined_covariance = Eigen::Matrix4d::Zero();
   double linear_cost = 0.0, refined_cost = 0.0;
   ResponseError linear_error, refined_error;
   std::size_t lines = 0;
+  std::vector<std::string> warnings;  ///< a rank-deficient refinement, named
 };
 
 /// Physical values derived from g, d, e.
@@ -104,11 +111,27 @@ struct HydraulicFit {
   linear::ActuatorCoefficients<double> coefficient_sigma{0.0, 0.0, 0.0};  ///< 1σ from the weighted LS
   HydraulicValues linear;   ///< from g, d, e
   HydraulicValues refined;  ///< Ceres on Kv, B, Cb (A, V, Cl, dP, Ps, Pr known)
-  HydraulicValues refined_sigma;  ///< 1σ of `refined` (Kh, Ch propagated from B, Cb); 0 if unavailable
+  /// 1σ of `refined` (Kh, Ch propagated from B, Cb), with the upstream stages' uncertainty when
+  /// it was given; 0 if unavailable.
+  HydraulicValues refined_sigma;
+  HydraulicValues own_sigma;       ///< 1σ of `refined` with V(s) and F(s) taken as exact
+  /// Covariance of the refined Kv, B, Cb [SI] (as refined_sigma: upstream included when given);
+  /// zero if unavailable.
+  Eigen::Matrix3d refined_covariance = Eigen::Matrix3d::Zero();
+  bool upstream_included = false;  ///< refined_sigma includes the upstream covariance
   double linear_cost = 0.0, refined_cost = 0.0;
   ResponseError linear_error, refined_error;
   std::size_t lines = 0;
+  std::vector<std::string> warnings;  ///< a rank-deficient refinement, named
 };
+
+/// Covariance of the values a hydraulic stage takes from the valve and mechanical stages, [SI],
+/// in the order wnv, zeta_v, D, Km, Cm, Kp, Cp.
+using UpstreamCovariance = Eigen::Matrix<double, 7, 7>;
+
+/// The upstream covariance of a chain fit_valve -> fit_mechanical -> fit_hydraulic (the two
+/// upstream fits use different FRFs, so they are uncorrelated).
+UpstreamCovariance upstream_covariance(const ValveFit& valve, const MechanicalFit& mechanics);
 
 /// (a) V(s) from the measured x/u FRF (K V(s) with FitOptions::valve_free_gain). Whether the band
 /// constrains wnv and zeta_v, and the reduced models, are in valve_model_selection.h.
@@ -119,10 +142,14 @@ ValveFit fit_valve(const Frf& x_over_u, const FitOptions& options = {});
 MechanicalFit fit_mechanical(const Frf& accel_over_yc, double table_mass, const FitOptions& options = {});
 
 /// (c)+(d) hydraulic parameters from the measured yc/u FRF with V(s) and the mechanics (F(s))
-/// known. `known` supplies A, V, Cl, dP, Ps, Pr; its B, Cb and Kv are ignored.
+/// known. `known` supplies A, V, Cl, dP, Ps, Pr; its B, Cb and Kv are ignored. With `upstream`
+/// (the covariance of the valve and mechanical values, themselves estimates), the refined 1σ
+/// include it by the delta method: the refinement's optimum moves by S du with
+/// S = -(J^T J)^-1 J^T J_u (J_u by central differences of the weighted residuals).
 HydraulicFit fit_hydraulic(const Frf& yc_over_u, const linear::ValveDynamicsParams<double>& valve,
                            const linear::MechanicalParams<double>& mechanics,
-                           const linear::HydraulicParams<double>& known, const FitOptions& options = {});
+                           const linear::HydraulicParams<double>& known, const FitOptions& options = {},
+                           const UpstreamCovariance* upstream = nullptr);
 
 /// (e) for any model response evaluated on the measured lines.
 ResponseError compare_response(const std::vector<std::complex<double>>& model,

@@ -230,14 +230,18 @@ ValveModelFit fit_shape(const std::vector<Line>& lines, ValveModel model, bool f
     fit.reason = std::string(valve_model_name(model)) + " refinement failed: " + summary.message;
     return fit;
   }
-  const std::vector<double> sd = detail::covariance_diagonal(problem, p.data(), size);
-  fit.covariance_ok = !sd.empty();
-  fit.sigma = fit.covariance_ok ? sd : std::vector<double>(std::size_t(size), 0.0);
+  const std::optional<Eigen::MatrixXd> covariance = detail::covariance_matrix(problem, p.data(), size);
+  fit.covariance_ok = covariance.has_value();
+  fit.covariance = covariance ? *covariance : Eigen::MatrixXd::Zero(size, size);
+  fit.sigma.assign(std::size_t(size), 0.0);
+  for (int i = 0; i < size; ++i) fit.sigma[std::size_t(i)] = std::sqrt(std::max(0.0, fit.covariance(i, i)));
   // The pair is symmetric in p1, p2: report p1 <= p2.
   if (model == ValveModel::kRealPolePair || model == ValveModel::kRealPolePairDelay) {
     if (p[0] > p[1]) {
       std::swap(p[0], p[1]);
       std::swap(fit.sigma[0], fit.sigma[1]);
+      fit.covariance.row(0).swap(fit.covariance.row(1));
+      fit.covariance.col(0).swap(fit.covariance.col(1));
     }
     if (fit.start[0] > fit.start[1]) std::swap(fit.start[0], fit.start[1]);
   }

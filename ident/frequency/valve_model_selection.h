@@ -30,6 +30,7 @@
 //          relative 1σ exceeds kMaximumRelativeSigma.
 // The chosen model's own parameters get the same 1σ test.
 
+#include <Eigen/Dense>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -63,6 +64,7 @@ struct ValveModelFit {
   std::vector<double> start;  ///< delay scan + linear LS answer
   std::vector<double> value;  ///< Ceres refinement
   std::vector<double> sigma;  ///< 1σ of `value` (ceres::Covariance); all 0 if rank deficient
+  Eigen::MatrixXd covariance;  ///< of `value` (names' order); zero if rank deficient
   bool covariance_ok = false;
   double start_cost = 0.0, cost = 0.0;  ///< 0.5 sum |r_k|^2
   ResponseError start_error, error;
