@@ -18,9 +18,7 @@
 #include "ident/core/input_error.h"
 #include "ident/core/run_failure.h"
 #include "ident/quality/fit_quality.h"
-#include "ident/system_fit/system_fitter.h"
-#include "models/systems/actuator.h"
-#include "models/systems/boom.h"
+#include "ident/system_fit/system_fit.h"
 
 namespace hydroid::diagnosis {
 
@@ -111,8 +109,7 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// Residuals and metrics of a fitted system model on experiments (templated on the system type).
-template <typename S>
+/// Residuals and metrics of a fitted system model on experiments.
 struct Evaluator {
   const system_fit::SystemFitSetup& setup;
 
@@ -142,11 +139,11 @@ struct Evaluator {
     } catch (const std::exception&) {
       m.parameter_set.reset();
     }
-    const auto* model = dynamic_cast<const system_fit::SystemFitModel<S>*>(out.job.model.get());
+    const auto* model = dynamic_cast<const system_fit::SystemModel*>(out.job.model.get());
     if (model == nullptr) return m;
-    const SystemDeclaration& d = S::declaration();
+    const SystemDeclaration& d = model->declaration();
     auto run = [&](const Experiment& e, bool validation, DiagnosticData* diag) {
-      const system_fit::PreparedExperiment p = model->prepare(e, out.job.signals);
+      const system_fit::PreparedExperiment p = model->prepare(e, out.job.signals, {}, "");
       Trajectory<double> traj;
       model->simulate(p, m.estimate, &traj);
       const std::size_t n = p.time.size();
@@ -341,10 +338,9 @@ constexpr double kResonanceScore = 9.0;
 /// it, where the cost has one minimum per segment instead of one per cycle alignment, polished by a
 /// refit of `setup`'s own method from that estimate. Returns the outcome with the lowest estimation
 /// cost (both costs from `setup`'s method) and leaves its setup in `setup`.
-template <typename S>
-system_fit::SystemFitOutcome fit_candidate(const SystemDeclaration& d, Effect effect, double resonance_frequency,
+system_fit::SystemFitOutcome fit_candidate(const system_fit::SystemFitEntry& fits, const SystemDeclaration& d, Effect effect, double resonance_frequency,
                                            system_fit::SystemFitSetup* setup, std::string* stage = nullptr) {
-  system_fit::SystemFitOutcome best = system_fit::fit_system<S>(*setup);
+  system_fit::SystemFitOutcome best = fits.fit(*setup);
   if (!shifts_a_resonance(effect) || !(resonance_frequency > 0.0)) return best;
   // Only when the direct refit shows the wrong basin: an effect parameter ended on a bound (the
   // boom hose case: hose_B at 2e9). A refit inside its bounds stands (and costs no segmented fit:
@@ -363,14 +359,14 @@ system_fit::SystemFitOutcome fit_candidate(const SystemDeclaration& d, Effect ef
     segmented.options.method = system_fit::Method::kMultipleShooting;
     segmented.solver.max_iterations = std::min(segmented.solver.max_iterations, kResonanceSegmentedIterations);
     segmented.options.segment_duration = std::max(1.0 / resonance_frequency, longest_record(*setup) / kMaxResonanceSegments);
-    const system_fit::SystemFitOutcome rough = system_fit::fit_system<S>(segmented);
+    const system_fit::SystemFitOutcome rough = fits.fit(segmented);
     if (stage)
       *stage += fmt::format("segmented second fit ({} segments, {} it, {:.1f} s); ", rough.report.segments,
                             rough.report.iterations, rough.report.wall_seconds);
     if (!rough.result.success) return best;
     system_fit::SystemFitSetup polish = *setup;
     start_at(d, rough.result.estimate, &polish);
-    system_fit::SystemFitOutcome out = system_fit::fit_system<S>(polish);
+    system_fit::SystemFitOutcome out = fits.fit(polish);
     if (out.result.success && (!best.result.success || out.result.cost < best.result.cost)) {
       best = std::move(out);
       *setup = std::move(polish);
@@ -415,14 +411,13 @@ struct CoarseReference {
 /// each estimation record first, then polished on the whole records from that estimate: a probe of
 /// polish_probe_iterations, continued to convergence only when it is significant against `reference`.
 /// Leaves the setup of the returned outcome in `setup`; `stage` says what was done.
-template <typename S>
-system_fit::SystemFitOutcome fit_coarse_to_fine(const SystemDeclaration& d, Effect effect, double resonance_frequency,
+system_fit::SystemFitOutcome fit_coarse_to_fine(const system_fit::SystemFitEntry& fits, const SystemDeclaration& d, Effect effect, double resonance_frequency,
                                                 const DiagnoseOptions& o, const CoarseReference& reference,
                                                 system_fit::SystemFitSetup* setup, std::string* stage) {
   stage->clear();
-  if (!(reference.duration > 0.0)) return fit_candidate<S>(d, effect, resonance_frequency, setup);
+  if (!(reference.duration > 0.0)) return fit_candidate(fits, d, effect, resonance_frequency, setup);
   system_fit::SystemFitSetup part = leading_part(*setup, reference.duration);
-  const system_fit::SystemFitOutcome rough = fit_candidate<S>(d, effect, resonance_frequency, &part, stage);
+  const system_fit::SystemFitOutcome rough = fit_candidate(fits, d, effect, resonance_frequency, &part, stage);
   system_fit::SystemFitSetup polish = *setup;
   if (rough.result.success) {
     start_at(d, rough.result.estimate, &polish);
@@ -449,7 +444,7 @@ system_fit::SystemFitOutcome fit_coarse_to_fine(const SystemDeclaration& d, Effe
     if (o.polish_probe_iterations > 0 && o.polish_probe_iterations < polish.solver.max_iterations) {
       const int full_iterations = polish.solver.max_iterations;
       polish.solver.max_iterations = o.polish_probe_iterations;
-      system_fit::SystemFitOutcome probe = system_fit::fit_system<S>(polish);
+      system_fit::SystemFitOutcome probe = fits.fit(polish);
       const double full_bic = 2.0 * probe.result.cost - reference.full_chi2 +
                               (probe.result.free_count - reference.parameters) *
                                   std::log(std::max(1, reference.full_residuals));
@@ -469,7 +464,7 @@ system_fit::SystemFitOutcome fit_coarse_to_fine(const SystemDeclaration& d, Effe
   } else {
     *stage += "coarse stage failed (" + rough.result.message + "): fitted on the whole records";
   }
-  system_fit::SystemFitOutcome out = system_fit::fit_system<S>(polish);
+  system_fit::SystemFitOutcome out = fits.fit(polish);
   *setup = std::move(polish);
   return out;
 }
@@ -638,11 +633,11 @@ void decide_verdict(const DiagnoseOptions& o, DiagnosisResult* r) {
   }
 }
 
-template <typename S>
-DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const DiagnoseOptions& options) {
+DiagnosisResult diagnose_system(const system_fit::SystemFitEntry& fits, const system_fit::SystemFitSetup& setup,
+                                const DiagnoseOptions& options) {
   const auto t0 = Clock::now();
-  const SystemDeclaration& d = S::declaration();
-  const Evaluator<S> evaluator{setup};
+  const SystemDeclaration& d = fits.declaration();
+  const Evaluator evaluator{setup};
   DiagnosisResult result;
   result.system = d.name;
   auto log = [&](const std::string& line) {
@@ -651,7 +646,7 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
 
   // Baseline.
   std::vector<DiagnosticData> diag;
-  const system_fit::SystemFitOutcome base = system_fit::fit_system<S>(setup);
+  const system_fit::SystemFitOutcome base = fits.fit(setup);
   if (!base.result.success) throw RunFailure("baseline fit failed: " + base.result.message);
   ModelEvaluation current = evaluator.evaluate(base, setup.options.effects, &diag);
   system_fit::SystemFitSetup current_setup = setup;
@@ -718,7 +713,7 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
       system_fit::SystemFitSetup part = leading_part(
           extended_setup(d, current_setup, at_estimate, std::nullopt, {}, options.candidate_settings), coarse);
       part.solver.max_iterations = 0;
-      const system_fit::SystemFitOutcome ref = system_fit::fit_system<S>(part);
+      const system_fit::SystemFitOutcome ref = fits.fit(part);
       if (ref.result.success)
         coarse_reference = {coarse, 2.0 * ref.result.cost, ref.result.residuals, ref.result.free_count, current.chi2,
                             current.residuals};
@@ -737,7 +732,7 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
         *used = extended_setup(d, current_setup, current, c->effect, effect_starts, options.candidate_settings);
         // Restarts too (a resonance-shifting candidate needs the segmented fit from any start).
         const system_fit::SystemFitOutcome out =
-            fit_coarse_to_fine<S>(d, c->effect, resonance_frequency, options, coarse_reference, used, &c->fit_stage);
+            fit_coarse_to_fine(fits, d, c->effect, resonance_frequency, options, coarse_reference, used, &c->fit_stage);
         EffectSet on = current.effects;
         on.set(c->effect);
         c->model = evaluator.evaluate(out, on, c_diag);
@@ -897,7 +892,7 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitSetup& setup, const D
                                reduced.parameters.end());
       system_fit::SystemFitOutcome out;
       try {
-        out = system_fit::fit_system<S>(reduced);
+        out = fits.fit(reduced);
       } catch (const std::exception& ex) {
         log(fmt::format("backward check: refit without {} failed: {}", effect_name(e), ex.what()));
         continue;
@@ -951,9 +946,10 @@ DiagnosisResult diagnose(const system_fit::SystemFitSetup& setup, const Diagnose
     throw setup.locator.file().empty()
         ? InputError("hydroid diagnose needs at least one validation experiment")
         : setup.locator.error("", "hydroid diagnose needs at least one validation experiment (\"validation\": [...])");
-  if (setup.options.system == "boom") return diagnose_system<BoomSystem>(setup, options);
-  if (setup.options.system == "actuator") return diagnose_system<ActuatorSystem>(setup, options);
-  const std::string msg = "hydroid diagnose supports the systems boom and actuator, not '" + setup.options.system + "'";
+  if (const system_fit::SystemFitEntry* fits = system_fit::find_system_fit(setup.options.system))
+    return diagnose_system(*fits, setup, options);
+  const std::string msg = "hydroid diagnose supports the fitted systems (" + system_fit::registered_system_fit_names() +
+                          "), not '" + setup.options.system + "'";
   if (setup.locator.file().empty()) throw InputError(msg);
   throw setup.locator.error("/options/system", msg);
 }
@@ -962,8 +958,8 @@ CandidateSettings candidate_settings_from_config(const nlohmann::json& config, c
                                                  const JsonDocument& locator) {
   if (!config.is_object() || !config.contains("diagnose")) return {};
   const nlohmann::json& block = config["diagnose"];
-  if (system == "boom") return read_candidate_settings(block, BoomSystem::declaration(), locator);
-  if (system == "actuator") return read_candidate_settings(block, ActuatorSystem::declaration(), locator);
+  if (const system_fit::SystemFitEntry* fits = system_fit::find_system_fit(system))
+    return read_candidate_settings(block, fits->declaration(), locator);
   return {};  // diagnose() names the unsupported system
 }
 

@@ -127,7 +127,8 @@ SimulationReport SystemAdapter<S>::simulate(const double* params, const InputTab
 }  // namespace hydroid
 
 /// Registers system type `Type` under its declaration's name; `id` is a C++ identifier naming the
-/// anchor symbol that system_registry.cc references (see system_registry.h).
+/// anchor symbol that the generated builtin_systems.cc references: the registration file's name
+/// (see system_registry.h).
 #define HYDROID_REGISTER_SYSTEM(id, Type, summary)                         \
   namespace hydroid::system_anchors {                                      \
   extern const bool id;                                                    \

@@ -7,31 +7,11 @@
 
 namespace hydroid {
 
-// Anchors of the systems registered from ident/systems/*.cc with HYDROID_REGISTER_SYSTEM. The
-// library is static: a .cc whose symbols nobody references is not linked, and its registration
-// would silently not happen. Referencing its anchor here (find_system and registered_systems call
-// builtin_anchors) keeps it in every executable that uses the registry. One line per system:
-// `extern const bool NAME;` in namespace hydroid::system_anchors and `&system_anchors::NAME` in
-// the list below.
-
-namespace system_anchors {
-extern const bool actuator;     // ident/systems/actuator.cc
-extern const bool boom;         // ident/systems/boom.cc
-extern const bool table;        // ident/systems/table.cc
-extern const bool valve_bench;  // ident/systems/valve_bench.cc
-}  // namespace system_anchors
-
 namespace {
 
 std::map<std::string, SystemEntry>& registry() {
   static std::map<std::string, SystemEntry> entries;
   return entries;
-}
-
-std::size_t builtin_anchors() {
-  static const std::vector<const bool*> anchors = {&system_anchors::actuator, &system_anchors::boom,
-                                                    &system_anchors::table, &system_anchors::valve_bench};
-  return anchors.size();
 }
 
 }  // namespace
@@ -63,14 +43,14 @@ bool register_system(SystemEntry entry) {
 }
 
 std::vector<const SystemEntry*> registered_systems() {
-  builtin_anchors();
+  builtin_system_anchors();
   std::vector<const SystemEntry*> out;
   for (const auto& [name, entry] : registry()) out.push_back(&entry);
   return out;
 }
 
 const SystemEntry* find_system(const std::string& name) {
-  builtin_anchors();
+  builtin_system_anchors();
   const auto it = registry().find(name);
   return it == registry().end() ? nullptr : &it->second;
 }

@@ -4,16 +4,17 @@
 // parameters through a type-erased interface. Fits use the concrete system types directly
 // (templated on Jet); this registry is only the double/command-line entry point.
 //
-// A system registers itself from its own .cc (ident/systems/NAME.cc):
+// A system registers itself from its one registration file, ident/systems/NAME.cc:
 //
-//   #include "ident/simulation/system_adapter.h"
-//   #include "models/system/boom.h"
-//   HYDROID_REGISTER_SYSTEM(boom, hydroid::BoomSystem, "excavator boom, 4/3 valve and cylinder (report)")
+//   #include "ident/system_fit/fitted_system_registration.h"
+//   #include "models/systems/boom.h"
+//   HYDROID_REGISTER_FITTED_SYSTEM(boom, hydroid::BoomSystem, "excavator boom, 4/3 valve and cylinder (report)")
 //
-// The first argument is a C++ identifier (normally the declaration's name). Because hydroid_ident
-// is a static library, a .cc that nothing references would be dropped by the linker together with
-// its registration; system_registry.cc therefore references each registered system's anchor
-// symbol (list kBuiltinSystems there) -- add the identifier there when adding a system.
+// (HYDROID_REGISTER_SYSTEM from system_adapter.h for a system that is simulated only). The first
+// argument is the file's name. Because hydroid_ident is a static library, a .cc that nothing
+// references would be dropped by the linker together with its registration: the build generates
+// builtin_systems.cc (ident/CMakeLists.txt), whose builtin_system_anchors() references the anchor
+// of every ident/systems/*.cc; the lookups below call it.
 
 #include <complex>
 #include <functional>
@@ -89,6 +90,10 @@ struct SystemEntry {
                                                  const StructureChoices& structure)>
       create;
 };
+
+/// References every ident/systems/*.cc's registration (generated builtin_systems.cc); returns
+/// their number. The lookups here and in the system-fit registry call it.
+std::size_t builtin_system_anchors();
 
 /// Adds a system (normally through HYDROID_REGISTER_SYSTEM). A second entry with the same name is a
 /// bug (std::logic_error). Returns true, for static initialisers.

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "ident/core/nearest_name.h"
+#include "ident/simulation/system_registry.h"
 
 namespace hydroid::system_fit {
 namespace {
@@ -22,10 +23,6 @@ InputError located(const JsonDocument& locator, const std::string& pointer, cons
 }
 
 }  // namespace
-
-// Defined in builtin_systems.cc: registers the toolkit's systems (referencing it here keeps that
-// file in every executable that looks systems up, despite the static library).
-void register_builtin_system_fits();
 
 const char* method_name(Method method) {
   switch (method) {
@@ -62,13 +59,13 @@ bool register_system_fit(SystemFitEntry entry) {
 }
 
 const SystemFitEntry* find_system_fit(const std::string& name) {
-  register_builtin_system_fits();
+  builtin_system_anchors();  // links ident/systems/*.cc, whose initialisers register the fits
   const auto it = registry().find(name);
   return it == registry().end() ? nullptr : &it->second;
 }
 
 std::string registered_system_fit_names() {
-  register_builtin_system_fits();
+  builtin_system_anchors();  // links ident/systems/*.cc, whose initialisers register the fits
   std::string out;
   for (const auto& [name, entry] : registry()) out += (out.empty() ? "" : ", ") + name;
   return out.empty() ? "(none)" : out;

@@ -196,7 +196,8 @@ struct SystemFitOutcome {
   SystemFitReport report;
 };
 
-/// One registered system type's fit entry (system_fitter.h: register_system_fit<S>()).
+/// One registered system type's fit entry (system_fitter.h: HYDROID_REGISTER_FITTED_SYSTEM, in the
+/// system's ident/systems/NAME.cc; diagnosis and `hydroid fit` find it by the system's name).
 struct SystemFitEntry {
   std::string name;
   const SystemDeclaration& (*declaration)() = nullptr;
@@ -295,6 +296,19 @@ PreparedExperiment prepare_experiment(const SystemDeclaration& declaration, cons
                                       const SystemFitOptions& options, const std::vector<fit::SignalSpec>& signals,
                                       const std::map<std::string, int>& offset_index, const JsonDocument& locator,
                                       const std::string& pointer);
+
+/// A system fit's model adapter without its system type (system_fitter.h's SystemFitModel<S> is
+/// the one implementation): what diagnosis evaluates a fitted model with.
+class SystemModel : public fit::FitModel {
+ public:
+  virtual const SystemDeclaration& declaration() const = 0;
+  /// `experiment` prepared for this model (its mode, inputs, stated initial states, `signals`).
+  virtual PreparedExperiment prepare(const Experiment& experiment, const std::vector<fit::SignalSpec>& signals,
+                                     const JsonDocument& locator, const std::string& pointer) const = 0;
+  /// Whole-record simulation of `data` with doubles at the model's step (states recorded).
+  virtual SimulationStatus simulate(const PreparedExperiment& data, const std::vector<double>& theta,
+                                    Trajectory<double>* out) const = 0;
+};
 
 /// Eigenvalue summary used by the automatic method choice.
 struct ModeSummary {

@@ -7,8 +7,9 @@
 //   SystemFitModel<S>             S as a fit::FitModel (single-shooting residuals on the engine's
 //                                 one parameter block), used for the quality tables and usable by
 //                                 the engine's own run_fit;
-//   register_system_fit<S>()      adds S to the system-fit registry under its declared name
-//                                 (ident/system_fit/builtin_systems.cc registers boom and actuator).
+//   register_system_fit<S>()      adds S to the system-fit registry under its declared name;
+//                                 (through HYDROID_REGISTER_FITTED_SYSTEM in the system's one
+//                                 registration file, fitted_system_registration.h).
 //
 //   SystemFitSetup setup;  setup.options.system = "toy";  setup.parameters = {...};  setup.signals = {...};
 //   setup.estimation = {experiment};  setup.validation = {other};
@@ -41,12 +42,13 @@ namespace hydroid::system_fit {
 /// instance of S per declared mode (effects and structure as the options say): each experiment is
 /// simulated by the instance of its mode (PreparedExperiment::mode).
 template <typename S>
-class SystemFitModel final : public fit::FitModel {
+class SystemFitModel final : public SystemModel {
  public:
   /// Throws InputError for effects, a mode or structure choices S does not have.
   explicit SystemFitModel(const SystemFitOptions& options);
 
   std::string name() const override { return "system:" + S::declaration().name; }
+  const SystemDeclaration& declaration() const override { return S::declaration(); }
   std::string parameter_set_model() const override { return S::declaration().name; }
   const std::vector<fit::FitParameter>& parameters() const override { return table_; }
   std::vector<fit::ModelSignal> signals() const override;
@@ -67,12 +69,12 @@ class SystemFitModel final : public fit::FitModel {
   const SystemFitOptions& options() const { return options_; }
   /// `experiment` prepared for this model (its mode, inputs, stated initial states, `signals`).
   PreparedExperiment prepare(const Experiment& experiment, const std::vector<fit::SignalSpec>& signals,
-                             const JsonDocument& locator = {}, const std::string& pointer = "") const {
+                             const JsonDocument& locator = {}, const std::string& pointer = "") const override {
     return prepare_experiment(S::declaration(), experiment, options_, signals, offset_index(), locator, pointer);
   }
   /// Whole-record simulation of `data` with doubles at the model's step (states recorded).
   SimulationStatus simulate(const PreparedExperiment& data, const std::vector<double>& theta,
-                            Trajectory<double>* out) const;
+                            Trajectory<double>* out) const override;
   /// RK4 step used by compare() and add_residuals (0 = one step per sample).
   void set_step(double step) { step_ = step; }
   double step() const { return step_; }

@@ -1,16 +1,12 @@
-// datasets_generate SPEC.json -o DIR [--force]: `hydroid generate` with every system the bundled
-// datasets need linked in (scripts/make-datasets, tests/datasets/datasets_test.cc).
+// datasets_generate SPEC.json -o DIR [--force]: `hydroid generate` as a test tool
+// (scripts/make-datasets, tests/datasets/datasets_test.cc).
 // datasets_generate --nominal SYSTEM --effects E1,E2,... -o FILE [--force]: the nominal parameter
 // file of SYSTEM, the table defaults through the parameter-set API (make_parameter_set,
 // write_parameter_set) with every declared effect switched on or off as listed.
 //
-// Why this exists: hydroid_ident is a static library, and a system registered in
-// ident/systems/NAME.cc is only linked into an executable that references its anchor
-// (ident/simulation/system_registry.cc). Until every bundled system (actuator, table, valve_bench,
-// boom) is anchored there, this tool references the anchors itself, and registers `boom`
-// (models/systems/boom.h, which has no ident/systems/boom.cc yet) if the registry lacks it.
-// It runs exactly the library functions `hydroid generate` runs (read_generate_spec,
-// generate_dataset, write_generated_dataset), so its files are the same bytes.
+// The --nominal mode is this tool's own (hydroid has no command for it); the SPEC mode runs
+// exactly the library functions `hydroid generate` runs (read_generate_spec, generate_dataset,
+// write_generated_dataset), so its files are the same bytes.
 
 #include <cstring>
 #include <exception>
@@ -21,33 +17,7 @@
 #include "ident/generate/generate_spec.h"
 #include "ident/params/parameter_set.h"
 #include "ident/simulation/simulate_experiment.h"
-#include "ident/simulation/system_adapter.h"
 #include "ident/simulation/system_registry.h"
-#include "models/systems/boom.h"
-
-namespace hydroid::system_anchors {
-extern const bool actuator;     // ident/systems/actuator.cc
-extern const bool table;        // ident/systems/table.cc
-extern const bool valve_bench;  // ident/systems/valve_bench.cc
-}  // namespace hydroid::system_anchors
-
-namespace {
-
-bool anchors_linked() {
-  using namespace hydroid::system_anchors;
-  static const bool* const anchors[] = {&actuator, &table, &valve_bench};
-  bool all = true;
-  for (const bool* a : anchors) all = all && *a;
-  return all;
-}
-
-void ensure_boom() {
-  if (hydroid::find_system("boom") == nullptr)
-    hydroid::register_system_type<hydroid::BoomSystem>(
-        "excavator boom: supply, 4/3 valve, hoses, cylinder, arm (report)");
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::string spec_path, directory, nominal, effects;
@@ -71,8 +41,6 @@ int main(int argc, char** argv) {
   }
   if (!nominal.empty() && !directory.empty()) {
     try {
-      if (!anchors_linked()) throw std::logic_error("system registration failed");
-      ensure_boom();
       const hydroid::SystemEntry* entry = hydroid::find_system(nominal);
       if (entry == nullptr) throw hydroid::InputError("unknown system '" + nominal + "'");
       const hydroid::SystemDeclaration& d = entry->declaration();
@@ -99,8 +67,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (!anchors_linked()) throw std::logic_error("system registration failed");
-    ensure_boom();
     const hydroid::GenerateSpec spec = hydroid::read_generate_spec(spec_path);
     const hydroid::GeneratedDataset dataset = hydroid::generate_dataset(spec);
     hydroid::write_generated_dataset(dataset, directory, force);
