@@ -437,7 +437,7 @@ system_fit::SystemFitOutcome fit_coarse_to_fine(const system_fit::SystemFitEntry
       polish.solver.max_iterations = 0;
       *stage += fmt::format("; chi^2 {:+.1f} against the current model there: evaluated on the whole records, not polished",
                             2.0 * rough.result.cost - reference.chi2);
-      system_fit::SystemFitOutcome at_coarse = system_fit::fit_system<S>(polish);
+      system_fit::SystemFitOutcome at_coarse = fits.fit(polish);
       *setup = std::move(polish);
       return at_coarse;
     }
