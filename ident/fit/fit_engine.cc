@@ -12,6 +12,7 @@
 
 #include "ident/core/nearest_name.h"
 #include "ident/core/utc_time.h"
+#include "ident/fit/uncertainty.h"
 #include "ident/io/sha256.h"
 
 namespace hydroid::fit {
@@ -91,16 +92,6 @@ double cost_of(Built& b) {
   if (!b.problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr))
     return std::numeric_limits<double>::infinity();
   return cost;
-}
-
-/// Dense Jacobian in scaled units (columns = b.tangent).
-Eigen::MatrixXd jacobian_of(Built& b) {
-  ceres::CRSMatrix crs;
-  b.problem->Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &crs);
-  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-  for (int r = 0; r < crs.num_rows; ++r)
-    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) j(r, crs.cols[k]) = crs.values[k];
-  return j;
 }
 
 class ProgressCallback final : public ceres::IterationCallback {
@@ -443,7 +434,7 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
     throw loc.error("/experiments", fmt::format("{} residuals cannot determine {} free parameters", b.residuals, free_count));
   if (!std::isfinite(cost_of(b)))
     throw loc.error("/free", "the model cannot be evaluated at the start values (cost is not finite)");
-  const Eigen::MatrixXd j = jacobian_of(b);
+  const Eigen::MatrixXd j = problem_jacobian(b.problem.get());  // columns = b.tangent
   const Eigen::VectorXd norms = j.colwise().norm();
   const double largest = norms.size() ? norms.maxCoeff() : 0.0;
   for (int c = 0; c < j.cols(); ++c) {
@@ -596,94 +587,51 @@ FitResult run_fit(const FitJob& job, const RunOptions& options) {
       r.free_names.push_back(job.parameters[i].info.name);
       ++r.free_count;
     }
-  r.residual_variance = r.residuals > r.free_count ? 2.0 * cost / (r.residuals - r.free_count) : 1.0;
+  r.residual_variance = residual_variance(cost, r.residuals, r.free_count);
   const std::size_t n = job.parameters.size();
-  Eigen::MatrixXd cov_z = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  bool covariance_ok = false;
-  if (!b.tangent.empty()) {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;  // pseudo-inverse: rank deficiency is reported below, not fatal
-    ceres::Covariance covariance(co);
-    const double* z = b.z->data();
-    std::vector<std::pair<const double*, const double*>> blocks{{z, z}};
-    if (covariance.Compute(blocks, b.problem.get())) {
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(n, n);
-      covariance.GetCovarianceBlock(z, z, c.data());
-      cov_z = c;
-      covariance_ok = true;
-    } else {
-      r.warnings.push_back("ceres::Covariance failed: no standard errors");
-    }
-  }
+  std::optional<Eigen::MatrixXd> cov_z;
+  if (!b.tangent.empty()) cov_z = solver_covariance(b.problem.get(), b.z->data(), static_cast<int>(n));
   // Free parameters in the covariance: the Ceres-optimised ones; a profiled parameter gets its
   // standard error from the curvature of the profile instead.
-  const Eigen::Index nf = r.free_count;
-  r.covariance = Eigen::MatrixXd::Zero(nf, nf);
   std::vector<int> free_index;
+  std::vector<UncertainParameter> free;
   for (std::size_t i = 0; i < n; ++i)
-    if (job.parameters[i].free) free_index.push_back(static_cast<int>(i));
-  for (Eigen::Index a = 0; a < nf; ++a)
-    for (Eigen::Index c = 0; c < nf; ++c) {
-      const std::size_t ia = static_cast<std::size_t>(free_index[static_cast<std::size_t>(a)]);
-      const std::size_t ic = static_cast<std::size_t>(free_index[static_cast<std::size_t>(c)]);
-      r.covariance(a, c) = cov_z(static_cast<Eigen::Index>(ia), static_cast<Eigen::Index>(ic)) *
-                           job.parameters[ia].scale * job.parameters[ic].scale * r.residual_variance;
+    if (job.parameters[i].free) {
+      free_index.push_back(static_cast<int>(i));
+      const ParameterState& p = job.parameters[i];
+      free.push_back({p.info.name, r.estimate[i], p.lower, p.upper, p.scale});
     }
-  r.standard_error.assign(static_cast<std::size_t>(nf), std::nullopt);
-  for (Eigen::Index a = 0; a < nf; ++a) {
-    const int i = free_index[static_cast<std::size_t>(a)];
-    if (i == profiled) {
-      // cost ~ c0 + k (p - p0)^2 near the optimum (k from the fine grid); one sigma where the cost
-      // rises by s^2/2 (the chi-square rises by 1 at the residual variance).
-      if (r.profile_curvature > 0.0)
-        r.standard_error[static_cast<std::size_t>(a)] = std::sqrt(0.5 * r.residual_variance / r.profile_curvature);
-      continue;
-    }
-    if (covariance_ok && r.covariance(a, a) >= 0.0) r.standard_error[static_cast<std::size_t>(a)] = std::sqrt(r.covariance(a, a));
+  std::optional<Eigen::MatrixXd> cov_free;
+  if (cov_z) {
+    cov_free = Eigen::MatrixXd(static_cast<Eigen::Index>(free.size()), static_cast<Eigen::Index>(free.size()));
+    for (std::size_t a = 0; a < free.size(); ++a)
+      for (std::size_t c = 0; c < free.size(); ++c)
+        (*cov_free)(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(c)) = (*cov_z)(free_index[a], free_index[c]);
   }
-  r.correlation = Eigen::MatrixXd::Identity(nf, nf);
-  for (Eigen::Index a = 0; a < nf; ++a)
-    for (Eigen::Index c = 0; c < nf; ++c) {
-      const double d = std::sqrt(r.covariance(a, a) * r.covariance(c, c));
-      if (a != c && d > 0.0) r.correlation(a, c) = r.covariance(a, c) / d;
-    }
-  for (Eigen::Index a = 0; a < nf; ++a)
-    for (Eigen::Index c = a + 1; c < nf; ++c)
-      if (std::abs(r.correlation(a, c)) > 0.95)
-        r.warnings.push_back(fmt::format("nearly unidentifiable: {} and {} are correlated (corr = {:+.3f})",
-                                         r.free_names[static_cast<std::size_t>(a)],
-                                         r.free_names[static_cast<std::size_t>(c)], r.correlation(a, c)));
+  Uncertainty u = uncertainty(free, b.tangent.empty() ? std::optional<Eigen::MatrixXd>(Eigen::MatrixXd::Zero(
+                                                            static_cast<Eigen::Index>(free.size()),
+                                                            static_cast<Eigen::Index>(free.size())))
+                                                      : cov_free,
+                              r.residual_variance);
+  for (std::size_t a = 0; a < free.size(); ++a) {
+    if (free_index[a] != profiled) continue;
+    // cost ~ c0 + k (p - p0)^2 near the optimum (k from the fine grid); one sigma where the cost
+    // rises by s^2/2 (the chi-square rises by 1 at the residual variance).
+    u.standard_error[a] = r.profile_curvature > 0.0
+                              ? std::optional<double>(std::sqrt(0.5 * r.residual_variance / r.profile_curvature))
+                              : std::nullopt;
+  }
   // Rank of the (column-scaled) Jacobian: null-space directions name the combinations the data
   // cannot separate.
   if (!b.tangent.empty()) {
-    Eigen::MatrixXd j = jacobian_of(b);
-    const Eigen::VectorXd norms = j.colwise().norm();
-    for (Eigen::Index c = 0; c < j.cols(); ++c)
-      if (norms[c] > 0.0) j.col(c) /= norms[c];
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(j, Eigen::ComputeThinV);
-    const Eigen::VectorXd sv = svd.singularValues();
-    for (Eigen::Index k = 0; k < sv.size(); ++k) {
-      if (sv[k] > 1e-7 * sv[0]) continue;
-      std::string direction;
-      const Eigen::VectorXd v = svd.matrixV().col(k);
-      for (Eigen::Index c = 0; c < v.size(); ++c)
-        if (std::abs(v[c]) > 0.1)
-          direction += fmt::format(" {:+.2f}*{}", v[c],
-                                   job.parameters[static_cast<std::size_t>(b.tangent[static_cast<std::size_t>(c)])].info.name);
-      r.warnings.push_back(fmt::format("rank-deficient Jacobian (singular value ratio {:.1e}): the data cannot "
-                                       "separate the direction{} (column-normalised units)",
-                                       sv[k] / sv[0], direction));
-    }
+    std::vector<std::string> columns;
+    for (int i : b.tangent) columns.push_back(job.parameters[static_cast<std::size_t>(i)].info.name);
+    for (auto& w : rank_warnings(problem_jacobian(b.problem.get()), columns)) u.warnings.push_back(std::move(w));
   }
-  for (std::size_t a = 0; a < r.standard_error.size(); ++a) {
-    const ParameterState& p = job.parameters[static_cast<std::size_t>(free_index[a])];
-    const double v = r.estimate[static_cast<std::size_t>(free_index[a])];
-    const double span = p.upper - p.lower;
-    if (std::abs(v - p.lower) < 1e-6 * span || std::abs(v - p.upper) < 1e-6 * span)
-      r.warnings.push_back(fmt::format("{} = {} is at its {} bound; its standard error assumes an interior optimum",
-                                       p.info.name, format_value(v), std::abs(v - p.lower) < 1e-6 * span ? "lower" : "upper"));
-  }
+  r.covariance = std::move(u.covariance);
+  r.standard_error = std::move(u.standard_error);
+  r.correlation = std::move(u.correlation);
+  for (auto& w : u.warnings) r.warnings.push_back(std::move(w));
 
   // 5. Quality.
   r.estimation_quality = evaluate_quality(job, job.estimation, theta);

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "ident/core/nearest_name.h"
+#include "ident/fit/uncertainty.h"
 #include "ident/simulation/step_choice.h"
 #include "ident/system_fit/shooting.h"
 #include "ident/system_fit/system_fit.h"
@@ -344,25 +345,6 @@ namespace detail {
 
 inline double elapsed(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-
-/// Covariance (scaled units) of `block` in `problem`; false if Ceres cannot compute it.
-inline bool block_covariance(ceres::Problem* problem, const double* block, int size, bool sparse,
-                             Eigen::MatrixXd* out) {
-  ceres::Covariance::Options o;
-  if (sparse) {
-    o.algorithm_type = ceres::SPARSE_QR;
-  } else {
-    o.algorithm_type = ceres::DENSE_SVD;
-    o.null_space_rank = -1;
-  }
-  ceres::Covariance covariance(o);
-  std::vector<std::pair<const double*, const double*>> blocks{{block, block}};
-  if (!covariance.Compute(blocks, problem)) return false;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(size, size);
-  covariance.GetCovarianceBlock(block, block, c.data());
-  *out = c;
-  return true;
 }
 
 }  // namespace detail
@@ -776,47 +758,32 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   }
 
   // Uncertainty: covariance of the theta block (marginal over segment states), scaled to SI by the
-  // residual variance.
+  // residual variance; the degrees of freedom count every unknown (segment states too).
   r.residuals = problem.NumResiduals();
   r.free_count = static_cast<int>(free.size());
   const int unknowns = problem.NumParameters();
-  r.residual_variance = r.residuals > unknowns ? 2.0 * r.cost / (r.residuals - unknowns) : 1.0;
-  for (std::size_t i : free) r.free_names.push_back(job.parameters[i].info.name);
-  const Eigen::Index nf = static_cast<Eigen::Index>(free.size());
-  Eigen::MatrixXd cov_z;
-  bool covariance_ok = detail::block_covariance(&problem, z.data(), static_cast<int>(nf), multiple && sparse, &cov_z);
-  if (!covariance_ok && multiple && unknowns <= 3000)
-    covariance_ok = detail::block_covariance(&problem, z.data(), static_cast<int>(nf), false, &cov_z);
-  if (!covariance_ok) r.warnings.push_back("ceres::Covariance failed (rank-deficient Jacobian?): no standard errors");
-  r.covariance = Eigen::MatrixXd::Zero(nf, nf);
-  r.standard_error.assign(free.size(), std::nullopt);
-  if (covariance_ok) {
-    for (Eigen::Index a = 0; a < nf; ++a)
-      for (Eigen::Index c = 0; c < nf; ++c)
-        r.covariance(a, c) = cov_z(a, c) * map.scale[static_cast<std::size_t>(a)] * map.scale[static_cast<std::size_t>(c)] *
-                             r.residual_variance;
-    for (Eigen::Index a = 0; a < nf; ++a)
-      if (r.covariance(a, a) >= 0.0) r.standard_error[static_cast<std::size_t>(a)] = std::sqrt(r.covariance(a, a));
-  }
-  r.correlation = Eigen::MatrixXd::Identity(nf, nf);
-  for (Eigen::Index a = 0; a < nf; ++a)
-    for (Eigen::Index c = 0; c < nf; ++c) {
-      const double q = std::sqrt(r.covariance(a, a) * r.covariance(c, c));
-      if (a != c && q > 0.0) r.correlation(a, c) = r.covariance(a, c) / q;
-    }
-  for (Eigen::Index a = 0; a < nf; ++a)
-    for (Eigen::Index c = a + 1; c < nf; ++c)
-      if (std::abs(r.correlation(a, c)) > 0.95)
-        r.warnings.push_back(fmt::format("nearly unidentifiable: {} and {} are correlated (corr = {:+.3f})",
-                                         r.free_names[static_cast<std::size_t>(a)],
-                                         r.free_names[static_cast<std::size_t>(c)], r.correlation(a, c)));
+  r.residual_variance = fit::residual_variance(r.cost, r.residuals, unknowns);
+  std::vector<fit::UncertainParameter> uncertain;
   for (std::size_t b = 0; b < free.size(); ++b) {
     const fit::ParameterState& p = job.parameters[free[b]];
-    const double v = r.estimate[free[b]], span = p.upper - p.lower;
-    if (std::abs(v - p.lower) < 1e-6 * span || std::abs(v - p.upper) < 1e-6 * span)
-      r.warnings.push_back(fmt::format("{} = {:.6g} is at its {} bound; its standard error assumes an interior optimum",
-                                       p.info.name, v, std::abs(v - p.lower) < 1e-6 * span ? "lower" : "upper"));
+    r.free_names.push_back(p.info.name);
+    uncertain.push_back({p.info.name, r.estimate[free[b]], p.lower, p.upper, map.scale[b]});
   }
+  const int nf = static_cast<int>(free.size());
+  std::optional<Eigen::MatrixXd> cov_z = fit::solver_covariance(&problem, z.data(), nf, multiple && sparse);
+  if (!cov_z && multiple && sparse && unknowns <= 3000) cov_z = fit::solver_covariance(&problem, z.data(), nf, false);
+  fit::Uncertainty u = fit::uncertainty(uncertain, cov_z, r.residual_variance);
+  // The rank check needs the dense Jacobian: single shooting only (its columns are theta's; a
+  // multiple-shooting Jacobian adds a column per segment state).
+  if (!multiple) {
+    const Eigen::MatrixXd jacobian = fit::problem_jacobian(&problem);
+    if (jacobian.cols() == nf)
+      for (auto& w : fit::rank_warnings(jacobian, r.free_names)) u.warnings.push_back(std::move(w));
+  }
+  r.covariance = std::move(u.covariance);
+  r.standard_error = std::move(u.standard_error);
+  r.correlation = std::move(u.correlation);
+  for (auto& w : u.warnings) r.warnings.push_back(std::move(w));
   if (counters.diverged > 0)
     report.notes.push_back(fmt::format("{} block evaluation(s) diverged and were penalised", counters.diverged));
 
