@@ -49,8 +49,7 @@ int run_diagnose(const DiagnoseArgs& args) {
   const std::string output = args.output.empty() ? default_output(args.config) : args.output;
   check_may_write(output, args.force);
   if (!args.json.empty()) check_may_write(args.json, args.force);
-  if (!args.report.empty() && std::filesystem::exists(args.report) && !args.force)
-    throw InputError(SourceLocation{args.report, 0, 0}, "report directory exists; use --force to replace it");
+  if (!args.report.empty()) check_may_create_directory(args.report, args.force);
   const system_fit::SystemFitSetup setup = system_fit::setup_from_config(config);
 
   diagnosis::DiagnoseOptions options;

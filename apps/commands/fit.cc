@@ -91,8 +91,7 @@ int run_fit_command(const FitArgs& args) {
   const fit::FitConfig config = fit::read_fit_config(args.config);
   const std::string output = args.output.empty() ? default_output(args.config) : args.output;
   check_may_write(output, args.force);
-  if (!args.report.empty() && std::filesystem::exists(args.report) && !args.force)
-    throw InputError(SourceLocation{args.report, 0, 0}, "report directory exists; use --force to replace it");
+  if (!args.report.empty()) check_may_create_directory(args.report, args.force);
 
   if (config.model == "frequency") {
     // Frequency-domain stage (valve, mechanical, hydraulic): linear LS answer, then the refinement.

@@ -21,6 +21,7 @@ struct GenerateArgs {
   std::string spec;
   std::string directory;
   bool force = false;
+  double max_points = kDefaultMaxGeneratePoints;
 };
 
 std::function<int()> setup(CLI::App& app) {
@@ -29,6 +30,10 @@ std::function<int()> setup(CLI::App& app) {
   app.add_option("-o,--output", args->directory, "existing output folder for NAME.csv, NAME.json, NAME.truth.json")
       ->required();
   app.add_flag("--force", args->force, "replace existing output files");
+  app.add_option("--max-points", args->max_points,
+                 "refuse a spec needing more integration points than this (checked before the simulation starts)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.footer([] {
     return "Spec keys: name, description, system, mode, parameters (file or {name: SI value}), effects, duration [s],\n"
            "sample_rate [Hz], seed (integer), inputs {NAME: signal}, sensors {CHANNEL: {noise, offset, quantisation,\n"
@@ -41,7 +46,9 @@ std::function<int()> setup(CLI::App& app) {
            registered_system_names() + "\n";
   });
   return [args]() {
-    const GenerateSpec spec = read_generate_spec(args->spec);
+    GenerateSpec spec = read_generate_spec(args->spec);
+    spec.max_points = args->max_points;
+    check_generated_dataset_outputs(spec.name, args->directory, args->force);
     const GeneratedDataset dataset = generate_dataset(spec);
     write_generated_dataset(dataset, args->directory, args->force);
     std::cout << "generated " << spec.name << ": " << dataset.experiment.size() << " samples, "

@@ -14,6 +14,8 @@
 
 #include "ident/data/raw_table.h"
 
+#include "ident/io/input_file.h"
+
 namespace hydroid::data_detail {
 namespace {
 
@@ -63,23 +65,8 @@ CellStatus parse_cell(std::string_view text, double& value) {
 
 }  // namespace
 
-std::string read_whole_file(const std::string& path, const std::string& what) {
-  std::error_code ignored;
-  if (std::filesystem::is_directory(path, ignored)) {
-    throw InputError({path, 0, 0}, "is a directory; expected a " + what + " file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError({path, 0, 0}, "cannot open " + what + " file: " + std::strerror(errno));
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError({path, 0, 0}, "cannot read " + what + " file");
-  return buffer.str();
-}
-
 RawTable read_csv_table(const std::string& path) {
-  const std::string bytes = read_whole_file(path, "data");
+  const std::string bytes = read_input_file(path, "data file", InputFileKind::data);
   RawTable table;
   table.path = path;
   table.is_csv = true;

@@ -1,8 +1,10 @@
 #include "ident/data/csv_writer.h"
 
 #include <charconv>
+#include <cmath>
 #include <stdexcept>
 
+#include "ident/core/run_failure.h"
 #include "ident/io/output_file.h"
 
 namespace hydroid {
@@ -36,6 +38,13 @@ std::string format_csv(const Experiment& experiment, const CsvWriteOptions& opti
     }
     if (signal->name.find_first_of(",\n\r") != std::string::npos || signal->name.empty()) {
       throw std::invalid_argument("format_csv: signal name '" + signal->name + "' cannot be a CSV header");
+    }
+    // hydroid never writes a cell its own loader refuses: a non-finite value is a failed run.
+    for (std::size_t i = 0; i < signal->values.size(); ++i) {
+      if (!std::isfinite(signal->values[i]) || !std::isfinite(experiment.time[i])) {
+        throw RunFailure("not written: signal '" + signal->name + "' is not finite at sample " +
+                         std::to_string(i + 1) + " (t = " + std::to_string(experiment.time[i]) + " s)");
+      }
     }
   }
 

@@ -4,6 +4,7 @@
 #include "ident/data/experiment.h"
 
 #include <algorithm>
+#include <limits>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include "ident/data/raw_table.h"
 #include "ident/data/sidecar.h"
 #include "ident/data/units.h"
+#include "ident/io/input_file.h"
 #include "ident/io/sha256.h"
 
 namespace hydroid {
@@ -150,6 +152,35 @@ void Experiment::require_uniform_sampling(const std::string& method) const {
                        "sidecar or configuration key \"resample\": {\"tolerance\": 0.05}, docs/data.md).");
 }
 
+void Experiment::require_no_time_gaps(const std::string& method) const {
+  if (time.size() < 3) return;
+  std::vector<double> steps(time.size() - 1);
+  for (std::size_t i = 1; i < time.size(); ++i) steps[i - 1] = time[i] - time[i - 1];
+  const auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), middle, steps.end());
+  const double median = *middle;
+  // After resampling or decimation the step found at load may no longer be in the time base.
+  double largest = 0.0;
+  std::size_t row = 0;
+  for (std::size_t i = 1; i < time.size(); ++i) {
+    if (time[i] - time[i - 1] > largest) {
+      largest = time[i] - time[i - 1];
+      row = i;
+    }
+  }
+  if (!(largest > kMaxTimeGapInMedianSteps * median)) return;
+  const SourceLocation where =
+      row == largest_step_row && largest == largest_step ? largest_step_location : SourceLocation{path, 0, 0};
+  throw InputError(where, "time gap: t jumps from " + number(time[row - 1]) + " s to " + number(time[row]) +
+                              " s between samples " + std::to_string(row) + " and " + std::to_string(row + 1) +
+                              ", a step of " + number(largest) + " s = " + number(largest / median) +
+                              " times the median step " + number(median) + " s (limit " +
+                              number(kMaxTimeGapInMedianSteps) + "); " + method +
+                              " would integrate through the gap for " + number(time.back() - time.front()) +
+                              " s where the samples cover " + number(median * static_cast<double>(time.size() - 1)) +
+                              " s. Split the record at the gap into two experiments (or cut it)");
+}
+
 Experiment load_experiment(const std::string& path, const LoadOptions& options) {
   const std::string ext = lower_extension(path);
   RawTable table;
@@ -158,9 +189,7 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
   } else if (ext == ".csv") {
     table = data_detail::read_csv_table(path);
   } else {
-    if (!std::filesystem::exists(path)) {
-      throw InputError({path, 0, 0}, "cannot open data file: No such file or directory");
-    }
+    check_input_file(path, "data file", InputFileKind::data);
     throw InputError({path, 0, 0}, "unknown data file type '" + ext + "'; expected .csv or .mat");
   }
 
@@ -170,7 +199,8 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
 
   // Merge sidecar and command-line maps; the command line wins. Every key must name a column.
   auto merge = [&](const std::map<std::string, std::string>& from_sidecar, const std::string& section,
-                   const std::map<std::string, std::string>& from_options, const std::string& flag) {
+                   const std::map<std::string, std::string>& from_options, const std::string& flag,
+                   const std::optional<LoadOptions::GivenAt>& given_at) {
     std::map<std::string, std::pair<std::string, Origin>> merged;
     for (const auto& [key, value] : from_sidecar) {
       Origin origin;
@@ -180,9 +210,15 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
     }
     for (const auto& [key, value] : from_options) {
       Origin origin;
-      origin.where.file = path;
-      origin.where.line = table.header_line;
-      origin.what = flag + " " + key + "=" + value;
+      const auto at = given_at ? given_at->keys.find(key) : std::map<std::string, SourceLocation>::const_iterator();
+      if (given_at && at != given_at->keys.end()) {
+        origin.where = at->second;
+        origin.what = given_at->what + " \"" + key + "\": \"" + value + "\"";
+      } else {
+        origin.where.file = path;
+        origin.where.line = table.header_line;
+        origin.what = flag + " " + key + "=" + value;
+      }
       merged.insert_or_assign(key, std::make_pair(value, std::move(origin)));
     }
     for (const auto& [key, entry] : merged) {
@@ -193,9 +229,9 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
     }
     return merged;
   };
-  const auto mapping = merge(sidecar.columns, "columns", options.column_map, "--map");
-  const auto units = merge(sidecar.units, "units", options.units, "--unit");
-  const auto holds = merge(sidecar.hold, "hold", options.hold, "configuration \"hold\"");
+  const auto mapping = merge(sidecar.columns, "columns", options.column_map, "--map", options.column_map_at);
+  const auto units = merge(sidecar.units, "units", options.units, "--unit", options.units_at);
+  const auto holds = merge(sidecar.hold, "hold", options.hold, "--hold", options.hold_at);
   for (const auto& [key, value] : sidecar.noise) {
     if (find_column(table, key) == nullptr) {
       throw InputError(sidecar.locate("noise", key), "sidecar \"noise\": key '" + key + "' names no column of " +
@@ -288,7 +324,18 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
       factor = unit->factor;
     }
     if (factor != 1.0) {
-      for (double& value : column.values) value *= factor;
+      // A value whose SI equivalent overflows (1e308 bar) is refused where it stands.
+      for (std::size_t i = 0; i < column.values.size(); ++i) {
+        const double si = column.values[i] * factor;
+        if (!std::isfinite(si)) {
+          throw InputError(table.at(i, column),
+                           "value " + number(column.values[i]) + " " + file_unit + table.element(i, column) +
+                               " in column '" + column.name + "' is beyond the range of a double in " + si_unit +
+                               " (x " + number(factor) + "); expected a magnitude below " +
+                               number(std::numeric_limits<double>::max() / std::abs(factor)) + " " + file_unit);
+        }
+        column.values[i] = si;
+      }
     }
     if (j == time_index) {
       experiment.time = std::move(column.values);
@@ -334,6 +381,15 @@ Experiment load_experiment(const std::string& path, const LoadOptions& options) 
     }
   }
 
+  // The largest step, located while the rows are the file's (Experiment::require_no_time_gaps).
+  for (std::size_t i = 1; i < rows; ++i) {
+    const double step = experiment.time[i] - experiment.time[i - 1];
+    if (step > experiment.largest_step) {
+      experiment.largest_step = step;
+      experiment.largest_step_row = i;
+      experiment.largest_step_location = table.at(i, time_column);
+    }
+  }
   const double mean_step = (experiment.time.back() - experiment.time.front()) / static_cast<double>(rows - 1);
   experiment.sample_period = mean_step;
   experiment.uniform_sampling = true;

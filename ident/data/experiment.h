@@ -20,6 +20,7 @@
 
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,9 @@ struct Experiment {
   std::string time_column;    ///< column (or .mat field) the time was read from
   std::string time_unit;      ///< unit of that column in the file ("" = s)
   int header_line = 0;        ///< CSV: 1-based line of the header row; .mat: 0
+  double largest_step = 0.0;  ///< largest time step of the file as read [s]
+  std::size_t largest_step_row = 0;      ///< the sample (0-based) after it
+  SourceLocation largest_step_location;  ///< that sample's time cell (CSV: line and column 1)
   std::vector<ProcessingStep> processing;  ///< resample / derive / decimate, in the order applied
   /// Mode, constant inputs and initial state the configuration's entry states (whole-system fits;
   /// empty = the fit's options and the consistent initial state).
@@ -87,7 +91,15 @@ struct Experiment {
   const std::vector<double>& require_any_unit(const std::string& name, const std::string& needed_by) const;
   /// Throws InputError naming this file if sampling is not uniform and `method` needs it.
   void require_uniform_sampling(const std::string& method) const;
+  /// Throws InputError at the sample after the gap when one time step is more than
+  /// kMaxTimeGapInMedianSteps median steps: `method` (a simulation-error fit) would integrate
+  /// through it, minutes of work for nothing the data can show.
+  void require_no_time_gaps(const std::string& method) const;
 };
+
+/// A step of more than this many median steps is a gap in the record, not jitter or a dropped
+/// sample (a 1 kHz record's 0.1 s pause); simulation-based fits refuse it.
+constexpr double kMaxTimeGapInMedianSteps = 100.0;
 
 struct LoadOptions {
   /// file column (or .mat field) -> signal name; overrides the sidecar's "columns".
@@ -100,6 +112,15 @@ struct LoadOptions {
   SignalProcessing processing;
   /// .mat only: the struct variable to read (e.g. "data1"); empty = top-level variables or the only struct.
   std::string mat_variable;
+
+  /// Where the entries of column_map / units / hold were written when a configuration gave them, so
+  /// that messages point at its key, not at a command-line flag and the data file. Absent: the
+  /// command line's --map / --unit / --hold.
+  struct GivenAt {
+    std::string what;                            ///< e.g. "fit configuration \"columns\""
+    std::map<std::string, SourceLocation> keys;  ///< file column -> location of its key
+  };
+  std::optional<GivenAt> column_map_at, units_at, hold_at;
 };
 
 /// Loads a .csv (with optional NAME.json sidecar) or a .mat file. Throws InputError with file,

@@ -6,12 +6,15 @@
 
 #include <matio.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 
 #include "ident/data/raw_table.h"
+
+#include "ident/io/input_file.h"
 
 namespace hydroid::data_detail {
 namespace {
@@ -73,6 +76,33 @@ std::string shape_of(const matvar_t* var) {
   return out;
 }
 
+const char* class_name(matio_classes c) {
+  switch (c) {
+    case MAT_C_CELL: return "cell array";
+    case MAT_C_STRUCT: return "struct";
+    case MAT_C_OBJECT: return "object";
+    case MAT_C_CHAR: return "char";
+    case MAT_C_SPARSE: return "sparse matrix";
+    case MAT_C_FUNCTION: return "function handle";
+    case MAT_C_OPAQUE: return "opaque object (e.g. a MATLAB table or timeseries)";
+    case MAT_C_EMPTY: return "empty";
+    default: return is_numeric_class(c) ? "numeric" : "unknown class";
+  }
+}
+
+/// "data1.name (char 1x4)" or "data1.x (not readable by libmatio)": what a variable or field is.
+std::string describe(const std::string& mat_path, const matvar_t* var) {
+  if (var == nullptr) return mat_path + " (not readable by libmatio)";
+  return mat_path + " (" + class_name(var->class_type) + " " + shape_of(var) + ")";
+}
+
+/// What hydroid reads from a .mat file and how to save data so that it can.
+const char* kMatLayoutHelp =
+    "hydroid reads a 1x1 struct whose fields are real numeric vectors, or top-level numeric vectors; nested "
+    "structs, cell arrays, strings, tables and timeseries are not read. Save the vectors flat, e.g. in "
+    "MATLAB/Octave: s = data1; save('flat.mat', '-struct', 's', '-v7') (each field its own variable), with "
+    "every field a double vector of equal length";
+
 /// Adds `var` (named `mat_path`) as a column if it holds samples; throws for numeric non-vectors.
 void add_column(const std::string& path, const std::string& mat_path, const matvar_t* var, RawTable& table) {
   if (var == nullptr || !is_numeric_class(var->class_type) || element_count(var) == 0) return;
@@ -110,9 +140,7 @@ void add_column(const std::string& path, const std::string& mat_path, const matv
 }  // namespace
 
 RawTable read_mat_table(const std::string& path, const std::string& mat_variable) {
-  if (!std::filesystem::exists(path)) {
-    throw InputError({path, 0, 0}, "cannot open data file: No such file or directory");
-  }
+  check_input_file(path, "data file", InputFileKind::data);
   MatFile file(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!file) {
     throw InputError({path, 0, 0}, "not a MATLAB .mat file that libmatio can read (v4, v5/v7, v7.3)");
@@ -143,9 +171,16 @@ RawTable read_mat_table(const std::string& path, const std::string& mat_variable
                                        "); choose one with --mat-variable NAME (LoadOptions::mat_variable)");
   }
 
+  std::string found;  // what was there, for the message when nothing could be read
   if (!chosen.empty()) {
     MatVar var(Mat_VarRead(file.get(), chosen.c_str()));
     if (!var) {
+      const bool listed = std::find(structs.begin(), structs.end(), chosen) != structs.end() ||
+                          std::find(others.begin(), others.end(), chosen) != others.end();
+      if (listed) {
+        throw InputError({path, 0, 0}, "variable '" + chosen + "' is in the file, but libmatio cannot read its " +
+                                           "layout. " + kMatLayoutHelp);
+      }
       throw InputError({path, 0, 0}, "no variable '" + chosen + "' in the file");
     }
     if (var->class_type != MAT_C_STRUCT) {
@@ -160,17 +195,22 @@ RawTable read_mat_table(const std::string& path, const std::string& mat_variable
     char* const* names = Mat_VarGetStructFieldnames(var.get());
     for (unsigned i = 0; i < field_count; ++i) {
       const matvar_t* field = Mat_VarGetStructFieldByIndex(var.get(), i, 0);
-      add_column(path, chosen + "." + names[i], field, table);
+      const std::string field_path = chosen + "." + (names != nullptr && names[i] != nullptr ? names[i] : "?");
+      add_column(path, field_path, field, table);
+      found += (found.empty() ? "" : ", ") + describe(field_path, field);
     }
+    if (field_count == 0) found = describe(chosen, var.get()) + " without fields";
   } else {
     for (const auto& name : others) {
       MatVar var(Mat_VarRead(file.get(), name.c_str()));
       add_column(path, name, var.get(), table);
+      found += (found.empty() ? "" : ", ") + describe(name, var.get());
     }
   }
   if (table.columns.empty()) {
     throw InputError({path, 0, 0}, "no numeric vectors found" +
-                                       (chosen.empty() ? std::string() : " in struct '" + chosen + "'"));
+                                       (chosen.empty() ? std::string() : " in struct '" + chosen + "'") +
+                                       "; found: " + found + ". This layout is not supported: " + kMatLayoutHelp);
   }
   return table;
 }

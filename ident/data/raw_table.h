@@ -48,7 +48,4 @@ struct RawTable {
 RawTable read_csv_table(const std::string& path);
 RawTable read_mat_table(const std::string& path, const std::string& mat_variable);
 
-/// Whole file as bytes; throws InputError naming the file if missing or unreadable.
-std::string read_whole_file(const std::string& path, const std::string& what);
-
 }  // namespace hydroid::data_detail

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ident/data/raw_table.h"
+#include "ident/io/input_file.h"
 #include "models/system/input_hold.h"
 
 namespace hydroid {
@@ -28,7 +29,7 @@ Sidecar read_sidecar(const std::string& path) {
   Sidecar sidecar;
   sidecar.path = path;
   const ParsedJson<nlohmann::json> parsed =
-      parse_json(data_detail::read_whole_file(path, "sidecar"), path, {"sidecar", {}});
+      parse_json(read_input_file(path, "sidecar", InputFileKind::json), path, {"sidecar", {}});
   const nlohmann::json& root = parsed.value;
   sidecar.document = parsed.document;
   if (!root.is_object()) {

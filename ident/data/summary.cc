@@ -81,12 +81,18 @@ ExperimentSummary summarize(const Experiment& experiment) {
       const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
       s.min = *lo;
       s.max = *hi;
+      // In units of the largest magnitude, so that values near the range of a double (1e308)
+      // give a finite mean and std instead of inf; two-pass: no cancellation for signals with a
+      // large offset (pressures).
+      const double scale = std::max(std::abs(s.min), std::abs(s.max));
+      const double unit = scale > 0.0 ? scale : 1.0;
       double sum = 0.0;
-      for (double value : v) sum += value;
-      s.mean = sum / static_cast<double>(v.size());
-      double squares = 0.0;  // two-pass: no cancellation for signals with a large offset (pressures)
-      for (double value : v) squares += (value - s.mean) * (value - s.mean);
-      s.std = std::sqrt(squares / static_cast<double>(v.size()));
+      for (double value : v) sum += value / unit;
+      const double scaled_mean = sum / static_cast<double>(v.size());
+      s.mean = scaled_mean * unit;
+      double squares = 0.0;
+      for (double value : v) squares += (value / unit - scaled_mean) * (value / unit - scaled_mean);
+      s.std = std::sqrt(squares / static_cast<double>(v.size())) * unit;
       s.constant = s.min == s.max;
       if (const StandardSignal* standard = find_standard_signal(s.name); standard && standard->bounded) {
         s.range_lower = standard->lower;

@@ -11,6 +11,7 @@
 #include "ident/data/derive_spec.h"
 #include "ident/data/units.h"
 #include "ident/fit/fit_model.h"
+#include "ident/io/input_file.h"
 #include "models/system/input_hold.h"
 
 namespace hydroid::fit {
@@ -134,10 +135,25 @@ std::vector<ExperimentSpec> read_experiments(const Reader& r, const JsonDocument
                        "mode", "constant_inputs", "initial_state"});
       if (!j[i].contains("path")) throw loc.error(p, "missing \"path\" (the data file, relative to this file)");
       e.given_path = r.string(j[i]["path"], json_pointer(p, "path"));
-      if (j[i].contains("columns")) e.options.column_map = r.string_map(j[i]["columns"], json_pointer(p, "columns"));
-      if (j[i].contains("units")) e.options.units = r.string_map(j[i]["units"], json_pointer(p, "units"));
+      // Each entry's key location, for the loader's messages (a column the data file lacks).
+      auto given_at = [&](const char* key, const std::map<std::string, std::string>& entries) {
+        LoadOptions::GivenAt at;
+        at.what = "fit configuration \"" + std::string(key) + "\"";
+        for (const auto& [column, value] : entries)
+          at.keys[column] = loc.key_at(json_pointer(json_pointer(p, key), column));
+        return at;
+      };
+      if (j[i].contains("columns")) {
+        e.options.column_map = r.string_map(j[i]["columns"], json_pointer(p, "columns"));
+        e.options.column_map_at = given_at("columns", e.options.column_map);
+      }
+      if (j[i].contains("units")) {
+        e.options.units = r.string_map(j[i]["units"], json_pointer(p, "units"));
+        e.options.units_at = given_at("units", e.options.units);
+      }
       if (j[i].contains("hold")) {
         e.options.hold = r.string_map(j[i]["hold"], json_pointer(p, "hold"));
+        e.options.hold_at = given_at("hold", e.options.hold);
         for (const auto& [column, hold] : e.options.hold) {
           if (!input_hold_from_name(hold))
             throw loc.error(json_pointer(json_pointer(p, "hold"), column),
@@ -374,9 +390,14 @@ FitConfig parse_fit_config(const std::string& text, const std::string& path) {
 }
 
 ParameterSet read_start_file(const StartFile& file, const JsonDocument& locator) {
-  if (!std::filesystem::is_regular_file(file.path))
+  if (!std::filesystem::exists(file.path))
     throw locator.error(file.pointer, "start parameter file not found: " + file.path);
-  ParameterSet set = read_parameter_set(file.path);
+  ParameterSet set;
+  try {
+    set = read_parameter_set(file.path);
+  } catch (const InputError& e) {
+    rethrow_naming_key(e, locator, file.pointer, "a start parameter file");
+  }
   for (Parameter& p : set.parameters) {
     const bool strip = !file.strip_prefix.empty() && p.name.rfind(file.strip_prefix, 0) == 0;
     p.name = file.prefix + (strip ? p.name.substr(file.strip_prefix.size()) : p.name);
@@ -407,12 +428,26 @@ std::optional<ParameterSet> read_start_parameters(const FitConfig& config) {
   return merged;
 }
 
+void rethrow_naming_key(const InputError& error, const JsonDocument& locator, const std::string& pointer,
+                        const std::string& what) {
+  // The file's own error (located in it), then which key of the configuration named it.
+  std::string key = format_location(locator.at(pointer));  // "config.json:4:12: "
+  if (key.size() >= 2) key.resize(key.size() - 2);
+  throw InputError(error.where(), std::string(error.what()).substr(format_location(error.where()).size()) + " (" +
+                                      what + ", named by \"" + pointer + "\" at " + key + ")");
+}
+
+Experiment load_configured_experiment(const ExperimentSpec& spec, const JsonDocument& locator) {
+  try {
+    return load_experiment(spec.path, spec.options);
+  } catch (const InputError& e) {
+    if (e.where().file == spec.path && e.where().line == 0) rethrow_naming_key(e, locator, spec.pointer, "the data file");
+    throw;
+  }
+}
+
 FitConfig read_fit_config(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(SourceLocation{path, 0, 0}, "cannot read the fit configuration (missing or unreadable file)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_fit_config(text.str(), path);
+  return parse_fit_config(read_input_file(path, "fit configuration", InputFileKind::json), path);
 }
 
 nlohmann::json to_json(const FitConfig& config) {

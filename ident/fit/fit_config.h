@@ -142,6 +142,15 @@ struct FitConfig {
 FitConfig parse_fit_config(const std::string& text, const std::string& path);
 FitConfig read_fit_config(const std::string& path);
 
+/// load_experiment for an entry of "experiments" / "validation": an error about the file as a whole
+/// (a directory, not a .csv or .mat, unreadable) also names the configuration key that gave the path.
+Experiment load_configured_experiment(const ExperimentSpec& spec, const JsonDocument& locator);
+
+/// Rethrows `error` (about a file a configuration names) with " (WHAT, named by \"POINTER\" at
+/// config.json:L:C)" appended, keeping its own location.
+[[noreturn]] void rethrow_naming_key(const InputError& error, const JsonDocument& locator,
+                                     const std::string& pointer, const std::string& what);
+
 /// One start file, its parameters renamed (strip_prefix, then prefix). Throws InputError at the
 /// configuration entry when the file is missing, and the parameter-file reader's errors.
 ParameterSet read_start_file(const StartFile& file, const JsonDocument& locator);

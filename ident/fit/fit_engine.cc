@@ -13,6 +13,7 @@
 #include "ident/core/nearest_name.h"
 #include "ident/core/utc_time.h"
 #include "ident/io/sha256.h"
+#include "ident/quality/null_space.h"
 
 namespace hydroid::fit {
 namespace {
@@ -299,6 +300,23 @@ void resolve_sigma(SignalSpec* spec, const std::vector<Experiment>& estimation, 
   notes->push_back("no sigma for " + spec->name + " (configuration or data sidecar): using 1 (SI unit)");
 }
 
+void require_representable_measurements(const SignalSpec& spec, const std::vector<Experiment>& experiments) {
+  for (const auto& e : experiments) {
+    const Signal* channel = e.find(spec.name);
+    if (channel == nullptr) continue;
+    for (std::size_t k = 0; k < channel->values.size(); ++k) {
+      const double v = channel->values[k];
+      if (std::abs(v) <= kMaxMeasurementInSigmas * spec.sigma) continue;
+      throw InputError(SourceLocation{e.path, 0, 0},
+                       fmt::format("signal '{}' sample {} (from 1, t = {:.6g} s) is {:.6g} {}, more than {:.0e} "
+                                   "times its sigma {:.4g} {}: its squared residual would overflow the fit's cost; "
+                                   "expected a measurement within that range (a unit or scaling error in the file?)",
+                                   spec.name, k + 1, e.time[k], v, channel->si_unit, kMaxMeasurementInSigmas,
+                                   spec.sigma, channel->si_unit));
+    }
+  }
+}
+
 FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, std::vector<Experiment> validation,
                    const ParameterSet* start) {
   FitJob job;
@@ -394,6 +412,8 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
     }
     SignalSpec resolved = s;
     resolve_sigma(&resolved, job.estimation, &job.notes);
+    require_representable_measurements(resolved, job.estimation);
+    require_representable_measurements(resolved, job.validation);
     job.signals.push_back(resolved);
   }
 
@@ -460,8 +480,8 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
 
 FitJob prepare_fit(const FitConfig& config) {
   std::vector<Experiment> estimation, validation;
-  for (const auto& e : config.experiments) estimation.push_back(load_experiment(e.path, e.options));
-  for (const auto& e : config.validation) validation.push_back(load_experiment(e.path, e.options));
+  for (const auto& e : config.experiments) estimation.push_back(load_configured_experiment(e, config.locator));
+  for (const auto& e : config.validation) validation.push_back(load_configured_experiment(e, config.locator));
   const std::optional<ParameterSet> start = read_start_parameters(config);
   return prepare_fit(config, std::move(estimation), std::move(validation), start ? &*start : nullptr);
 }
@@ -613,7 +633,8 @@ FitResult run_fit(const FitJob& job, const RunOptions& options) {
       cov_z = c;
       covariance_ok = true;
     } else {
-      r.warnings.push_back("ceres::Covariance failed: no standard errors");
+      r.warnings.push_back("no standard errors: the covariance of the estimate could not be computed (the "
+                           "Jacobian at the estimate is not usable; see the rank warnings below)");
     }
   }
   // Free parameters in the covariance: the Ceres-optimised ones; a profiled parameter gets its
@@ -657,24 +678,9 @@ FitResult run_fit(const FitJob& job, const RunOptions& options) {
   // Rank of the (column-scaled) Jacobian: null-space directions name the combinations the data
   // cannot separate.
   if (!b.tangent.empty()) {
-    Eigen::MatrixXd j = jacobian_of(b);
-    const Eigen::VectorXd norms = j.colwise().norm();
-    for (Eigen::Index c = 0; c < j.cols(); ++c)
-      if (norms[c] > 0.0) j.col(c) /= norms[c];
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(j, Eigen::ComputeThinV);
-    const Eigen::VectorXd sv = svd.singularValues();
-    for (Eigen::Index k = 0; k < sv.size(); ++k) {
-      if (sv[k] > 1e-7 * sv[0]) continue;
-      std::string direction;
-      const Eigen::VectorXd v = svd.matrixV().col(k);
-      for (Eigen::Index c = 0; c < v.size(); ++c)
-        if (std::abs(v[c]) > 0.1)
-          direction += fmt::format(" {:+.2f}*{}", v[c],
-                                   job.parameters[static_cast<std::size_t>(b.tangent[static_cast<std::size_t>(c)])].info.name);
-      r.warnings.push_back(fmt::format("rank-deficient Jacobian (singular value ratio {:.1e}): the data cannot "
-                                       "separate the direction{} (column-normalised units)",
-                                       sv[k] / sv[0], direction));
-    }
+    std::vector<std::string> names;
+    for (const int i : b.tangent) names.push_back(job.parameters[static_cast<std::size_t>(i)].info.name);
+    for (const auto& d : quality::unidentifiable_directions(jacobian_of(b), names)) r.warnings.push_back(quality::describe(d));
   }
   for (std::size_t a = 0; a < r.standard_error.size(); ++a) {
     const ParameterState& p = job.parameters[static_cast<std::size_t>(free_index[a])];
@@ -822,6 +828,17 @@ std::string format_fit_summary(const FitJob& job, const FitResult& r) {
     } else {
       out += fmt::format("  {:<26} {:>14.6g} {:>12} {:>8} {:<8}\n", p.info.name, r.estimate[i], "fixed", "", p.info.unit);
     }
+  }
+  std::string missing;
+  for (std::size_t k = 0; k < r.standard_error.size(); ++k)
+    if (!r.standard_error[k]) missing += (missing.empty() ? "" : ", ") + r.free_names[k];
+  if (!missing.empty()) {
+    out += "  std. error '-' (" + missing + "): " +
+           (r.profile.empty() || missing != r.profiled_parameter
+                ? "the covariance gives none (a rank-deficient Jacobian: the data do not determine it; see the "
+                  "warnings below)"
+                : "the cost profile has no curvature at the optimum (flat: the data do not determine it)") +
+           "\n";
   }
   if (r.free_count > 1) {
     out += "\n  correlation:\n";

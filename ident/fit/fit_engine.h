@@ -66,6 +66,15 @@ struct FitJob {
 /// either way a note says which.
 void resolve_sigma(SignalSpec* spec, const std::vector<Experiment>& estimation, std::vector<std::string>* notes);
 
+/// A measured value more than this many sigma from zero cannot enter a least-squares cost: its
+/// square (1e300) summed over a record would overflow, and the solver fails with its own jargon.
+constexpr double kMaxMeasurementInSigmas = 1e150;
+
+/// Throws InputError naming the file, the sample (from 1) and its time when a value of the fitted
+/// signal `spec` (sigma resolved) in `experiments` is beyond kMaxMeasurementInSigmas sigma: a
+/// 1e308 sample is bad input, not a fit that fails.
+void require_representable_measurements(const SignalSpec& spec, const std::vector<Experiment>& experiments);
+
 FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, std::vector<Experiment> validation,
                    const ParameterSet* start = nullptr);
 

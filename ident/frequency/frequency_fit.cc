@@ -14,6 +14,7 @@
 #include "ident/data/experiment.h"
 #include "ident/fit/fit_model.h"
 #include "ident/frequency/frf_io.h"
+#include "ident/io/input_file.h"
 #include "ident/io/sha256.h"
 #include "models/linear/valve_lag.h"
 
@@ -51,6 +52,7 @@ std::string resolve(const std::string& config_path, const std::string& path) {
 /// An FRF file starts (after '#' comments and blank lines) with a frequency column.
 bool looks_like_frf_file(const std::string& path) {
   if (fs::path(path).extension() == ".mat") return false;
+  check_input_file(path, "data file", InputFileKind::data);  // not a FIFO or /dev/zero read line by line
   std::ifstream in(path);
   std::string line;
   while (std::getline(in, line)) {
@@ -102,7 +104,21 @@ class KnownValues {
   KnownValues(const fit::FitConfig& config, const std::vector<std::pair<std::string, ParameterSet>>& files)
       : config_(config), files_(files) {}
 
+  /// A "fixed" entry the stage never read is a misplaced key (docs/frequency.md): an error at it.
+  void require_all_fixed_read(const std::string& stage) const {
+    for (const auto& p : config_.parameters) {
+      if (p.free || std::find(read_.begin(), read_.end(), p.name) != read_.end()) continue;
+      std::string reads;
+      for (const auto& name : read_) reads += (reads.empty() ? "" : ", ") + name;
+      throw config_.locator.error(p.pointer, "\"" + p.name + "\" is fixed, but the " + stage +
+                                                 " stage does not read it (its known values: " +
+                                                 (reads.empty() ? std::string("none") : reads) +
+                                                 "); remove it, or fit the stage that uses it");
+    }
+  }
+
   double get(const std::string& name, const std::string& needed_by) const {
+    read_.push_back(name);
     for (const auto& p : config_.parameters)
       if (!p.free && p.name == name && p.start) return *p.start;
     for (const auto& [path, set] : files_)
@@ -117,6 +133,7 @@ class KnownValues {
  private:
   const fit::FitConfig& config_;
   const std::vector<std::pair<std::string, ParameterSet>>& files_;
+  mutable std::vector<std::string> read_;  ///< names asked for, in order
 };
 
 std::string si_unit_of(const Experiment& e, const std::string& name) {
@@ -201,7 +218,7 @@ std::string format_valve_selection(const ValveSelection& v) {
     std::string values;
     for (std::size_t i = 0; i < c.names.size(); ++i)
       values += fmt::format("{}{} = {:.6g} ({})", i == 0 ? "" : ", ", c.names[i], c.value[i],
-                            c.covariance_ok ? fmt::format("{:.3g}", c.sigma[i]) : std::string("-"));
+                            c.covariance_ok ? fmt::format("{:.3g}", c.sigma[i]) : std::string("1 sigma: rank-deficient"));
     out += fmt::format("{} {:<22} {:>3} {:>12.5g} {:>12.5g}  {}\n", m == v.chosen ? " *" : "  ",
                        valve_model_name(c.model), c.names.size(), c.cost, c.criterion, values);
   }
@@ -317,7 +334,11 @@ FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
   const fit::ExperimentSpec& spec = config.experiments.front();
   s.experiment_path = spec.path;
   if (!fs::exists(spec.path)) throw loc.error(spec.pointer, "data file " + spec.path + " does not exist");
-  s.experiment_is_frf = looks_like_frf_file(spec.path);
+  try {
+    s.experiment_is_frf = looks_like_frf_file(spec.path);
+  } catch (const InputError& e) {
+    fit::rethrow_naming_key(e, loc, spec.pointer, "the data file");
+  }
   if (s.experiment_is_frf) {
     for (const char* key : {"reference", "segment", "overlap", "window", "periodic", "skip_periods"})
       if (r.has(key))
@@ -326,7 +347,7 @@ FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
     s.measured = read_frf_csv(spec.path);
     s.sha256 = sha256_of_file(spec.path);
   } else {
-    s.time_data = load_experiment(spec.path, spec.options);
+    s.time_data = fit::load_configured_experiment(spec, loc);
     const Experiment& e = s.time_data;
     require_signal(e, s.input, loc, r.pointer("input"));
     require_signal(e, s.output, loc, r.pointer("output"));
@@ -408,6 +429,7 @@ FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
     if (!(s.valve.natural_frequency > 0.0 && s.valve.damping_ratio > 0.0 && s.valve.delay >= 0.0))
       throw loc.error("/fixed", "known valve values need natural frequency > 0, damping > 0, delay >= 0");
   }
+  known.require_all_fixed_read(who);
   return s;
 }
 
@@ -619,6 +641,15 @@ std::string format_frequency_fit_summary(const FrequencyFitSetup& s, const Frequ
     out += fmt::format("  {:<26} {:>14.6g} {:>14.6g} {:>12} {}{}\n", p.name, p.linear, p.refined,
                        p.sigma > 0.0 ? fmt::format("{:.3g}", p.sigma) : std::string("-"), p.unit,
                        p.free ? "" : "  (derived)");
+  }
+  std::string no_sigma;
+  for (const auto& p : o.parameters)
+    if (p.free && !(p.sigma > 0.0)) no_sigma += (no_sigma.empty() ? "" : ", ") + p.name;
+  if (!no_sigma.empty()) {
+    out += "  1 sigma '-' (" + no_sigma +
+           "): the covariance of the refinement could not be computed: the Jacobian is rank deficient at the "
+           "estimate, so the fitted lines do not determine these parameters separately (widen the band, or fix "
+           "one of them)\n";
   }
   bool any_known = false;
   for (const auto& p : o.parameters)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "ident/core/input_error.h"
+#include "ident/io/input_file.h"
 #include "ident/io/output_file.h"
 
 namespace hydroid::frequency {
@@ -74,11 +75,7 @@ void write_frf_csv(const std::string& path, const Frf& frf, const std::string& c
 }
 
 Frf read_frf_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(SourceLocation{path, 0, 0}, "cannot open the FRF file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_frf_csv(text.str(), path);
+  return parse_frf_csv(read_input_file(path, "FRF file", InputFileKind::data), path);
 }
 
 Frf parse_frf_csv(const std::string& text, const std::string& name) {

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "ident/frequency/fit_lines.h"
+#include "ident/quality/null_space.h"
 #include "models/linear/actuator_appendix.h"
 #include "models/linear/valve_lag.h"
 
@@ -25,7 +26,8 @@ struct Polynomial {
 };
 
 // Each shape: its parameter count N, names, response on a parameter array, start values from the
-// scan's polynomial (false if that polynomial has no physical counterpart) and lower bounds.
+// scan's polynomial (false if that polynomial has no physical counterpart) and bounds (the delay's
+// upper one is max_delay: the refinement stays inside the range the scan searched).
 struct SecondOrderDelay {
   static constexpr int N = 3;
   static constexpr bool has_delay = true, quadratic = true;
@@ -42,10 +44,11 @@ struct SecondOrderDelay {
     p[2] = c.delay;
     return true;
   }
-  static void bound(ceres::Problem& problem, double* p) {
+  static void bound(ceres::Problem& problem, double* p, double max_delay) {
     problem.SetParameterLowerBound(p, 0, 1e-3 * p[0]);
     problem.SetParameterLowerBound(p, 1, 1e-4);
     problem.SetParameterLowerBound(p, 2, 0.0);
+    problem.SetParameterUpperBound(p, 2, max_delay);
   }
 };
 
@@ -63,9 +66,10 @@ struct FirstOrderDelay {
     p[1] = c.delay;
     return true;
   }
-  static void bound(ceres::Problem& problem, double* p) {
+  static void bound(ceres::Problem& problem, double* p, double max_delay) {
     problem.SetParameterLowerBound(p, 0, 1e-3 * p[0]);
     problem.SetParameterLowerBound(p, 1, 0.0);
+    problem.SetParameterUpperBound(p, 1, max_delay);
   }
 };
 
@@ -108,10 +112,13 @@ struct RealPolePair {
     if (WithDelay) p[2] = c.delay;
     return true;
   }
-  static void bound(ceres::Problem& problem, double* p) {
+  static void bound(ceres::Problem& problem, double* p, double max_delay) {
     problem.SetParameterLowerBound(p, 0, 1e-3 * p[0]);
     problem.SetParameterLowerBound(p, 1, 1e-3 * p[1]);
-    if (WithDelay) problem.SetParameterLowerBound(p, 2, 0.0);
+    if (WithDelay) {
+      problem.SetParameterLowerBound(p, 2, 0.0);
+      problem.SetParameterUpperBound(p, 2, max_delay);
+    }
   }
 };
 
@@ -222,7 +229,7 @@ ValveModelFit fit_shape(const std::vector<Line>& lines, ValveModel model, bool f
                   : new ceres::AutoDiffCostFunction<LagResidual<Shape>, 2, Shape::N>(functor);
     problem.AddResidualBlock(cost, nullptr, p.data());
   }
-  Shape::bound(problem, p.data());
+  Shape::bound(problem, p.data(), o.max_delay);  // the delay stays in the scanned [0, max_delay]
   if (free_gain) problem.SetParameterLowerBound(p.data(), Shape::N, 1e-3 * p[std::size_t(Shape::N)]);
   ceres::Solver::Summary summary;
   ceres::Solve(detail::solver_options(o), &problem, &summary);
@@ -232,6 +239,7 @@ ValveModelFit fit_shape(const std::vector<Line>& lines, ValveModel model, bool f
   }
   const std::vector<double> sd = detail::covariance_diagonal(problem, p.data(), size);
   fit.covariance_ok = !sd.empty();
+  if (!fit.covariance_ok) fit.rank_deficiency = quality::rank_deficiency(problem, {p.data()}, fit.names);
   fit.sigma = fit.covariance_ok ? sd : std::vector<double>(std::size_t(size), 0.0);
   // The pair is symmetric in p1, p2: report p1 <= p2.
   if (model == ValveModel::kRealPolePair || model == ValveModel::kRealPolePairDelay) {
@@ -381,6 +389,11 @@ ValveSelection select_valve_model(const Frf& x_over_u, const FitOptions& options
                       s.candidates[next].criterion - chosen.criterion > 10.0 ? ", > 10: very strong" : "");
 
   second_order_warnings(s.candidates.front(), s.band_top, &s.warnings);
+  for (const ValveModelFit& c : s.candidates)
+    if (c.ok && !c.covariance_ok)
+      s.warnings.push_back(std::string(valve_model_name(c.model)) + ": no 1-sigma values, the covariance is rank " +
+                           "deficient at the estimate: " +
+                           (c.rank_deficiency.empty() ? std::string("no direction found") : c.rank_deficiency));
   if (s.chosen != 0) {
     for (std::size_t i = 0; i < chosen.names.size(); ++i)
       if (loose(chosen, i))

@@ -64,6 +64,9 @@ struct ValveModelFit {
   std::vector<double> value;  ///< Ceres refinement
   std::vector<double> sigma;  ///< 1σ of `value` (ceres::Covariance); all 0 if rank deficient
   bool covariance_ok = false;
+  /// Why there is no covariance: the near-null directions of the Jacobian at the estimate
+  /// (quality::describe), "" when covariance_ok.
+  std::string rank_deficiency;
   double start_cost = 0.0, cost = 0.0;  ///< 0.5 sum |r_k|^2
   ResponseError start_error, error;
   std::size_t lines = 0;

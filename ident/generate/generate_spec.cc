@@ -15,6 +15,7 @@
 #include "ident/data/csv_writer.h"
 #include "ident/data/units.h"
 #include "ident/generate/random.h"
+#include "ident/io/input_file.h"
 #include "ident/io/output_file.h"
 #include "ident/io/sha256.h"
 #include "ident/simulation/simulate_experiment.h"
@@ -25,7 +26,11 @@ namespace {
 
 using ojson = nlohmann::ordered_json;
 
-constexpr std::size_t kMaxFineSamples = 50000000;  // 50 M fine points x outputs: beyond this a spec is a mistake
+std::string g(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", x);
+  return buffer;
+}
 
 std::string preview(const ojson& j) {
   std::string text = j.dump();
@@ -167,7 +172,13 @@ SignalSpec parse_signal(const SpecReader& r, const ojson& j, const std::string& 
       s.amplitude = r.number(j, pointer, "amplitude", label);
       s.f_min = r.number(j, pointer, "f_min", label);
       s.f_max = r.number(j, pointer, "f_max", label);
-      s.period = r.number(j, pointer, "period", label, 0.0);
+      // Absent: the experiment's duration. Given, it must be a period (0 would mean no harmonic).
+      if (j.contains("period")) {
+        s.period = r.number(j, pointer, "period", label);
+        if (!(s.period > 0.0))
+          r.fail(json_pointer(pointer, "period"),
+                 label + ": period must be > 0 s, found " + g(s.period) + " (leave it out for the experiment's duration)");
+      }
       break;
     case SignalType::sum: {
       allow({"terms"});
@@ -201,24 +212,16 @@ SensorSpec parse_sensor(const SpecReader& r, const ojson& j, const std::string& 
   s.noise = r.number(j, pointer, "noise", what, 0.0);
   s.offset = r.number(j, pointer, "offset", what, 0.0);
   s.quantisation = r.number(j, pointer, "quantisation", what, 0.0);
-  s.sample_rate = r.number(j, pointer, "sample_rate", what, 0.0);
+  // Absent: the dataset's rate. Given, it must be a rate.
+  if (j.contains("sample_rate")) {
+    s.sample_rate = r.number(j, pointer, "sample_rate", what);
+    if (!(s.sample_rate > 0.0))
+      r.fail(json_pointer(pointer, "sample_rate"), what + ": sample_rate must be > 0 Hz, found " + g(s.sample_rate) +
+                                                       " (leave it out for the dataset's rate)");
+  }
   const std::string problem = s.Validate();
   if (!problem.empty()) r.fail(pointer, what + ": " + problem);
   return s;
-}
-
-std::string read_text(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, "cannot read " + what + ": " + std::string(std::strerror(errno)));
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  return contents.str();
-}
-
-std::string g(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", x);
-  return buffer;
 }
 
 }  // namespace
@@ -381,20 +384,40 @@ GenerateSpec parse_generate_spec(const std::string& text, const std::string& pat
     spec.step = r.number(s, "/simulation", "step", "simulation", 0.0);
     if (!(spec.step >= 0.0)) r.fail("/simulation/step", "simulation: step must be >= 0 s (0 = automatic)");
   }
-  const double samples = std::floor(spec.duration * spec.sample_rate + 1e-9) + 1.0;
-  if (samples * static_cast<double>(spec.oversampling) > static_cast<double>(kMaxFineSamples)) {
-    r.fail("/duration", "generate spec: duration x sample_rate x oversampling = " +
-                            g(samples * static_cast<double>(spec.oversampling)) + " simulation points (limit " +
-                            g(static_cast<double>(kMaxFineSamples)) + ")");
-  }
+  spec.duration_location = r.at("/duration");
+  spec.step_location = j.contains("simulation") && j.at("simulation").contains("step") ? r.at("/simulation/step")
+                                                                                      : spec.duration_location;
   return spec;
 }
 
 GenerateSpec read_generate_spec(const std::string& path) {
-  return parse_generate_spec(read_text(path, "generate spec"), path);
+  return parse_generate_spec(read_input_file(path, "generate spec", InputFileKind::json), path);
+}
+
+double estimated_generate_points(const GenerateSpec& spec) {
+  const double fine_rate = spec.sample_rate * static_cast<double>(spec.oversampling);
+  const double fine_points = std::floor(spec.duration * spec.sample_rate + 1e-9) * static_cast<double>(spec.oversampling) + 1.0;
+  if (spec.integrator == Integrator::rk4 && spec.step > 0.0 && spec.step < 1.0 / fine_rate) {
+    // Each fine interval is split into ceil(interval / step) RK4 steps.
+    return (fine_points - 1.0) * std::ceil(1.0 / (fine_rate * spec.step) - 1e-9) + 1.0;
+  }
+  return fine_points;
 }
 
 GeneratedDataset generate_dataset(const GenerateSpec& spec) {
+  const double points = estimated_generate_points(spec);
+  if (!(points <= spec.max_points)) {
+    const bool by_step = spec.integrator == Integrator::rk4 && spec.step > 0.0 &&
+                         spec.step < 1.0 / (spec.sample_rate * static_cast<double>(spec.oversampling));
+    throw InputError(by_step ? spec.step_location : spec.duration_location,
+                     "generate spec: " +
+                         std::string(by_step ? "duration / step = " + g(spec.duration) + " s / " + g(spec.step) + " s"
+                                             : "duration x sample_rate x oversampling = " + g(spec.duration) +
+                                                   " s x " + g(spec.sample_rate) + " Hz x " +
+                                                   std::to_string(spec.oversampling)) +
+                         " needs " + g(points) + " integration points, more than the limit of " + g(spec.max_points) +
+                         "; check the spec, or raise the limit with --max-points");
+  }
   const SystemEntry& entry = require_system(spec.system, spec.system_location);
   const SystemDeclaration& d = entry.declaration();
 
@@ -549,6 +572,29 @@ GeneratedDataset generate_dataset(const GenerateSpec& spec) {
     const SensorSpec sensor = sensor_for(name);
     s.values = apply_sensor(sensor, fine_time, fine, m, stream_seed(spec.seed, "sensor:" + name));
     s.noise_std = sensor.effective_noise();
+    // Nothing non-finite is written: name the key that made it (sensor, else input, else the model).
+    const auto bad = std::find_if(s.values.begin(), s.values.end(), [](double v) { return !std::isfinite(v); });
+    if (bad != s.values.end()) {
+      const auto k = static_cast<std::size_t>(bad - s.values.begin());
+      const std::string where = "sample " + std::to_string(k + 1) + " (t = " + g(sample_time[k]) + " s) of '" + name +
+                                "' would be " + g(*bad);
+      const bool true_finite = std::all_of(fine.begin(), fine.end(), [](double v) { return std::isfinite(v); });
+      if (true_finite && spec.sensor_locations.count(name) != 0) {
+        throw InputError(spec.sensor_locations.at(name),
+                         "generate spec: sensor '" + name + "' (noise " + g(sensor.noise) + ", offset " +
+                             g(sensor.offset) + ", quantisation " + g(sensor.quantisation) + "): " + where +
+                             "; expected a sensor whose readings stay within the range of a double");
+      }
+      if (spec.input_locations.count(name) != 0) {
+        throw InputError(spec.input_locations.at(name),
+                         "generate spec: input '" + name + "': " + where + "; expected finite signal values");
+      }
+      throw RunFailure("generate " + spec.path + ": " + where + " (the simulated output is not finite)");
+    }
+    if (!std::isfinite(s.noise_std)) {
+      throw InputError(spec.sensor_locations.at(name), "generate spec: sensor '" + name +
+                                                           "': effective noise is not finite");
+    }
     e.signals.push_back(std::move(s));
   };
   for (const auto& name : mode.inputs) {
@@ -613,17 +659,30 @@ GeneratedDataset generate_dataset(const GenerateSpec& spec) {
   return out;
 }
 
-void write_generated_dataset(const GeneratedDataset& dataset, const std::string& directory, bool force) {
+namespace {
+struct GeneratedPaths {
+  std::string csv, sidecar, truth;
+};
+GeneratedPaths generated_paths(const std::string& name, const std::string& directory) {
   const std::filesystem::path dir(directory);
   if (!std::filesystem::is_directory(dir)) {
     throw InputError({directory, 0, 0}, "output directory does not exist (create it first)");
   }
-  const std::string csv = (dir / (dataset.name + ".csv")).string();
-  const std::string sidecar = (dir / (dataset.name + ".json")).string();
-  const std::string truth = (dir / (dataset.name + ".truth.json")).string();
-  check_may_write(csv, force);
-  check_may_write(sidecar, force);
-  check_may_write(truth, force);
+  return {(dir / (name + ".csv")).string(), (dir / (name + ".json")).string(),
+          (dir / (name + ".truth.json")).string()};
+}
+}  // namespace
+
+void check_generated_dataset_outputs(const std::string& name, const std::string& directory, bool force) {
+  const GeneratedPaths paths = generated_paths(name, directory);
+  check_may_write(paths.csv, force);
+  check_may_write(paths.sidecar, force);
+  check_may_write(paths.truth, force);
+}
+
+void write_generated_dataset(const GeneratedDataset& dataset, const std::string& directory, bool force) {
+  check_generated_dataset_outputs(dataset.name, directory, force);
+  const auto [csv, sidecar, truth] = generated_paths(dataset.name, directory);
   write_file_atomically(sidecar, dataset.sidecar_text, force);
   write_file_atomically(truth, dataset.truth_text, force);
   write_file_atomically(csv, dataset.csv_text, force);

@@ -21,11 +21,18 @@
 //                                          optional, per input: held over each sample period as a
 //                                          digital controller writes it, or linear; default
 //                                          models/system/input_hold.h (u, theta_ref held)
-//    "sensors": {"y": {"noise": 1e-5, "offset": 0, "quantisation": 1e-6, "sample_rate": 0}},
-//                                          optional, per written channel (output or input), sensor.h
+//    "sensors": {"y": {"noise": 1e-5, "offset": 0, "quantisation": 1e-6, "sample_rate": 500}},
+//                                          optional, per written channel (output or input), sensor.h;
+//                                          "sample_rate" > 0 when given (absent: the dataset's)
 //    "outputs": ["y", "pA", "pB"],         optional: outputs to write (default: all)
 //    "simulation": {"integrator": "rosenbrock", "tolerance": 1e-8, "oversampling": 10, "step": 0}}
 //                                          optional: defaults shown ("step": rk4 only, 0 = automatic)
+//
+// Work: before anything is simulated, generate_dataset counts the integration points (the fine grid,
+// or duration / step for RK4 with a smaller "step") and refuses more than `max_points` (default
+// kDefaultMaxGeneratePoints; `hydroid generate --max-points N` raises it), so a typo such as
+// "step": 1e-12 is an error naming the count, not a run that never ends. Every written value is
+// finite: a sensor or input that overflows (noise 1e308) is an error at its key.
 //
 // Not an inverse crime: the inputs are evaluated and the system is integrated on a grid
 // `oversampling` times finer than the samples, with the adaptive Rosenbrock reference (tolerance on
@@ -53,6 +60,10 @@
 #include "ident/simulation/system_registry.h"
 
 namespace hydroid {
+
+/// Integration points generate_dataset does without being asked (--max-points): 5e7 is about a
+/// minute of RK4 on the boom and 200 MB of trajectory; bundled specs need at most 1e6.
+constexpr double kDefaultMaxGeneratePoints = 5e7;
 
 struct GenerateSpec {
   std::string path;                ///< the spec file as given ("" if parsed from text without a file)
@@ -83,6 +94,10 @@ struct GenerateSpec {
   double tolerance = 1e-8;
   std::size_t oversampling = 10;
   double step = 0.0;
+  SourceLocation duration_location;  ///< of "duration"
+  SourceLocation step_location;      ///< of "simulation"/"step" ("duration" when absent)
+  /// Not from the spec: the most integration points generate_dataset accepts (--max-points).
+  double max_points = kDefaultMaxGeneratePoints;
   nlohmann::ordered_json json;     ///< the spec as read, for the truth file
   SourceLocation root;             ///< the spec file (line 0) for file-level messages
 
@@ -107,12 +122,22 @@ struct GeneratedDataset {
   SimulationReport report;
 };
 
+/// Integration points the spec needs: the fine grid (duration x sample_rate x oversampling), or
+/// duration / step for RK4 with a "step" below the fine grid's interval.
+double estimated_generate_points(const GenerateSpec& spec);
+
 /// Builds the system, simulates, applies the sensors. InputError for spec/system mismatches (at the
-/// spec location); RunFailure if the simulation fails (diverges), naming time and state.
+/// spec location), for more than spec.max_points integration points (before any work) and for a
+/// non-finite written value (at the sensor or input that made it); RunFailure if the simulation
+/// fails (diverges), naming time and state.
 GeneratedDataset generate_dataset(const GenerateSpec& spec);
 
 /// Writes DIR/NAME.csv, DIR/NAME.json, DIR/NAME.truth.json atomically; refuses to replace any of
 /// them unless `force` (checked for all three before the first is written).
 void write_generated_dataset(const GeneratedDataset& dataset, const std::string& directory, bool force);
+
+/// The checks write_generated_dataset makes before writing (folder exists, each file may be written:
+/// check_may_write), for a command to make before the simulation starts.
+void check_generated_dataset_outputs(const std::string& name, const std::string& directory, bool force);
 
 }  // namespace hydroid

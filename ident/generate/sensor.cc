@@ -11,12 +11,12 @@ std::string SensorSpec::Validate() const {
   if (!(noise >= 0.0) || !std::isfinite(noise)) return "noise must be a standard deviation >= 0 (SI)";
   if (!std::isfinite(offset)) return "offset must be finite";
   if (!(quantisation >= 0.0) || !std::isfinite(quantisation)) return "quantisation must be a step >= 0 (SI)";
-  if (!(sample_rate >= 0.0) || !std::isfinite(sample_rate)) return "sample_rate must be >= 0 Hz (0 = the dataset's)";
+  if (!(sample_rate >= 0.0) || !std::isfinite(sample_rate)) return "sample_rate must be >= 0 Hz (0 = the dataset's; a spec gives > 0 or leaves it out)";
   return "";
 }
 
 double SensorSpec::effective_noise() const {
-  return std::sqrt(noise * noise + quantisation * quantisation / 12.0);
+  return std::hypot(noise, quantisation / std::sqrt(12.0));  // hypot: no overflow of noise^2
 }
 
 std::vector<double> apply_sensor(const SensorSpec& sensor, const std::vector<double>& fine_time,

@@ -21,7 +21,7 @@ struct SensorSpec {
   double noise = 0.0;         ///< white noise standard deviation, SI, >= 0
   double offset = 0.0;        ///< constant bias, SI
   double quantisation = 0.0;  ///< step, SI, >= 0; 0 = none
-  double sample_rate = 0.0;   ///< [Hz] > 0, or 0 = the dataset's rate
+  double sample_rate = 0.0;   ///< [Hz] > 0, or 0 = the dataset's rate (a spec leaves the key out)
 
   std::string Validate() const;
   /// sqrt(noise^2 + quantisation^2 / 12).

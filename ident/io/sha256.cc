@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ident/core/input_error.h"
+#include "ident/io/input_file.h"
 
 namespace hydroid {
 
@@ -23,11 +24,7 @@ std::string sha256_hex(const std::string& bytes) {
 }
 
 std::string sha256_of_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, "cannot open file for reading");
-  std::ostringstream content;
-  content << in.rdbuf();
-  return sha256_hex(content.str());
+  return sha256_hex(read_input_file(path, "data file", InputFileKind::data));
 }
 
 }  // namespace hydroid

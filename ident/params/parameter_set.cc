@@ -9,11 +9,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ident/io/input_file.h"
 #include "ident/io/output_file.h"
 #include "ident/core/json_document.h"
 #include "ident/core/nearest_name.h"
 #include "ident/core/utc_time.h"
 #include "ident/params/unit_string.h"
+#include "ident/simulation/parameter_file_check.h"
 
 #ifndef HYDROID_VERSION
 #define HYDROID_VERSION "unknown"
@@ -408,12 +410,9 @@ ParameterSet parameter_set_from_text(const std::string& text, const std::string&
 }
 
 ParameterSet read_parameter_set(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, "cannot read parameter file: " + std::string(std::strerror(errno)));
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad()) throw InputError({path, 0, 0}, "cannot read parameter file");
-  return parameter_set_from_text(contents.str(), path);
+  ParameterSet set = parameter_set_from_text(read_input_file(path, "parameter file", InputFileKind::json), path);
+  check_parameter_set(set);
+  return set;
 }
 
 std::string parameter_set_text(const ParameterSet& set) {

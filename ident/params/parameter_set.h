@@ -99,7 +99,9 @@ ParameterSet parameter_set_from_json(const nlohmann::json& j, const std::string&
 /// (parse errors and every check on a parsed value), plus duplicate keys nlohmann would accept.
 ParameterSet parameter_set_from_text(const std::string& text, const std::string& source_path);
 
-/// Reads `path` (InputError naming it when it cannot be read or is not a valid parameter file).
+/// Reads `path` (InputError naming it when it cannot be read or is not a valid parameter file) and
+/// checks its contents (check_parameter_set, ident/simulation/parameter_file_check.h: SI units only;
+/// a registered system's names, units, domains, effects and structure).
 ParameterSet read_parameter_set(const std::string& path);
 
 /// Writes `set` as JSON (2-space indent, doubles in shortest round-trip form) through

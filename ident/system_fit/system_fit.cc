@@ -220,8 +220,9 @@ SystemFitSetup setup_from_config(const fit::FitConfig& config) {
   s.config_path = config.path;
   s.locator = config.locator;
   s.configuration = fit::to_json(config);
-  auto load = [](const fit::ExperimentSpec& spec) {
-    Experiment e = load_experiment(spec.path, spec.options);
+  auto load = [&config](const fit::ExperimentSpec& spec) {
+    Experiment e = fit::load_configured_experiment(spec, config.locator);
+    e.require_no_time_gaps("a whole-system fit (simulation error)");
     e.conditions = spec.conditions;
     return e;
   };

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "ident/core/nearest_name.h"
+#include "ident/quality/null_space.h"
 #include "ident/simulation/step_choice.h"
 #include "ident/system_fit/shooting.h"
 #include "ident/system_fit/system_fit.h"
@@ -412,6 +413,10 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
                                                        "' (" + d.output_names() + ")");
   }
   for (const auto& s : job.signals) {
+    fit::require_representable_measurements(s, setup.estimation);
+    fit::require_representable_measurements(s, setup.validation);
+  }
+  for (const auto& s : job.signals) {
     if (!d.find_output(s.name)) {
       std::vector<std::string> names;
       for (const auto& o : d.outputs) names.push_back(o.name);
@@ -785,7 +790,12 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   bool covariance_ok = detail::block_covariance(&problem, z.data(), static_cast<int>(nf), multiple && sparse, &cov_z);
   if (!covariance_ok && multiple && unknowns <= 3000)
     covariance_ok = detail::block_covariance(&problem, z.data(), static_cast<int>(nf), false, &cov_z);
-  if (!covariance_ok) r.warnings.push_back("ceres::Covariance failed (rank-deficient Jacobian?): no standard errors");
+  if (!covariance_ok) {
+    const std::string why = quality::rank_deficiency(problem, {z.data()}, r.free_names);
+    r.warnings.push_back("no standard errors: the covariance is rank deficient at the estimate" +
+                         (why.empty() ? std::string(" (no single direction stands out; parameters nearly collinear)")
+                                      : ": " + why));
+  }
   r.covariance = Eigen::MatrixXd::Zero(nf, nf);
   r.standard_error.assign(free.size(), std::nullopt);
   if (covariance_ok) {

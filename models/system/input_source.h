@@ -146,9 +146,9 @@ inline std::string InputTable::Finalize() {
   if (values.size() != names.size()) return "input table: " + std::to_string(values.size()) +
                                             " columns for " + std::to_string(names.size()) + " names";
   for (std::size_t k = 0; k < time.size(); ++k) {
-    if (!std::isfinite(time[k])) return "input table: time sample " + std::to_string(k) + " is not finite";
+    if (!std::isfinite(time[k])) return "input table: time sample " + std::to_string(k + 1) + " (from 1) is not finite";
     if (k > 0 && !(time[k] > time[k - 1]))
-      return "input table: time not strictly increasing at sample " + std::to_string(k);
+      return "input table: time not strictly increasing at sample " + std::to_string(k + 1) + " (from 1)";
   }
   if (holds.size() > values.size()) return "input table: " + std::to_string(holds.size()) +
                                            " holds for " + std::to_string(values.size()) + " columns";
@@ -160,7 +160,7 @@ inline std::string InputTable::Finalize() {
     }
     for (std::size_t k = 0; k < column.size(); ++k) {
       if (!std::isfinite(column[k]))
-        return "input table: column '" + names[i] + "' sample " + std::to_string(k) + " is not finite";
+        return "input table: column '" + names[i] + "' sample " + std::to_string(k + 1) + " (from 1) is not finite";
     }
   }
   uniform_ = false;

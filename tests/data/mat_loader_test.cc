@@ -105,6 +105,33 @@ TEST(MatLoader, Version5StructLikeTheReportsValveData) {
   expect_valve_struct_loads(path);
 }
 
+TEST(MatLoader, AStructWithoutNumericVectorsSaysWhatItHoldsAndHowToSaveIt) {
+  // data1 = struct('signals', struct('x', [1 2 3]), 'name', 'run1'): a nested struct and a string,
+  // a layout hydroid does not read.
+  const std::string path = (temp_dir() / "nested_v5.mat").string();
+  std::filesystem::remove(path);
+  mat_t* file = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
+  ASSERT_NE(file, nullptr);
+  size_t one[2] = {1, 1};
+  const char* outer_names[] = {"signals", "name"};
+  const char* inner_names[] = {"x"};
+  matvar_t* outer = Mat_VarCreateStruct("data1", 2, one, outer_names, 2);
+  matvar_t* inner = Mat_VarCreateStruct("signals", 2, one, inner_names, 1);
+  Mat_VarSetStructFieldByName(inner, "x", 0, vector_var({"x", {1.0, 2.0, 3.0}}));
+  Mat_VarSetStructFieldByName(outer, "signals", 0, inner);
+  char text[] = "run1";
+  size_t text_dims[2] = {1, 4};
+  Mat_VarSetStructFieldByName(outer, "name", 0, Mat_VarCreate("name", MAT_C_CHAR, MAT_T_UINT8, 2, text_dims, text, 0));
+  ASSERT_EQ(Mat_VarWrite(file, outer, MAT_COMPRESSION_NONE), 0);
+  Mat_VarFree(outer);
+  Mat_Close(file);
+  const std::string message = message_of(path);
+  EXPECT_THAT(message, HasSubstr("nested_v5.mat: no numeric vectors found in struct 'data1'; found: data1.signals "
+                                 "(struct 1x1), data1.name (char 1x4). This layout is not supported: hydroid reads a "
+                                 "1x1 struct whose fields are real numeric vectors"));
+  EXPECT_THAT(message, HasSubstr("save('flat.mat', '-struct', 's', '-v7')"));
+}
+
 TEST(MatLoader, Version73ViaHdf5) {
   const std::string path = (temp_dir() / "valve_v73.mat").string();
   if (!write_mat(path, MAT_FT_MAT73, {{"data1", valve_fields(101)}})) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <string>
 
@@ -234,6 +235,37 @@ TEST(FrfFit, AnalyserStyleFrfFromCsvWithCoherenceOnly) {
   EXPECT_NEAR(fit.refined.natural_frequency / truth.valve.natural_frequency, 1.0, 0.005);
   EXPECT_NEAR(fit.refined.damping_ratio / truth.valve.damping_ratio, 1.0, 0.005);
   EXPECT_NEAR(fit.refined.delay / truth.valve.delay, 1.0, 0.005);
+}
+
+TEST(FrfFit, MaxDelayBoundsTheRefinementNotOnlyTheScan) {
+  // An exact spool response with a 3 ms delay, eq. (17) written out here: V = e^{-jwD} / (1 - r^2 +
+  // j 2 zeta r), r = w / wnv, on 1 Hz lines 1-100 Hz (phase of the delay at most 1.9 rad).
+  constexpr double kPi = 3.14159265358979323846;
+  const double natural_frequency = 2.0 * kPi * 60.0, damping = 0.7, delay = 0.003;
+  Frf exact;
+  for (int hz = 1; hz <= 100; ++hz) {
+    const double w = 2.0 * kPi * hz, r = w / natural_frequency;
+    exact.frequency.push_back(hz);
+    exact.response.push_back(std::polar(1.0, -w * delay) / std::complex<double>(1.0 - r * r, 2.0 * damping * r));
+    exact.coherence.push_back(0.999);
+  }
+  FitOptions o;
+  o.minimum_frequency = 1.0;
+  o.maximum_frequency = 100.0;
+  o.max_delay = 0.02;
+  const auto free = frequency::fit_valve(exact, o);
+  ASSERT_TRUE(free.ok) << free.reason;
+  // Noise-free data: what is left is the solver's convergence (parameter tolerance 1e-12).
+  EXPECT_NEAR(free.refined.delay, delay, 1e-6 * delay);
+  EXPECT_NEAR(free.refined.natural_frequency, natural_frequency, 1e-6 * natural_frequency);
+
+  // A bound below the truth: the scan searches [0, 2 ms] and the refinement must stay there too.
+  o.max_delay = 0.002;
+  const auto bounded = frequency::fit_valve(exact, o);
+  ASSERT_TRUE(bounded.ok) << bounded.reason;
+  EXPECT_LE(bounded.scan.delay, o.max_delay);
+  EXPECT_LE(bounded.refined.delay, o.max_delay);
+  EXPECT_NEAR(bounded.refined.delay, o.max_delay, 1e-9);  // pressed against the bound the data push it to
 }
 
 TEST(FrfFit, NumericalProblemsAreStatuses) {

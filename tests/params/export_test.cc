@@ -498,7 +498,7 @@ TEST(ExportCommand, BadParameterFileExits2NamingFileLineColumn) {
 
   const CommandRun missing = run_hydroid("export '" + dir.file("absent.json") + "' --format json", dir);
   EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_THAT(missing.err, HasSubstr("absent.json: cannot read parameter file"));
+  EXPECT_THAT(missing.err, HasSubstr("absent.json: cannot open parameter file: No such file or directory"));
 }
 
 TEST(ExportCommand, UnknownFormatIsAUsageError) {

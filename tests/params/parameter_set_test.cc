@@ -471,7 +471,7 @@ TEST(ParameterSetFile, ReadingNamesTheFileFromDisk) {
     read_parameter_set(dir.file("absent.json"));
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr(dir.file("absent.json") + ": cannot read parameter file"));
+    EXPECT_THAT(e.what(), HasSubstr(dir.file("absent.json") + ": cannot open parameter file: No such file or directory"));
   }
 }
 

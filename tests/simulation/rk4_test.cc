@@ -109,7 +109,7 @@ TEST(InputSource, InterpolatesLinearlyHoldsOutsideAndDifferentiatesInTime) {
   EXPECT_NEAR(u.v[0], -20.0, 1e-12);
 
   InputTable bad{{"u"}, {0.0, 0.1, 0.1}, {{0.0, 1.0, 2.0}}};
-  EXPECT_THAT(bad.Finalize(), HasSubstr("not strictly increasing at sample 2"));
+  EXPECT_THAT(bad.Finalize(), HasSubstr("not strictly increasing at sample 3 (from 1)"));
   InputTable short_column{{"u"}, {0.0, 0.1, 0.2}, {{0.0, 1.0}}};
   EXPECT_THAT(short_column.Finalize(), HasSubstr("column 'u' has 2 values for 3 time samples"));
 

@@ -14,9 +14,11 @@ struct CommandRun {
   std::string output;  ///< stdout + stderr
 };
 
-/// `hydroid ARGS` (ARGS as typed on a shell command line).
-inline CommandRun run_hydroid(const std::string& args) {
-  const std::string command = std::string(HYDROID_BINARY) + " " + args + " 2>&1";
+/// `hydroid ARGS` (ARGS as typed on a shell command line), with `environment` ("NAME=value ...")
+/// set for that run only.
+inline CommandRun run_hydroid(const std::string& args, const std::string& environment = "") {
+  const std::string command =
+      (environment.empty() ? "" : environment + " ") + std::string(HYDROID_BINARY) + " " + args + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   CommandRun run;
   if (pipe == nullptr) return run;
