@@ -96,6 +96,14 @@ ParameterSet example_set() {
   return set;
 }
 
+// example_set under a model name that is no registered system: the command reads files through
+// check_parameter_set, which holds a boom file to the boom's table (tests/apps/bad_input_test.cc).
+ParameterSet sketch_set() {
+  ParameterSet set = example_set();
+  set.model = "boom_sketch";
+  return set;
+}
+
 // A set whose names need sanitising in both languages.
 ParameterSet awkward_set() {
   ParameterSet set;
@@ -443,7 +451,7 @@ CommandRun run_hydroid(const std::string& arguments, const TempDir& dir) {
 TEST(ExportCommand, WritesEachFormatToStdoutOrFile) {
   TempDir dir;
   const std::string params = dir.file("boom.json");
-  write_parameter_set(example_set(), params, false);
+  write_parameter_set(sketch_set(), params, false);
   const ParameterSet read_back = read_parameter_set(params);
 
   const CommandRun matlab = run_hydroid("export '" + params + "' --format matlab", dir);
@@ -464,7 +472,7 @@ TEST(ExportCommand, WritesEachFormatToStdoutOrFile) {
 TEST(ExportCommand, ExistingOutputNeedsForce) {
   TempDir dir;
   const std::string params = dir.file("boom.json");
-  write_parameter_set(example_set(), params, false);
+  write_parameter_set(sketch_set(), params, false);
   const std::string out = dir.file("boom.m");
   write_text(out, "% my own edits\n");
 

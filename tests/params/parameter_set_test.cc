@@ -56,9 +56,11 @@ void write_text(const std::string& path, const std::string& text) {
   out << text;
 }
 
+// The file format with boom-like and invented names (payload_mass): the model is not a registered
+// system, because read_parameter_set checks a system's file against its table (check_parameter_set).
 ParameterSet example_set() {
   ParameterSet set;
-  set.model = "boom";
+  set.model = "boom_sketch";
   set.hydroid_version = "0.1.0";
   set.created = "2026-12-12T21:00:00Z";
   set.effects = {{"coulomb_friction", true}, {"transport_delay", false}};
@@ -202,7 +204,7 @@ TEST(ParameterSetFile, RefusesToOverwriteWithoutForce) {
   }
   EXPECT_EQ(read_text(path), "keep me");
   write_parameter_set(example_set(), path, true);
-  EXPECT_EQ(read_parameter_set(path).model, "boom");
+  EXPECT_EQ(read_parameter_set(path).model, "boom_sketch");
 }
 
 TEST(ParameterSetFile, NeverWritesAFileItCouldNotReadBack) {
