@@ -290,6 +290,23 @@ void resolve_sigma(SignalSpec* spec, const std::vector<Experiment>& estimation, 
   notes->push_back("no sigma for " + spec->name + " (configuration or data sidecar): using 1 (SI unit)");
 }
 
+void require_representable_measurements(const SignalSpec& spec, const std::vector<Experiment>& experiments) {
+  for (const auto& e : experiments) {
+    const Signal* channel = e.find(spec.name);
+    if (channel == nullptr) continue;
+    for (std::size_t k = 0; k < channel->values.size(); ++k) {
+      const double v = channel->values[k];
+      if (std::abs(v) <= kMaxMeasurementInSigmas * spec.sigma) continue;
+      throw InputError(SourceLocation{e.path, 0, 0},
+                       fmt::format("signal '{}' sample {} (from 1, t = {:.6g} s) is {:.6g} {}, more than {:.0e} "
+                                   "times its sigma {:.4g} {}: its squared residual would overflow the fit's cost; "
+                                   "expected a measurement within that range (a unit or scaling error in the file?)",
+                                   spec.name, k + 1, e.time[k], v, channel->si_unit, kMaxMeasurementInSigmas,
+                                   spec.sigma, channel->si_unit));
+    }
+  }
+}
+
 FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, std::vector<Experiment> validation,
                    const ParameterSet* start) {
   FitJob job;
@@ -385,6 +402,8 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
     }
     SignalSpec resolved = s;
     resolve_sigma(&resolved, job.estimation, &job.notes);
+    require_representable_measurements(resolved, job.estimation);
+    require_representable_measurements(resolved, job.validation);
     job.signals.push_back(resolved);
   }
 
@@ -451,8 +470,8 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
 
 FitJob prepare_fit(const FitConfig& config) {
   std::vector<Experiment> estimation, validation;
-  for (const auto& e : config.experiments) estimation.push_back(load_experiment(e.path, e.options));
-  for (const auto& e : config.validation) validation.push_back(load_experiment(e.path, e.options));
+  for (const auto& e : config.experiments) estimation.push_back(load_configured_experiment(e, config.locator));
+  for (const auto& e : config.validation) validation.push_back(load_configured_experiment(e, config.locator));
   const std::optional<ParameterSet> start = read_start_parameters(config);
   return prepare_fit(config, std::move(estimation), std::move(validation), start ? &*start : nullptr);
 }
@@ -612,7 +631,9 @@ FitResult run_fit(const FitJob& job, const RunOptions& options) {
                                                             static_cast<Eigen::Index>(free.size()),
                                                             static_cast<Eigen::Index>(free.size())))
                                                       : cov_free,
-                              r.residual_variance);
+                              r.residual_variance,
+                              "the covariance of the estimate could not be computed (the Jacobian at the estimate is "
+                              "not usable; see the rank warnings below)");
   for (std::size_t a = 0; a < free.size(); ++a) {
     if (free_index[a] != profiled) continue;
     // cost ~ c0 + k (p - p0)^2 near the optimum (k from the fine grid); one sigma where the cost
@@ -770,6 +791,17 @@ std::string format_fit_summary(const FitJob& job, const FitResult& r) {
     } else {
       out += fmt::format("  {:<26} {:>14.6g} {:>12} {:>8} {:<8}\n", p.info.name, r.estimate[i], "fixed", "", p.info.unit);
     }
+  }
+  std::string missing;
+  for (std::size_t k = 0; k < r.standard_error.size(); ++k)
+    if (!r.standard_error[k]) missing += (missing.empty() ? "" : ", ") + r.free_names[k];
+  if (!missing.empty()) {
+    out += "  std. error '-' (" + missing + "): " +
+           (r.profile.empty() || missing != r.profiled_parameter
+                ? "the covariance gives none (a rank-deficient Jacobian: the data do not determine it; see the "
+                  "warnings below)"
+                : "the cost profile has no curvature at the optimum (flat: the data do not determine it)") +
+           "\n";
   }
   if (r.free_count > 1) {
     out += "\n  correlation:\n";

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <utility>
 
+#include "ident/quality/null_space.h"
+
 namespace hydroid::fit {
 
 double residual_variance(double cost, int residuals, int unknowns) {
@@ -38,7 +40,7 @@ Eigen::MatrixXd problem_jacobian(ceres::Problem* problem) {
 }
 
 Uncertainty uncertainty(const std::vector<UncertainParameter>& free, const std::optional<Eigen::MatrixXd>& covariance,
-                        double residual_variance) {
+                        double residual_variance, const std::string& why_no_covariance) {
   const Eigen::Index n = static_cast<Eigen::Index>(free.size());
   Uncertainty u;
   u.covariance = Eigen::MatrixXd::Zero(n, n);
@@ -51,7 +53,9 @@ Uncertainty uncertainty(const std::vector<UncertainParameter>& free, const std::
     for (Eigen::Index a = 0; a < n; ++a)
       if (u.covariance(a, a) >= 0.0) u.standard_error[static_cast<std::size_t>(a)] = std::sqrt(u.covariance(a, a));
   } else if (n > 0) {
-    u.warnings.push_back("ceres::Covariance failed (rank-deficient Jacobian?): no standard errors");
+    u.warnings.push_back("no standard errors: " + (why_no_covariance.empty()
+                                                       ? std::string("the covariance of the estimate could not be computed")
+                                                       : why_no_covariance));
   }
   u.correlation = Eigen::MatrixXd::Identity(n, n);
   for (Eigen::Index a = 0; a < n; ++a)
@@ -78,31 +82,8 @@ Uncertainty uncertainty(const std::vector<UncertainParameter>& free, const std::
 
 std::vector<std::string> rank_warnings(const Eigen::MatrixXd& jacobian, const std::vector<std::string>& names) {
   std::vector<std::string> out;
-  if (jacobian.cols() == 0 || jacobian.rows() == 0) return out;
-  Eigen::MatrixXd j = jacobian;
-  const Eigen::VectorXd norms = j.colwise().norm();
-  for (Eigen::Index c = 0; c < j.cols(); ++c)
-    if (norms[c] > 0.0) j.col(c) /= norms[c];
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(j, Eigen::ComputeThinV);
-  const Eigen::VectorXd sv = svd.singularValues();
-  // A thin SVD of a wide Jacobian has fewer singular values than columns: the rest are zero.
-  for (Eigen::Index k = 0; k < j.cols(); ++k) {
-    const double s = k < sv.size() ? sv[k] : 0.0;
-    if (s > 1e-7 * sv[0]) continue;
-    std::string direction;
-    if (k < svd.matrixV().cols()) {
-      const Eigen::VectorXd v = svd.matrixV().col(k);
-      for (Eigen::Index c = 0; c < v.size(); ++c)
-        if (std::abs(v[c]) > 0.1)
-          direction += fmt::format(" {:+.2f}*{}", v[c],
-                                   static_cast<std::size_t>(c) < names.size() ? names[static_cast<std::size_t>(c)] : "?");
-    } else {
-      direction = " (more parameters than residuals)";
-    }
-    out.push_back(fmt::format("rank-deficient Jacobian (singular value ratio {:.1e}): the data cannot separate the "
-                              "direction{} (column-normalised units)",
-                              sv[0] > 0.0 ? s / sv[0] : 0.0, direction));
-  }
+  if (static_cast<std::size_t>(jacobian.cols()) != names.size()) return out;
+  for (const auto& d : quality::unidentifiable_directions(jacobian, names)) out.push_back(quality::describe(d));
   return out;
 }
 

@@ -50,13 +50,14 @@ std::optional<Eigen::MatrixXd> solver_covariance(ceres::Problem* problem, const 
 Eigen::MatrixXd problem_jacobian(ceres::Problem* problem);
 
 /// Standard errors, SI covariance scale_a scale_b s^2 C(a, b) and correlation of `free` from the
-/// solver-unit covariance C (nullopt: a "no standard errors" warning), and warnings: pairs with
-/// |corr| > 0.95 and estimates within 1e-6 of the span from a bound.
+/// solver-unit covariance C (nullopt: a "no standard errors" warning saying `why_no_covariance`,
+/// e.g. quality::rank_deficiency's directions), and warnings: pairs with |corr| > 0.95 and
+/// estimates within 1e-6 of the span from a bound.
 Uncertainty uncertainty(const std::vector<UncertainParameter>& free, const std::optional<Eigen::MatrixXd>& covariance,
-                        double residual_variance);
+                        double residual_variance, const std::string& why_no_covariance = "");
 
-/// Null-space directions of `jacobian` (columns named by `names`), column-normalised, singular value
-/// ratio < 1e-7: one warning per direction naming the parameters it combines.
+/// Null-space directions of `jacobian` (columns named by `names`; none when they differ in number),
+/// as quality/null_space.h finds them: one warning per direction naming the parameters it combines.
 std::vector<std::string> rank_warnings(const Eigen::MatrixXd& jacobian, const std::vector<std::string>& names);
 
 /// Covariance of a downstream estimate with the uncertainty of the upstream values it took as

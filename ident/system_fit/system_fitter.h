@@ -30,6 +30,7 @@
 
 #include "ident/core/nearest_name.h"
 #include "ident/fit/uncertainty.h"
+#include "ident/quality/null_space.h"
 #include "ident/simulation/step_choice.h"
 #include "ident/system_fit/shooting.h"
 #include "ident/system_fit/system_fit.h"
@@ -394,6 +395,10 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
     if (job.signals.empty())
       throw detail::setup_error(setup, "/signals", "the estimation experiments record none of the outputs of '" + d.name +
                                                        "' (" + d.output_names() + ")");
+  }
+  for (const auto& s : job.signals) {
+    fit::require_representable_measurements(s, setup.estimation);
+    fit::require_representable_measurements(s, setup.validation);
   }
   for (const auto& s : job.signals) {
     if (!d.find_output(s.name)) {
@@ -772,7 +777,15 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   const int nf = static_cast<int>(free.size());
   std::optional<Eigen::MatrixXd> cov_z = fit::solver_covariance(&problem, z.data(), nf, multiple && sparse);
   if (!cov_z && multiple && sparse && unknowns <= 3000) cov_z = fit::solver_covariance(&problem, z.data(), nf, false);
-  fit::Uncertainty u = fit::uncertainty(uncertain, cov_z, r.residual_variance);
+  const std::string why_no_covariance =
+      cov_z ? std::string()
+            : "the covariance is rank deficient at the estimate" +
+                  [&] {
+                    const std::string d = quality::rank_deficiency(problem, {z.data()}, r.free_names);
+                    return d.empty() ? std::string(" (no single direction stands out; parameters nearly collinear)")
+                                     : ": " + d;
+                  }();
+  fit::Uncertainty u = fit::uncertainty(uncertain, cov_z, r.residual_variance, why_no_covariance);
   // The rank check needs the dense Jacobian: single shooting only (its columns are theta's; a
   // multiple-shooting Jacobian adds a column per segment state).
   if (!multiple) {
