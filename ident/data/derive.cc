@@ -5,15 +5,13 @@
 #include <map>
 #include <stdexcept>
 
-#include "ident/data/message_number.h"
+#include "ident/core/number_text.h"
 #include "ident/data/resample.h"
 #include "ident/data/signal_filters.h"
 #include "ident/data/units.h"
 
 namespace hydroid {
 namespace {
-
-using data_detail::message_number;
 
 std::string signal_list(const Experiment& e) {
   std::string out = "t";

@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ident/data/message_number.h"
+#include "ident/core/number_text.h"
 
 namespace hydroid {
-
-using data_detail::message_number;
 
 double median_step(const std::vector<double>& time) {
   std::vector<double> steps;

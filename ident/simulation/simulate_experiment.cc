@@ -1,19 +1,11 @@
 #include "ident/simulation/simulate_experiment.h"
 
 #include <cmath>
-#include <cstdio>
 
 #include "ident/core/input_error.h"
+#include "ident/core/number_text.h"
 
 namespace hydroid {
-
-namespace {
-std::string g(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", x);
-  return buffer;
-}
-}  // namespace
 
 std::vector<double> flat_parameters(const SystemDeclaration& declaration, const ParameterSet& set,
                                     bool use_defaults) {
@@ -118,11 +110,12 @@ std::string describe(const SimulationReport& report) {
   if (report.integrator == Integrator::rosenbrock) {
     return "rosenbrock, adaptive, " + std::to_string(report.status.steps) + " steps";
   }
-  std::string text = std::string("rk4, ") + (report.automatic_step ? "automatic step " : "step ") + g(report.step) +
-                     " s (" + std::to_string(report.substeps) + " per sample";
+  std::string text = std::string("rk4, ") + (report.automatic_step ? "automatic step " : "step ") +
+                     message_number(report.step) + " s (" + std::to_string(report.substeps) + " per sample";
   if (report.automatic_step) {
-    text += "; fastest eigenvalue " + g(report.fastest_eigenvalue.real());
-    if (report.fastest_eigenvalue.imag() != 0.0) text += " +- " + g(std::abs(report.fastest_eigenvalue.imag())) + "i";
+    text += "; fastest eigenvalue " + message_number(report.fastest_eigenvalue.real());
+    if (report.fastest_eigenvalue.imag() != 0.0)
+      text += " +- " + message_number(std::abs(report.fastest_eigenvalue.imag())) + "i";
     text += " 1/s";
   }
   return text + ")";
