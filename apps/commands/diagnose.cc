@@ -18,6 +18,7 @@
 #include "ident/fit/fit_config.h"
 #include "ident/io/output_file.h"
 #include "ident/params/parameter_set.h"
+#include "ident/report/from_diagnosis.h"
 #include "ident/report/html_report.h"
 #include "ident/system_fit/system_fit.h"
 
@@ -69,7 +70,7 @@ int run_diagnose(const DiagnoseArgs& args) {
   if (result.final_model.parameter_set) write_parameter_set(*result.final_model.parameter_set, output, args.force);
   if (!args.json.empty()) write_file_atomically(args.json, diagnosis::to_json(result).dump(2) + "\n", args.force);
   if (!args.report.empty()) {
-    ReportData report = diagnosis::to_report(result, "hydroid diagnose: " + result.system);
+    ReportData report = diagnosis_report(result, "hydroid diagnose: " + result.system);
     if (result.final_model.parameter_set) {
       report.parameters = result.final_model.parameter_set->parameters;
       report.provenance.datasets = result.final_model.parameter_set->datasets;

@@ -20,7 +20,8 @@
 #include "ident/frequency/frequency_fit.h"
 #include "ident/io/output_file.h"
 #include "ident/params/parameter_set.h"
-#include "ident/report/report_builder.h"
+#include "ident/report/from_fit.h"
+#include "ident/report/from_frequency_fit.h"
 #include "ident/report/html_report.h"
 #include "ident/system_fit/system_fit.h"
 
@@ -43,40 +44,7 @@ std::string default_output(const std::string& config) {
 
 void write_fit_report(const fit::FitJob& job, const fit::FitResult& result, const ParameterSet& set,
                       const std::string& summary, const std::string& dir, bool force) {
-  ReportData report;
-  report.title = "hydroid fit: " + job.model->name();
-  report.kind = ReportKind::kFit;
-  report.summary = summary;
-  report.parameters = set.parameters;
-  report.correlation_names = result.free_names;
-  for (Eigen::Index i = 0; i < result.correlation.rows(); ++i) {
-    std::vector<double> row;
-    for (Eigen::Index k = 0; k < result.correlation.cols(); ++k) row.push_back(result.correlation(i, k));
-    report.correlation_matrix.push_back(row);
-  }
-  auto add = [&](const std::vector<Experiment>& list, ExperimentRole role) {
-    for (const auto& e : list)
-      for (const auto& s : job.signals) {
-        const fit::SignalComparison c = job.model->compare(e, s.name, result.estimate);
-        if (c.measured.size() != e.time.size()) continue;
-        TimeSeriesComparison t;
-        t.experiment = e.path;
-        t.role = role;
-        t.signal = s.name;
-        for (const auto& ms : job.model->signals())
-          if (ms.name == s.name) t.unit = ms.unit;
-        t.t = e.time;
-        t.measured = c.measured;
-        t.simulated = c.predicted;
-        std::vector<NamedSeries> inputs;
-        if (!c.input_name.empty()) inputs.push_back({c.input_name, c.input});
-        add_comparison(report, std::move(t), inputs);
-      }
-  };
-  add(job.estimation, ExperimentRole::kEstimation);
-  add(job.validation, ExperimentRole::kValidation);
-  report.provenance.datasets = set.datasets;
-  report.provenance.configuration = set.fit_configuration;
+  const ReportData report = fit_report(job, result, set, summary);
   ReportOptions options;
   options.force = force;
   write_report(report, dir, options);
@@ -106,7 +74,7 @@ int run_fit_command(const FitArgs& args) {
     if (!args.report.empty()) {
       ReportOptions options;
       options.force = args.force;
-      write_report(frequency::frequency_fit_report(setup, outcome, set, summary), args.report, options);
+      write_report(frequency_fit_report(setup, outcome, set, summary), args.report, options);
     }
     std::cout << "wrote " << output << (args.report.empty() ? "" : " and report " + args.report) << "\n";
     return 0;

@@ -48,7 +48,6 @@
 #include "ident/diagnosis/candidate_settings.h"
 #include "ident/diagnosis/diagnostics.h"
 #include "ident/params/parameter_set.h"
-#include "ident/report/report_data.h"
 #include "ident/system_fit/system_fit.h"
 
 namespace hydroid::diagnosis {
@@ -245,7 +244,7 @@ std::string format_summary(const DiagnosisResult& result);
 
 nlohmann::ordered_json to_json(const DiagnosisResult& result);
 
-/// Report material (diagnostic plots of the first round, ranked candidates, before/after).
-ReportData to_report(const DiagnosisResult& result, const std::string& title);
+/// What a candidate adds, one line: "F_c = 412 N ± 3.1, ..." (value 4 digits, standard error 2).
+std::string candidate_line(const CandidateResult& candidate);
 
 }  // namespace hydroid::diagnosis

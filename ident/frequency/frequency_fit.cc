@@ -178,15 +178,6 @@ json error_json(const ResponseError& e) {
           {"max_phase_deg", e.max_phase_deg}};
 }
 
-std::string what_is_fitted(Stage stage) {
-  switch (stage) {
-    case Stage::kValve: return "valve spool V(s) = x/u, eq. (17)";
-    case Stage::kMechanical: return "mechanics G(s) = piston acceleration / yc, (A8), (A15)";
-    case Stage::kHydraulic: return "actuator H(s) = yc/u, (A32)-(A38)";
-  }
-  return "";
-}
-
 /// The valve candidates: parameters, cost, BIC, and the choice.
 std::string format_valve_selection(const ValveSelection& v) {
   std::string out = fmt::format("\n  valve model candidates ({}; BIC = chi^2 + k ln n, n = {}):\n",
@@ -219,6 +210,15 @@ const char* stage_name(Stage stage) {
     case Stage::kHydraulic: return "hydraulic";
   }
   return "?";
+}
+
+std::string what_is_fitted(Stage stage) {
+  switch (stage) {
+    case Stage::kValve: return "valve spool V(s) = x/u, eq. (17)";
+    case Stage::kMechanical: return "mechanics G(s) = piston acceleration / yc, (A8), (A15)";
+    case Stage::kHydraulic: return "actuator H(s) = yc/u, (A32)-(A38)";
+  }
+  return "";
 }
 
 FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
@@ -640,30 +640,6 @@ std::string format_frequency_fit_summary(const FrequencyFitSetup& s, const Frequ
   if (o.valve_selection) out += format_valve_selection(*o.valve_selection);
   for (const auto& w : o.warnings) out += "  warning: " + w + "\n";
   return out;
-}
-
-ReportData frequency_fit_report(const FrequencyFitSetup& s, const FrequencyFitOutcome& o, const ParameterSet& set,
-                                const std::string& summary) {
-  ReportData report;
-  report.title = std::string("hydroid fit: frequency, ") + stage_name(s.stage) + " stage";
-  report.kind = ReportKind::kFrequency;
-  report.summary = summary;
-  report.parameters = set.parameters;
-  FrfComparison c;
-  c.name = s.output + "/" + s.input + " (" + what_is_fitted(s.stage) + ")";
-  c.experiment = s.experiment_path;
-  c.input = s.input;
-  c.output = s.output;
-  if (!s.input_unit.empty() || !s.output_unit.empty())
-    c.unit = (s.output_unit.empty() ? "?" : s.output_unit) + "/" + (s.input_unit.empty() ? "?" : s.input_unit);
-  c.frequency = o.frequency;
-  c.measured = o.measured;
-  c.coherence = o.coherence;
-  c.model = o.model;
-  report.frequency_responses.push_back(std::move(c));
-  report.provenance.datasets = set.datasets;
-  report.provenance.configuration = set.fit_configuration;
-  return report;
 }
 
 }  // namespace hydroid::frequency

@@ -49,7 +49,6 @@
 #include "ident/frequency/frf_fit.h"
 #include "ident/frequency/valve_model_selection.h"
 #include "ident/params/parameter_set.h"
-#include "ident/report/report_data.h"
 
 namespace hydroid::frequency {
 
@@ -57,6 +56,8 @@ enum class Stage { kValve, kMechanical, kHydraulic };
 
 /// "valve", "mechanical", "hydraulic".
 const char* stage_name(Stage stage);
+/// The transfer function a stage fits and where the paper gives it, e.g. "valve spool V(s) = x/u, eq. (17)".
+std::string what_is_fitted(Stage stage);
 
 /// Everything a frequency fit reads, checked against the configuration.
 struct FrequencyFitSetup {
@@ -128,9 +129,5 @@ ParameterSet to_parameter_set(const FrequencyFitSetup& setup, const FrequencyFit
 
 /// Table parameter / linear LS / refined / 1σ / unit, then magnitude and phase errors of both.
 std::string format_frequency_fit_summary(const FrequencyFitSetup& setup, const FrequencyFitOutcome& outcome);
-
-/// ReportData of kind kFrequency: the summary, the parameters and one Bode comparison.
-ReportData frequency_fit_report(const FrequencyFitSetup& setup, const FrequencyFitOutcome& outcome,
-                                const ParameterSet& set, const std::string& summary);
 
 }  // namespace hydroid::frequency
