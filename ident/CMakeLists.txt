@@ -13,5 +13,8 @@ target_link_libraries(hydroid_ident
 target_compile_definitions(hydroid_ident PUBLIC HYDROID_VERSION="${PROJECT_VERSION}")
 install(TARGETS hydroid_ident EXPORT hydroidTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hydroid/ident
-        FILES_MATCHING PATTERN "*.h")
+# Only the public headers: those apps/ and tests/install/consumer include, and what those include
+# (cmake/install_public_headers.cmake, run at install time; README "Public and internal headers").
+install(CODE "set(HYDROID_SOURCE_DIR \"${PROJECT_SOURCE_DIR}\")
+set(HYDROID_HEADER_DESTINATION \"${CMAKE_INSTALL_INCLUDEDIR}/hydroid\")
+include(\"${PROJECT_SOURCE_DIR}/cmake/install_public_headers.cmake\")")
