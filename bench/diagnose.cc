@@ -11,7 +11,7 @@
 #include <chrono>
 #include <iostream>
 
-#include "tests/diagnosis/synthetic_case.h"
+#include "tests/testing/synthetic_case.h"
 
 namespace {
 

@@ -14,7 +14,7 @@
 #include <iostream>
 #include <string>
 
-#include "tests/diagnosis/synthetic_case.h"
+#include "tests/testing/synthetic_case.h"
 
 namespace hydroid::diagnosis::testing {
 

@@ -8,7 +8,7 @@
 // diagnose CONFIG` reads them: NAME.csv with a sidecar (noise, "hold": {"u": "zero_order"}), the
 // rig's data sheet as the nominal parameter file (every parameter hydroid's system declares, at the
 // reference's nominal value), and a configuration with the baseline (no effects, the same free
-// parameters as today's matrix, tests/diagnosis/synthetic_case.h). The boom's configuration also
+// parameters as today's matrix, tests/testing/synthetic_case.h). The boom's configuration also
 // says "opening_interpolation": "linear" and, per experiment, "initial_state" with the chambers'
 // pressures at the first sample (issue 14 items 5-6; see mismatch_case.cc for why). Records as
 // today's matrix: the actuator 2 s at 400 Hz (the slew case 1.5 s at 2 kHz with step doublets),
@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/diagnosis/synthetic_case.h"
+#include "tests/testing/synthetic_case.h"
 
 namespace hydroid::diagnosis::testing {
 

@@ -18,8 +18,8 @@
 #include "ident/diagnosis/diagnose.h"
 #include "ident/system_fit/system_fitter.h"
 #include "models/systems/boom.h"
-#include "tests/diagnosis/synthetic_case.h"
-#include "tests/system_fit/fit_data.h"
+#include "tests/testing/fit_data.h"
+#include "tests/testing/synthetic_case.h"
 
 namespace hydroid::system_fit {
 namespace {

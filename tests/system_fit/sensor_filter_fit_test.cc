@@ -14,8 +14,8 @@
 #include <random>
 
 #include "ident/system_fit/system_fitter.h"
-#include "tests/system_fit/fit_data.h"
 #include "tests/system_fit/toy_cylinder.h"
+#include "tests/testing/fit_data.h"
 
 namespace hydroid::system_fit {
 namespace {

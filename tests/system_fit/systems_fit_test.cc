@@ -11,7 +11,7 @@
 #include "ident/system_fit/system_fitter.h"
 #include "models/systems/actuator.h"
 #include "models/systems/boom.h"
-#include "tests/system_fit/fit_data.h"
+#include "tests/testing/fit_data.h"
 
 namespace hydroid::system_fit {
 namespace {

@@ -1,8 +1,9 @@
 #pragma once
-// Synthetic experiments for the system-fit tests, made by a DIFFERENT path than the fit uses: the
-// adaptive Rosenbrock reference integrator (ident/simulation/rosenbrock.h, tolerances 1e-9 on the
-// scaled states) at the true parameters, then seeded Gaussian sensor noise and constant sensor
-// offsets on the outputs, and noise on measured inputs (the fit is driven by the noisy inputs).
+// Synthetic experiments for the system-fit tests and bench/system_fit.cc (library hydroid_testing),
+// made by a DIFFERENT path than the fit uses: the adaptive Rosenbrock reference integrator
+// (ident/simulation/rosenbrock.h, tolerances 1e-9 on the scaled states) at the true parameters,
+// then seeded Gaussian sensor noise and constant sensor offsets on the outputs, and noise on
+// measured inputs (the fit is driven by the noisy inputs).
 
 #include <cmath>
 #include <map>
@@ -32,24 +33,11 @@ struct SyntheticSpec {
 
 /// Multisine sum_k a sin(2 pi f_k t + phi_k) with phases from `seed`; zero at t = 0 when
 /// `zero_start` (phases 0 then, a sum of sines).
-inline std::vector<double> multisine(const std::vector<double>& t, const std::vector<double>& frequencies, double amplitude,
-                                     unsigned seed, bool zero_start = true) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> phase(0.0, 2.0 * M_PI);
-  std::vector<double> phi;
-  for (std::size_t k = 0; k < frequencies.size(); ++k) phi.push_back(zero_start ? 0.0 : phase(rng));
-  std::vector<double> u(t.size(), 0.0);
-  for (std::size_t i = 0; i < t.size(); ++i)
-    for (std::size_t k = 0; k < frequencies.size(); ++k) u[i] += amplitude * std::sin(2.0 * M_PI * frequencies[k] * t[i] + phi[k]);
-  return u;
-}
+std::vector<double> multisine(const std::vector<double>& t, const std::vector<double>& frequencies, double amplitude,
+                              unsigned seed, bool zero_start = true);
 
-inline std::vector<double> uniform_time(double duration, double rate) {
-  std::vector<double> t;
-  const auto n = static_cast<std::size_t>(std::llround(duration * rate));
-  for (std::size_t k = 0; k <= n; ++k) t.push_back(static_cast<double>(k) / rate);
-  return t;
-}
+/// 0, 1/rate, ..., duration (round(duration * rate) + 1 samples) [s].
+std::vector<double> uniform_time(double duration, double rate);
 
 template <typename S>
 Experiment make_synthetic(const S& system, const std::vector<double>& truth, const SyntheticSpec& spec) {
