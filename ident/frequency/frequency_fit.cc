@@ -221,6 +221,9 @@ std::string format_valve_selection(const ValveSelection& v) {
                             c.covariance_ok ? fmt::format("{:.3g}", c.sigma[i]) : std::string("1 sigma: rank-deficient"));
     out += fmt::format("{} {:<22} {:>3} {:>12.5g} {:>12.5g}  {}\n", m == v.chosen ? " *" : "  ",
                        valve_model_name(c.model), c.names.size(), c.cost, c.criterion, values);
+    if (!c.covariance_ok)  // why there is no 1 sigma
+      out += fmt::format("  {:<22}     the covariance is rank deficient at this estimate: {}\n", "",
+                         c.rank_deficiency.empty() ? std::string("no single direction stands out") : c.rank_deficiency);
   }
   out += fmt::format("  chosen: {} = {}: {}\n", valve_model_name(v.chosen_fit().model),
                      valve_model_formula(v.chosen_fit().model), v.why);

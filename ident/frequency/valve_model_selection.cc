@@ -389,18 +389,14 @@ ValveSelection select_valve_model(const Frf& x_over_u, const FitOptions& options
                       s.candidates[next].criterion - chosen.criterion > 10.0 ? ", > 10: very strong" : "");
 
   second_order_warnings(s.candidates.front(), s.band_top, &s.warnings);
-  for (const ValveModelFit& c : s.candidates)
-    if (c.ok && !c.covariance_ok)
-      s.warnings.push_back(std::string(valve_model_name(c.model)) + ": no 1-sigma values, the covariance is rank " +
-                           "deficient at the estimate: " +
-                           (c.rank_deficiency.empty() ? std::string("no direction found") : c.rank_deficiency));
   if (s.chosen != 0) {
     for (std::size_t i = 0; i < chosen.names.size(); ++i)
       if (loose(chosen, i))
         s.warnings.push_back(fmt::format("{} of the chosen {} is poorly constrained: {}", chosen.names[i],
                                          valve_model_name(chosen.model),
                                          chosen.covariance_ok ? relative_sigma_text(chosen, i)
-                                                              : std::string("rank-deficient Jacobian")));
+                                         : chosen.rank_deficiency.empty() ? std::string("rank-deficient Jacobian")
+                                                                          : chosen.rank_deficiency));
   }
   s.ok = true;
   return s;

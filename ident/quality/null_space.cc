@@ -17,13 +17,13 @@ std::vector<UnidentifiableDirection> unidentifiable_directions(Eigen::MatrixXd j
   const Eigen::VectorXd norms = jacobian.colwise().norm();
   for (Eigen::Index c = 0; c < jacobian.cols(); ++c)
     if (norms[c] > 0.0) jacobian.col(c) /= norms[c];
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian, Eigen::ComputeThinV);
+  // Fewer residuals than parameters: the full V holds the directions of the missing (zero) singular values.
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(
+      jacobian, jacobian.rows() < jacobian.cols() ? Eigen::ComputeFullV : Eigen::ComputeThinV);
   const Eigen::VectorXd sv = svd.singularValues();
-  // A thin SVD of a matrix with fewer rows than columns has fewer singular values: the missing ones are 0.
   for (Eigen::Index k = 0; k < jacobian.cols(); ++k) {
     const double value = k < sv.size() ? sv[k] : 0.0;
     if (value > ratio * sv[0]) continue;
-    if (k >= svd.matrixV().cols()) break;
     UnidentifiableDirection d;
     d.singular_value_ratio = sv[0] > 0.0 ? value / sv[0] : 0.0;
     const Eigen::VectorXd v = svd.matrixV().col(k);

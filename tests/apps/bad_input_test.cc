@@ -241,8 +241,8 @@ const Row kRows[] = {
      R"(no_such_folder/out\.json: cannot write: directory '[^']*no_such_folder' does not exist)", "names no column"},
     // 7. glog/Ceres noise: silent without --verbose; rank deficiency as hydroid's own warning.
     {"ceres_log_lines_hidden", "fit {D}/frf_valve.json -o {D}/valve.params.json --force", 0,
-     R"(real_pole_pair: no 1-sigma values, the covariance is rank deficient at the estimate: rank-deficient )"
-     R"(Jacobian \(singular value ratio [\d.e+-]+\): the data cannot separate the direction )"
+     R"(real_pole_pair .*\(1 sigma: rank-deficient\)\n +the covariance is rank deficient at this estimate: )"
+     R"(rank-deficient Jacobian \(singular value ratio [\d.e+-]+\): the data cannot separate the direction )"
      R"([+-]0\.\d\d\*valve_pole_1 [+-]0\.\d\d\*valve_pole_2)",
      "InitGoogleLogging|covariance_impl\\.cc"},
     {"ceres_log_lines_with_verbose", "fit {D}/frf_valve.json -o {D}/valve.params.json --force --verbose", 0,
