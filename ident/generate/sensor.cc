@@ -16,7 +16,10 @@ std::string SensorSpec::Validate() const {
 }
 
 double SensorSpec::effective_noise() const {
-  return std::hypot(noise, quantisation / std::sqrt(12.0));  // hypot: no overflow of noise^2
+  // The bundled datasets' sidecars hold this value to the last digit: the direct form where it is
+  // finite, hypot (no overflow of noise^2) only beyond.
+  const double direct = std::sqrt(noise * noise + quantisation * quantisation / 12.0);
+  return std::isfinite(direct) ? direct : std::hypot(noise, quantisation / std::sqrt(12.0));
 }
 
 std::vector<double> apply_sensor(const SensorSpec& sensor, const std::vector<double>& fine_time,
