@@ -608,8 +608,6 @@ FitResult run_fit(const FitJob& job, const RunOptions& options) {
     }
   r.residual_variance = residual_variance(cost, r.residuals, r.free_count);
   const std::size_t n = job.parameters.size();
-  std::optional<Eigen::MatrixXd> cov_z;
-  if (!b.tangent.empty()) cov_z = solver_covariance(b.problem.get(), b.z->data(), static_cast<int>(n));
   // Free parameters in the covariance: the Ceres-optimised ones; a profiled parameter gets its
   // standard error from the curvature of the profile instead.
   std::vector<int> free_index;
@@ -620,18 +618,14 @@ FitResult run_fit(const FitJob& job, const RunOptions& options) {
       const ParameterState& p = job.parameters[i];
       free.push_back({p.info.name, r.estimate[i], p.lower, p.upper, p.scale});
     }
+  // With nothing left to Ceres (a profiled parameter alone) the covariance is zero, not missing.
+  const Eigen::Index nf = static_cast<Eigen::Index>(free.size());
   std::optional<Eigen::MatrixXd> cov_free;
-  if (cov_z) {
-    cov_free = Eigen::MatrixXd(static_cast<Eigen::Index>(free.size()), static_cast<Eigen::Index>(free.size()));
-    for (std::size_t a = 0; a < free.size(); ++a)
-      for (std::size_t c = 0; c < free.size(); ++c)
-        (*cov_free)(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(c)) = (*cov_z)(free_index[a], free_index[c]);
-  }
-  Uncertainty u = uncertainty(free, b.tangent.empty() ? std::optional<Eigen::MatrixXd>(Eigen::MatrixXd::Zero(
-                                                            static_cast<Eigen::Index>(free.size()),
-                                                            static_cast<Eigen::Index>(free.size())))
-                                                      : cov_free,
-                              r.residual_variance,
+  if (b.tangent.empty())
+    cov_free = Eigen::MatrixXd::Zero(nf, nf);
+  else if (const auto cov_z = solver_covariance(b.problem.get(), b.z->data(), static_cast<int>(n)))
+    cov_free = (*cov_z)(free_index, free_index);
+  Uncertainty u = uncertainty(free, cov_free, r.residual_variance,
                               "the covariance of the estimate could not be computed (the Jacobian at the estimate is "
                               "not usable; see the rank warnings below)");
   for (std::size_t a = 0; a < free.size(); ++a) {
