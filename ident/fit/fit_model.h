@@ -126,14 +126,14 @@ class FitModel {
   }
 };
 
-/// Builds the model `name` with its configuration `options` (the config's "options" object;
-/// `locator` and `pointer` locate it for errors). Throws InputError for an unknown name (suggesting
-/// the nearest) or bad options.
+/// Builds the model of the fit kind `name` (ident/fit/fit_kind.h) with its configuration `options`
+/// (the config's "options" object; `locator` and the pointers locate them for errors). Throws
+/// InputError for an unknown name (suggesting the nearest), a kind the engine cannot fit, or bad options.
 std::unique_ptr<FitModel> make_fit_model(const std::string& name, const nlohmann::json& options,
                                          const JsonDocument& locator, const std::string& name_pointer,
                                          const std::string& options_pointer);
 
-/// Names accepted by make_fit_model, with a one-line description each.
+/// The registered fit kinds (ident/fit/fit_kind.h) by name, with a one-line description each.
 std::vector<std::pair<std::string, std::string>> fit_model_names();
 
 

@@ -126,6 +126,12 @@ struct FrequencyFitOutcome {
   std::optional<ValveSelection> valve_selection;
 };
 
+/// A stage's setup with its outcome: the "frequency" fit kind's outcome (ident/fit_kinds/frequency.cc).
+struct FrequencyFitRun {
+  FrequencyFitSetup setup;
+  FrequencyFitOutcome outcome;
+};
+
 /// Runs the stage's fit (fit_valve, fit_mechanical or fit_hydraulic) on the setup's FRF.
 FrequencyFitOutcome run_frequency_fit(const FrequencyFitSetup& setup);
 
