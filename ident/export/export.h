@@ -9,7 +9,7 @@
 //             after the model (payload_mass of model "boom" -> boom.payload_mass); effects to the
 //             struct `effects`, structure options (opening_interpolation, ...) to the struct
 //             `structure` as character arrays ('linear').
-//   Modelica: parameter Real valve_natural_frequency(unit="rad/s") = 40.5 "...";   the model's own
+//   Modelica: parameter Real natural_frequency(unit="rad/s") = 40.5 "...";   in the record of valve
 //             parameters keep their name; effects are parameter Boolean, structure options
 //             parameter String.
 // Characters a target language does not allow in an identifier become '_', a leading digit or

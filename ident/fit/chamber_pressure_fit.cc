@@ -190,20 +190,20 @@ class ChamberPressureModel final : public FitModel {
     if (settings.layout.cylinder == Cylinder::kSymmetric) {
       for (const auto& row : kSymmetricCylinderParameters) {
         const std::string n = row.name;
-        table_.push_back(from_info(row, n == "bulk_modulus" || n == "leakage_coefficient" || n == "bleed_coefficient"));
+        table_.push_back(component_parameter("cylinder", row, n == "bulk_modulus" || n == "leakage_coefficient" || n == "bleed_coefficient"));
       }
     } else {
       for (int i = 0; i < kDifferentialRows; ++i) {
         const auto& row = kDifferentialCylinderParameterTable[static_cast<std::size_t>(i)];
         const std::string n = row.name;
-        table_.push_back(from_info(row, n == "bulk_modulus" || n == "internal_leakage"));
+        table_.push_back(component_parameter("cylinder", row, n == "bulk_modulus" || n == "internal_leakage"));
       }
     }
     if (settings.layout.flows == Flows::kValve)
       for (int i = 0; i < kValveRows; ++i)
-        table_.push_back(from_info(kDirectionalValveParameterTable[static_cast<std::size_t>(i)], i >= 4));
-    table_.push_back({"initial_pA", "p_A0", "Pa", 1e7, -1e6, 5e7, 1e6, "pressure in chamber A at the first sample", true});
-    table_.push_back({"initial_pB", "p_B0", "Pa", 1e7, -1e6, 5e7, 1e6, "pressure in chamber B at the first sample", true});
+        table_.push_back(component_parameter("valve", kDirectionalValveParameterTable[static_cast<std::size_t>(i)], i >= 4));
+    table_.push_back({"cylinder.initial_pA", "p_A0", "Pa", 1e7, -1e6, 5e7, 1e6, "pressure in chamber A at the first sample", true});
+    table_.push_back({"cylinder.initial_pB", "p_B0", "Pa", 1e7, -1e6, 5e7, 1e6, "pressure in chamber B at the first sample", true});
   }
   std::string name() const override { return "chamber_pressure"; }
   std::string parameter_set_model() const override {

@@ -12,6 +12,7 @@
 #include "ident/data/units.h"
 #include "ident/fit/fit_model.h"
 #include "ident/io/input_file.h"
+#include "ident/params/legacy_names.h"
 #include "models/system/input_hold.h"
 
 namespace hydroid::fit {
@@ -389,7 +390,17 @@ FitConfig parse_fit_config(const std::string& text, const std::string& path) {
   return c;
 }
 
-ParameterSet read_start_file(const StartFile& file, const JsonDocument& locator) {
+namespace {
+
+// "config.json:L:C at /start/1" for a note about a configuration entry.
+std::string located_text(const JsonDocument& locator, const std::string& pointer) {
+  const SourceLocation where = locator.at(pointer);
+  return where.file + ":" + std::to_string(where.line) + ":" + std::to_string(where.column) + " at " + pointer;
+}
+
+}  // namespace
+
+ParameterSet read_start_file(const StartFile& file, const JsonDocument& locator, std::vector<std::string>* notes) {
   if (!std::filesystem::exists(file.path))
     throw locator.error(file.pointer, "start parameter file not found: " + file.path);
   ParameterSet set;
@@ -398,18 +409,27 @@ ParameterSet read_start_file(const StartFile& file, const JsonDocument& locator)
   } catch (const InputError& e) {
     rethrow_naming_key(e, locator, file.pointer, "a start parameter file");
   }
+  translate_legacy_names(&set, notes);
+  if (file.prefix.empty() && file.strip_prefix.empty()) return set;
+  int renamed = 0;
   for (Parameter& p : set.parameters) {
+    if (p.name.find('.') != std::string::npos) continue;  // already "component.field"
     const bool strip = !file.strip_prefix.empty() && p.name.rfind(file.strip_prefix, 0) == 0;
     p.name = file.prefix + (strip ? p.name.substr(file.strip_prefix.size()) : p.name);
+    ++renamed;
   }
+  if (notes != nullptr)
+    notes->push_back(located_text(locator, file.pointer) + ": \"prefix\"/\"strip_prefix\" are deprecated (fits write "
+                     "\"component.field\" names, and old names are translated when read); they renamed " +
+                     std::to_string(renamed) + " parameter(s) of " + file.path);
   return set;
 }
 
-std::optional<ParameterSet> read_start_parameters(const FitConfig& config) {
+std::optional<ParameterSet> read_start_parameters(const FitConfig& config, std::vector<std::string>* notes) {
   if (config.start_files.empty()) return std::nullopt;
   std::optional<ParameterSet> merged;
   for (const StartFile& f : config.start_files) {
-    const ParameterSet set = read_start_file(f, config.locator);
+    const ParameterSet set = read_start_file(f, config.locator, notes);
     if (!merged) {
       merged = ParameterSet();
       merged->model = set.model;

@@ -18,7 +18,7 @@
 //   ],
 //   "validation": [ {"path": "../datasets/friction_2.csv"} ],   // optional, same shape
 //   "start": "start_parameters.json",                     // optional parameter file with start values, or
-//   "start": ["nominal.json", {"file": "valve.params.json", "prefix": "valve.", "strip_prefix": "valve_"}],
+//   "start": ["nominal.json", "valve.params.json"],
 //                                                         // several, later ones win
 //   "free": {                                             // estimated parameters
 //     "static_force": {"start": 900, "lower": 0, "upper": 5000, "scale": 1000},
@@ -108,9 +108,11 @@ struct ProfileSpec {
   int refine_points = 21;  ///< fine grid over +-1 coarse step around the best
 };
 
-/// One start parameter file. Its parameter names lose `strip_prefix` (where they start with it) and
-/// get `prefix` prepended, so a component fit's file ("nominal_flow_PA", "valve_delay") can start a
-/// system's parameters ("valve.nominal_flow_PA", "valve.delay").
+/// One start parameter file. Fits write "component.field" names, as the systems declare them, so a
+/// component fit's file starts a system's parameters as it is. `prefix` and `strip_prefix` are
+/// deprecated (they renamed the old table names, "valve_delay" -> "valve.delay", which are now
+/// translated when read, ident/params/legacy_names.h): they apply only to names without a '.', and
+/// a note says so.
 struct StartFile {
   std::string path;          ///< resolved against the configuration's folder
   std::string prefix;        ///< "" = names as in the file
@@ -151,14 +153,16 @@ Experiment load_configured_experiment(const ExperimentSpec& spec, const JsonDocu
 [[noreturn]] void rethrow_naming_key(const InputError& error, const JsonDocument& locator,
                                      const std::string& pointer, const std::string& what);
 
-/// One start file, its parameters renamed (strip_prefix, then prefix). Throws InputError at the
-/// configuration entry when the file is missing, and the parameter-file reader's errors.
-ParameterSet read_start_file(const StartFile& file, const JsonDocument& locator);
+/// One start file, old names translated (legacy_names.h), then names without a '.' renamed
+/// (strip_prefix, then prefix); each translation or use of the deprecated keys appends a note to
+/// `notes` (if given). Throws InputError at the configuration entry when the file is missing, and
+/// the parameter-file reader's errors.
+ParameterSet read_start_file(const StartFile& file, const JsonDocument& locator, std::vector<std::string>* notes = nullptr);
 
 /// The start values: every start file read (in order, later values win), names prefixed; the
 /// result's model is the first file's. nullopt when the configuration names none. Throws
 /// InputError for an unreadable file, naming the configuration entry.
-std::optional<ParameterSet> read_start_parameters(const FitConfig& config);
+std::optional<ParameterSet> read_start_parameters(const FitConfig& config, std::vector<std::string>* notes = nullptr);
 
 /// A quantity of a configuration: a number (SI) or [value, "unit"] converted by the unit table
 /// (ident/data/units.h). InputError at `pointer` otherwise.

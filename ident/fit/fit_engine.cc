@@ -14,6 +14,7 @@
 #include "ident/core/utc_time.h"
 #include "ident/fit/uncertainty.h"
 #include "ident/io/sha256.h"
+#include "ident/params/legacy_names.h"
 
 namespace hydroid::fit {
 namespace {
@@ -347,11 +348,10 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
   for (const auto& spec : config.parameters) {
     const int i = job.index(spec.name);
     if (i < 0) {
-      const std::string near = nearest_name(spec.name, names);
       std::string list;
       for (const auto& n : names) list += " " + n;
       throw loc.error(spec.pointer, "unknown parameter \"" + spec.name + "\" of model " + job.model->name() +
-                                        (near.empty() ? "" : " (did you mean \"" + near + "\"?)") +
+                                        parameter_name_suggestion(spec.name, names, job.model->parameter_set_model()) +
                                         job.model->unknown_parameter_hint(spec.name) + "; known:" + list);
     }
     ParameterState& p = job.parameters[static_cast<std::size_t>(i)];
@@ -472,8 +472,11 @@ FitJob prepare_fit(const FitConfig& config) {
   std::vector<Experiment> estimation, validation;
   for (const auto& e : config.experiments) estimation.push_back(load_configured_experiment(e, config.locator));
   for (const auto& e : config.validation) validation.push_back(load_configured_experiment(e, config.locator));
-  const std::optional<ParameterSet> start = read_start_parameters(config);
-  return prepare_fit(config, std::move(estimation), std::move(validation), start ? &*start : nullptr);
+  std::vector<std::string> notes;
+  const std::optional<ParameterSet> start = read_start_parameters(config, &notes);
+  FitJob job = prepare_fit(config, std::move(estimation), std::move(validation), start ? &*start : nullptr);
+  job.notes.insert(job.notes.begin(), notes.begin(), notes.end());
+  return job;
 }
 
 double evaluate_cost(const FitJob& job, const std::vector<double>& theta) {

@@ -9,6 +9,11 @@ FitParameter from_info(const ParameterInfo& info, bool default_free, const std::
                       info.upper, info.scale, info.description, default_free};
 }
 
+FitParameter component_parameter(const std::string& component, const ParameterInfo& info, bool default_free,
+                                 const std::string& field) {
+  return from_info(info, default_free, component + "." + (field.empty() ? std::string(info.name) : field));
+}
+
 std::vector<std::pair<std::string, std::string>> fit_model_names() {
   std::vector<std::pair<std::string, std::string>> names;
   for (const FitKind* kind : registered_fit_kinds()) names.emplace_back(kind->name, kind->description);

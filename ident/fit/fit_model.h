@@ -34,8 +34,14 @@ struct FitParameter {
   bool default_free;        ///< free when a configuration does not say (false = fixed constant)
 };
 
-/// A component table row as a fit parameter (optionally renamed, e.g. "static_force_negative").
+/// A component table row as a fit parameter (optionally renamed).
 FitParameter from_info(const ParameterInfo& info, bool default_free, const std::string& rename = "");
+
+/// A component table row as the fit parameter "component.field", the name the systems use for it
+/// (e.g. "valve.delay"), so that a component fit's parameter file starts or fixes a system's
+/// parameters as it is. `field` replaces the row's name (e.g. "coulomb_force_negative").
+FitParameter component_parameter(const std::string& component, const ParameterInfo& info, bool default_free,
+                                 const std::string& field = "");
 
 /// theta_i = z_i * s_i, the bridge from the engine's scaled block to SI values inside functors.
 struct ScaledParameters {

@@ -126,16 +126,16 @@ class FrictionForceBalanceModel final : public FitModel {
     for (int b = 0; b < Layout::kBranches; ++b)
       for (const int i : kBranchRows<kStribeck>()) {
         const ParameterInfo& info = kFrictionParameterTable[static_cast<std::size_t>(i)];
-        table_.push_back(from_info(info, true, kAsymmetric ? std::string(info.name) + suffix[b] : ""));
+        table_.push_back(component_parameter("friction", info, true, kAsymmetric ? std::string(info.name) + suffix[b] : ""));
       }
     // Force-balance terms (not friction physics): these rows belong to this fit.
-    table_.push_back({"moving_mass", "m", "kg", 0.0, 0.0, 1.0e5, 100.0,
+    table_.push_back({"load.moving_mass", "m", "kg", 0.0, 0.0, 1.0e5, 100.0,
                       "moving mass reduced to the piston (fixed 0 = neglected)", false});
-    table_.push_back({"force_offset", "F_0", "N", 0.0, -1.0e5, 1.0e5, 1.0e3,
+    table_.push_back({"load.force_offset", "F_0", "N", 0.0, -1.0e5, 1.0e5, 1.0e3,
                       "constant force: sensor offset or constant load", false});
     // Piston areas from the cylinder's table (used only when F is computed from pA, pB).
-    table_.push_back(from_info(kDifferentialCylinderParameterTable[0], false));
-    table_.push_back(from_info(kDifferentialCylinderParameterTable[1], false));
+    table_.push_back(component_parameter("cylinder", kDifferentialCylinderParameterTable[0], false));
+    table_.push_back(component_parameter("cylinder", kDifferentialCylinderParameterTable[1], false));
   }
 
   std::string name() const override { return "friction_force_balance"; }
@@ -154,7 +154,7 @@ class FrictionForceBalanceModel final : public FitModel {
   std::string unknown_parameter_hint(const std::string& name) const override {
     if (kStribeck) return "";
     for (const int i : {0, 2}) {
-      const std::string row = kFrictionParameterTable[static_cast<std::size_t>(i)].name;
+      const std::string row = std::string("friction.") + kFrictionParameterTable[static_cast<std::size_t>(i)].name;
       if (name.rfind(row, 0) == 0)
         return "; \"" + name + "\" belongs to the Stribeck term, which \"stribeck\": false (/options/stribeck) removes";
     }

@@ -113,14 +113,14 @@ class ValveDynamicsModel final : public FitModel {
   ValveDynamicsModel(const ParameterInfo (&table)[4], Settings settings) : settings_(settings) {
     for (int i = 0; i < kParameters; ++i) {
       const bool slew = i == 3;
-      table_.push_back(from_info(table[i], slew ? settings.effects.slew_rate_limit : true));
+      table_.push_back(component_parameter("valve", table[i], slew ? settings.effects.slew_rate_limit : true));
     }
   }
   std::string name() const override { return "valve_dynamics"; }
   const std::vector<FitParameter>& parameters() const override { return table_; }
   std::vector<ModelSignal> signals() const override { return {{"x", "1", "normalised spool position"}}; }
   std::vector<std::vector<std::string>> required_inputs(const std::string&) const override { return {{"x"}, {"u"}}; }
-  std::vector<std::string> profiled_parameters() const override { return {"valve_delay"}; }
+  std::vector<std::string> profiled_parameters() const override { return {"valve.delay"}; }
   std::map<std::string, bool> effects() const override {
     return {{"slew_rate_limit", settings_.effects.slew_rate_limit}, {"spool_saturation", settings_.effects.spool_saturation}};
   }

@@ -92,7 +92,7 @@ class NominalFlowModel final : public FitModel {
  public:
   explicit NominalFlowModel(Constants c) : c_(c) {
     for (int i = 0; i < kValveFlowParameters; ++i)
-      table_.push_back(from_info(kDirectionalValveParameterTable[static_cast<std::size_t>(i)], i < 4));
+      table_.push_back(component_parameter("valve", kDirectionalValveParameterTable[static_cast<std::size_t>(i)], i < 4));
   }
   std::string name() const override { return "nominal_flow"; }
   std::string parameter_set_model() const override { return "directional_valve"; }
@@ -226,7 +226,7 @@ class OpeningTableModel final : public FitModel {
  public:
   OpeningTableModel(PathInfo path, std::vector<double> breakpoints, double tank_pressure)
       : path_(std::move(path)), breakpoints_(std::move(breakpoints)), tank_pressure_(tank_pressure) {
-    table_.push_back(from_info(kDirectionalValveParameterTable[static_cast<std::size_t>(path_.nominal_index)], false));
+    table_.push_back(component_parameter("valve", kDirectionalValveParameterTable[static_cast<std::size_t>(path_.nominal_index)], false));
     // Start: increments of the report's table at these breakpoints (floor 1e-6 for flat parts).
     const std::size_t n = breakpoints_.size();
     std::vector<double> o(n);
@@ -238,12 +238,14 @@ class OpeningTableModel final : public FitModel {
       else
         increment = k + 1 == n ? o[n - 1] : o[k] - o[k + 1];
       const double eta = std::log(std::max(increment, 1e-6));
-      table_.push_back({"log_increment_" + std::to_string(k), "eta_" + std::to_string(k), "-", eta, -25.0, 2.0, 1.0,
+      table_.push_back({table_prefix() + "log_increment_" + std::to_string(k), "eta_" + std::to_string(k), "-", eta, -25.0, 2.0, 1.0,
                         "log of the opening increment at breakpoint x = " + std::to_string(breakpoints_[k]), true});
     }
   }
   std::string name() const override { return "opening_table"; }
   std::string parameter_set_model() const override { return "opening_table_" + path_.name; }
+  /// The table's component name: "opening_PA." etc.
+  std::string table_prefix() const { return "opening_" + path_.name + "."; }
   const std::vector<FitParameter>& parameters() const override { return table_; }
   std::vector<ModelSignal> signals() const override {
     return {{"path_flow", "m^3/s", "flow through path " + path_.name}};
@@ -274,8 +276,8 @@ class OpeningTableModel final : public FitModel {
     std::vector<Derived> out;
     const std::vector<double> o = openings(theta);
     for (std::size_t k = 0; k < o.size(); ++k) {
-      out.push_back({"spool_" + std::to_string(k), breakpoints_[k], "-", "breakpoint " + std::to_string(k) + " of the table"});
-      out.push_back({"opening_" + std::to_string(k), o[k], "-", "relative opening at breakpoint " + std::to_string(k)});
+      out.push_back({table_prefix() + "spool_" + std::to_string(k), breakpoints_[k], "-", "breakpoint " + std::to_string(k) + " of the table"});
+      out.push_back({table_prefix() + "opening_" + std::to_string(k), o[k], "-", "relative opening at breakpoint " + std::to_string(k)});
     }
     return out;
   }

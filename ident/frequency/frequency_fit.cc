@@ -16,6 +16,7 @@
 #include "ident/frequency/frf_io.h"
 #include "ident/io/input_file.h"
 #include "ident/io/sha256.h"
+#include "ident/params/legacy_names.h"
 #include "models/linear/valve_lag.h"
 
 namespace hydroid::frequency {
@@ -451,10 +452,12 @@ FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
     if (r.has(key)) {
       const std::string path = resolve(config.path, r.string(key));
       if (!fs::exists(path)) throw loc.error(r.pointer(key), "parameter file " + path + " does not exist");
-      files.emplace_back(path, read_parameter_set(path));
+      ParameterSet set = read_parameter_set(path);
+      translate_legacy_names(&set, &s.notes);
+      files.emplace_back(path, std::move(set));
     }
   // One file at a time: each file's hash goes into the provenance.
-  for (const fit::StartFile& start : config.start_files) files.emplace_back(start.path, fit::read_start_file(start, loc));
+  for (const fit::StartFile& start : config.start_files) files.emplace_back(start.path, fit::read_start_file(start, loc, &s.notes));
   for (const auto& f : files) s.parameter_files.push_back(f.first);
   for (const auto& p : config.parameters)
     if (find_row(p.name) == nullptr) {
@@ -462,39 +465,38 @@ FrequencyFitSetup setup_frequency_fit(const fit::FitConfig& config) {
       for (const auto& t : linear::kValveDynamicsTable) names.push_back(t.name);
       for (const auto& t : linear::kMechanicalTable) names.push_back(t.name);
       for (const auto& t : linear::kHydraulicTable) names.push_back(t.name);
-      const std::string near = nearest_name(p.name, names);
       throw loc.error(p.pointer, "unknown parameter \"" + p.name + "\" of the frequency fit" +
-                                     (near.empty() ? "" : " (did you mean \"" + near + "\"?)"));
+                                     parameter_name_suggestion(p.name, names, "frequency"));
     }
   const KnownValues known(config, files);
   const std::string who = stage_name(s.stage);
   if (s.stage == Stage::kMechanical || s.stage == Stage::kHydraulic) {
-    s.mechanics.table_mass = known.get("table_mass", who);
-    if (!(s.mechanics.table_mass > 0.0)) throw loc.error("/fixed", "table_mass must be > 0 [kg]");
+    s.mechanics.table_mass = known.get("table.mass", who);
+    if (!(s.mechanics.table_mass > 0.0)) throw loc.error("/fixed", "table.mass must be > 0 [kg]");
   }
   if (s.stage == Stage::kHydraulic) {
-    s.valve = {known.get("valve_natural_frequency", who), known.get("valve_damping_ratio", who),
-               known.get("valve_delay", who)};
-    s.mechanics.mount_stiffness = known.get("mount_stiffness", who);
-    s.mechanics.mount_damping = known.get("mount_damping", who);
-    s.mechanics.pushrod_stiffness = known.get("pushrod_stiffness", who);
-    s.mechanics.pushrod_damping = known.get("pushrod_damping", who);
+    s.valve = {known.get("valve.natural_frequency", who), known.get("valve.damping_ratio", who),
+               known.get("valve.delay", who)};
+    s.mechanics.mount_stiffness = known.get("mount.stiffness", who);
+    s.mechanics.mount_damping = known.get("mount.damping", who);
+    s.mechanics.pushrod_stiffness = known.get("pushrod.stiffness", who);
+    s.mechanics.pushrod_damping = known.get("pushrod.damping", who);
     linear::HydraulicParams<double>& h = s.hydraulic;
-    h.piston_area = known.get("piston_area", who);
-    h.half_volume = known.get("half_volume", who);
-    h.leakage = known.get("leakage", who);
-    h.nominal_pressure = known.get("nominal_pressure", who);
-    h.supply_pressure = known.get("supply_pressure", who);
-    h.return_pressure = known.get("return_pressure", who);
+    h.piston_area = known.get("cylinder.piston_area", who);
+    h.half_volume = known.get("cylinder.half_volume", who);
+    h.leakage = known.get("cylinder.leakage_coefficient", who);
+    h.nominal_pressure = known.get("cylinder.nominal_pressure", who);
+    h.supply_pressure = known.get("supply.pressure", who);
+    h.return_pressure = known.get("supply.return_pressure", who);
     if (!(h.piston_area > 0.0 && h.half_volume > 0.0 && h.leakage >= 0.0 && h.nominal_pressure > 0.0 &&
           h.supply_pressure > h.return_pressure && h.return_pressure >= 0.0))
       throw loc.error("/fixed", "known hydraulic values need piston_area > 0, half_volume > 0, leakage >= 0, "
                                 "nominal_pressure > 0 and supply_pressure > return_pressure >= 0");
     if (!(s.valve.natural_frequency > 0.0 && s.valve.damping_ratio > 0.0 && s.valve.delay >= 0.0))
       throw loc.error("/fixed", "known valve values need natural frequency > 0, damping > 0, delay >= 0");
-    s.upstream_covariance = known.covariance({"valve_natural_frequency", "valve_damping_ratio", "valve_delay",
-                                              "mount_stiffness", "mount_damping", "pushrod_stiffness",
-                                              "pushrod_damping"});
+    s.upstream_covariance = known.covariance({"valve.natural_frequency", "valve.damping_ratio", "valve.delay",
+                                              "mount.stiffness", "mount.damping", "pushrod.stiffness",
+                                              "pushrod.damping"});
   }
   known.require_all_fixed_read(who);
   return s;
@@ -524,13 +526,13 @@ FrequencyFitOutcome run_frequency_fit(const FrequencyFitSetup& s) {
     for (std::size_t i = 0; i < f.names.size(); ++i) o.parameters.push_back(row(f.names[i], f.start[i], f.value[i], f.sigma[i], true));
     if (f.model == ValveModel::kRealPolePair || f.model == ValveModel::kRealPolePairDelay) {
       // The eq. (17) form of the pair, for stages that read V(s) as wnv, zeta_v, D.
-      const double p1 = f.value_of("valve_pole_1"), p2 = f.value_of("valve_pole_2");
+      const double p1 = f.value_of("valve.pole_1"), p2 = f.value_of("valve.pole_2");
       const double q1 = f.start[0], q2 = f.start[1];
-      o.parameters.push_back(row("valve_natural_frequency", linear::real_pair_natural_frequency(q1, q2),
+      o.parameters.push_back(row("valve.natural_frequency", linear::real_pair_natural_frequency(q1, q2),
                                  linear::real_pair_natural_frequency(p1, p2), 0.0, false));
-      o.parameters.push_back(row("valve_damping_ratio", linear::real_pair_damping_ratio(q1, q2),
+      o.parameters.push_back(row("valve.damping_ratio", linear::real_pair_damping_ratio(q1, q2),
                                  linear::real_pair_damping_ratio(p1, p2), 0.0, false));
-      if (f.model == ValveModel::kRealPolePair) o.parameters.push_back(row("valve_delay", 0.0, 0.0, 0.0, false));
+      if (f.model == ValveModel::kRealPolePair) o.parameters.push_back(row("valve.delay", 0.0, 0.0, 0.0, false));
     }
     o.linear_cost = f.start_cost;
     o.refined_cost = f.cost;
@@ -568,16 +570,16 @@ FrequencyFitOutcome run_frequency_fit(const FrequencyFitSetup& s) {
     if (!f.ok) return o;
     o.warnings = f.warnings;
     if (!f.refined_covariance.isZero())
-      o.correlation = correlation_json({"mount_stiffness", "mount_damping", "pushrod_stiffness", "pushrod_damping"},
+      o.correlation = correlation_json({"mount.stiffness", "mount.damping", "pushrod.stiffness", "pushrod.damping"},
                                        f.refined_covariance);
     o.parameters = {
-        row("mount_stiffness", f.linear.mount_stiffness, f.refined.mount_stiffness, f.refined_sigma.mount_stiffness, true),
-        row("mount_damping", f.linear.mount_damping, f.refined.mount_damping, f.refined_sigma.mount_damping, true),
-        row("pushrod_stiffness", f.linear.pushrod_stiffness, f.refined.pushrod_stiffness,
+        row("mount.stiffness", f.linear.mount_stiffness, f.refined.mount_stiffness, f.refined_sigma.mount_stiffness, true),
+        row("mount.damping", f.linear.mount_damping, f.refined.mount_damping, f.refined_sigma.mount_damping, true),
+        row("pushrod.stiffness", f.linear.pushrod_stiffness, f.refined.pushrod_stiffness,
             f.refined_sigma.pushrod_stiffness, true),
-        row("pushrod_damping", f.linear.pushrod_damping, f.refined.pushrod_damping, f.refined_sigma.pushrod_damping,
+        row("pushrod.damping", f.linear.pushrod_damping, f.refined.pushrod_damping, f.refined_sigma.pushrod_damping,
             true),
-        row("table_mass", s.mechanics.table_mass, s.mechanics.table_mass, 0.0, false)};
+        row("table.mass", s.mechanics.table_mass, s.mechanics.table_mass, 0.0, false)};
     take_linear_and_refined(f, &o);
     o.stage_details = {{"linear_method", "(A15) iteratively reweighted least squares for a, b, c; (A12) assumed"},
                        {"a", f.coefficients.a}, {"a_sigma", f.coefficient_sigma.a},
@@ -593,25 +595,25 @@ FrequencyFitOutcome run_frequency_fit(const FrequencyFitSetup& s) {
     if (!f.ok) return o;
     o.warnings = f.warnings;
     if (!f.refined_covariance.isZero())
-      o.correlation = correlation_json({"flow_coefficient", "bulk_modulus", "bleed"}, f.refined_covariance);
+      o.correlation = correlation_json({"valve.flow_coefficient", "cylinder.bulk_modulus", "cylinder.bleed_coefficient"}, f.refined_covariance);
     o.parameters = {
-        row("flow_coefficient", f.linear.flow_coefficient, f.refined.flow_coefficient,
+        row("valve.flow_coefficient", f.linear.flow_coefficient, f.refined.flow_coefficient,
             f.refined_sigma.flow_coefficient, true),
-        row("bulk_modulus", f.linear.bulk_modulus, f.refined.bulk_modulus, f.refined_sigma.bulk_modulus, true),
-        row("bleed", f.linear.bleed, f.refined.bleed, f.refined_sigma.bleed, true),
-        derived("hydraulic_stiffness", "N/m", "oil-column stiffness Kh = 2 B A^2 / V (A23)", f.linear.stiffness,
+        row("cylinder.bulk_modulus", f.linear.bulk_modulus, f.refined.bulk_modulus, f.refined_sigma.bulk_modulus, true),
+        row("cylinder.bleed_coefficient", f.linear.bleed, f.refined.bleed, f.refined_sigma.bleed, true),
+        derived("cylinder.hydraulic_stiffness", "N/m", "oil-column stiffness Kh = 2 B A^2 / V (A23)", f.linear.stiffness,
                 f.refined.stiffness, f.refined_sigma.stiffness),
-        derived("series_damping", "N s/m", "series damping Ch = A^2 / (Cl + Cb/(2 sqrt(dP))) (A24)", f.linear.damping,
+        derived("cylinder.series_damping", "N s/m", "series damping Ch = A^2 / (Cl + Cb/(2 sqrt(dP))) (A24)", f.linear.damping,
                 f.refined.damping, f.refined_sigma.damping)};
     const std::pair<const char*, double> known[] = {
-        {"valve_natural_frequency", s.valve.natural_frequency}, {"valve_damping_ratio", s.valve.damping_ratio},
-        {"valve_delay", s.valve.delay},
-        {"table_mass", s.mechanics.table_mass}, {"mount_stiffness", s.mechanics.mount_stiffness},
-        {"mount_damping", s.mechanics.mount_damping}, {"pushrod_stiffness", s.mechanics.pushrod_stiffness},
-        {"pushrod_damping", s.mechanics.pushrod_damping},
-        {"piston_area", s.hydraulic.piston_area}, {"half_volume", s.hydraulic.half_volume},
-        {"leakage", s.hydraulic.leakage}, {"nominal_pressure", s.hydraulic.nominal_pressure},
-        {"supply_pressure", s.hydraulic.supply_pressure}, {"return_pressure", s.hydraulic.return_pressure}};
+        {"valve.natural_frequency", s.valve.natural_frequency}, {"valve.damping_ratio", s.valve.damping_ratio},
+        {"valve.delay", s.valve.delay},
+        {"table.mass", s.mechanics.table_mass}, {"mount.stiffness", s.mechanics.mount_stiffness},
+        {"mount.damping", s.mechanics.mount_damping}, {"pushrod.stiffness", s.mechanics.pushrod_stiffness},
+        {"pushrod.damping", s.mechanics.pushrod_damping},
+        {"cylinder.piston_area", s.hydraulic.piston_area}, {"cylinder.half_volume", s.hydraulic.half_volume},
+        {"cylinder.leakage_coefficient", s.hydraulic.leakage}, {"cylinder.nominal_pressure", s.hydraulic.nominal_pressure},
+        {"supply.pressure", s.hydraulic.supply_pressure}, {"supply.return_pressure", s.hydraulic.return_pressure}};
     for (const auto& [name, value] : known) o.parameters.push_back(row(name, value, value, 0.0, false));
     take_linear_and_refined(f, &o);
     o.stage_details = {{"linear_method", "(A38, sign corrected) iteratively reweighted least squares for g, d, e"},
@@ -620,9 +622,9 @@ FrequencyFitOutcome run_frequency_fit(const FrequencyFitSetup& s) {
                        {"e", f.coefficients.e}, {"e_sigma", f.coefficient_sigma.e}};
     // The standard errors with V(s) and F(s) taken as exact, and whether the upstream stages'
     // uncertainty is in the reported ones.
-    o.stage_details["standard_errors_without_upstream"] = {{"flow_coefficient", f.own_sigma.flow_coefficient},
-                                                           {"bulk_modulus", f.own_sigma.bulk_modulus},
-                                                           {"bleed", f.own_sigma.bleed}};
+    o.stage_details["standard_errors_without_upstream"] = {{"valve.flow_coefficient", f.own_sigma.flow_coefficient},
+                                                           {"cylinder.bulk_modulus", f.own_sigma.bulk_modulus},
+                                                           {"cylinder.bleed_coefficient", f.own_sigma.bleed}};
     o.stage_details["upstream_uncertainty"] =
         f.upstream_included ? "included (delta method) from the standard errors of the valve and mechanics values"
                             : "none: the valve and mechanics values are exact (\"fixed\" or without standard errors)";
@@ -706,6 +708,7 @@ ParameterSet to_parameter_set(const FrequencyFitSetup& s, const FrequencyFitOutc
 std::string format_frequency_fit_summary(const FrequencyFitSetup& s, const FrequencyFitOutcome& o) {
   std::string out;
   out += fmt::format("frequency fit, {} stage: {}\n", stage_name(s.stage), what_is_fitted(s.stage));
+  for (const auto& n : s.notes) out += "  note: " + n + "\n";
   if (s.experiment_is_frf) {
     out += fmt::format("  FRF {} over {} read from {} ({} lines)\n", s.output, s.input, s.experiment_path,
                        s.measured.size());

@@ -15,7 +15,7 @@
 //                "valve_parameters": "frf_valve.params.json",     // hydraulic: V(s) from a valve fit
 //                "mechanics_parameters": "frf_mech.params.json"}, // hydraulic: F(s) from a mechanical fit
 //    "experiments": ["../datasets/table_valve_chirp.csv"],            // exactly one
-//    "fixed": {"table_mass": 11500},               // known values (SI), table names of actuator_appendix.h
+//    "fixed": {"table.mass": 11500},               // known values (SI), table names of actuator_appendix.h
 //    "start": "known.params.json"}                 // optional: known values not in "fixed"
 //
 // Known values are looked up in "fixed", then valve_parameters, mechanics_parameters and the
@@ -24,11 +24,11 @@
 //               the data support (valve_model_selection.h: first order + delay, real-pole pair),
 //               chosen by BIC, with a warning for each parameter the band does not constrain.
 //               Nothing known.
-//   mechanical  (A13)-(A15): Km, Cm, Kp, Cp from ÿa/yc. Known: table_mass.
-//   hydraulic   (A32)-(A38): Kv, B, Cb from yc/u. Known: valve_natural_frequency, valve_damping_ratio,
-//               valve_delay, table_mass, mount_stiffness, mount_damping, pushrod_stiffness,
-//               pushrod_damping, piston_area, half_volume, leakage, nominal_pressure,
-//               supply_pressure, return_pressure.
+//   mechanical  (A13)-(A15): Km, Cm, Kp, Cp from ÿa/yc. Known: table.mass.
+//   hydraulic   (A32)-(A38): Kv, B, Cb from yc/u. Known: valve.natural_frequency, valve.damping_ratio,
+//               valve.delay, table.mass, mount.stiffness, mount.damping, pushrod.stiffness,
+//               pushrod.damping, cylinder.piston_area, cylinder.half_volume,
+//               cylinder.leakage_coefficient, cylinder.nominal_pressure, supply.pressure, supply.return_pressure.
 //
 // An experiment is an FRF file when its first line that is not a '#' comment starts with a
 // frequency column (f_Hz, f, freq, frequency; case-insensitive); otherwise it is time data (contract
@@ -68,13 +68,14 @@ struct FrequencyFitSetup {
 
   std::string experiment_path;   ///< resolved path of the one experiment
   bool experiment_is_frf = false;
+  std::vector<std::string> notes;  ///< decisions taken while reading (old parameter names translated)
   Experiment time_data;          ///< loaded when !experiment_is_frf
   Frf measured;                  ///< read or estimated
   FrfEstimate estimate;          ///< how `measured` was estimated (time data only)
   std::string sha256;            ///< of the experiment file
   std::string input_unit, output_unit;  ///< SI units of the signals ("" = unknown, e.g. FRF files)
 
-  /// Known values (SI) by table name (valve_natural_frequency, table_mass, piston_area, ...).
+  /// Known values (SI) by table name (valve.natural_frequency, table.mass, cylinder.piston_area, ...).
   linear::ValveDynamicsParams<double> valve{0.0, 0.0, 0.0};
   linear::MechanicalParams<double> mechanics{0.0, 0.0, 0.0, 0.0, 0.0};
   linear::HydraulicParams<double> hydraulic{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};

@@ -268,8 +268,8 @@ MechanicalFit fit_mechanical(const Frf& accel_over_yc, double table_mass, const 
   } else {
     fit.warnings.push_back("mechanical refinement: the Jacobian is rank deficient, no standard errors");
   }
-  for (auto& w : fit::rank_warnings(fit::problem_jacobian(&problem), {"mount_stiffness", "mount_damping",
-                                                                      "pushrod_stiffness", "pushrod_damping"}))
+  for (auto& w : fit::rank_warnings(fit::problem_jacobian(&problem), {"mount.stiffness", "mount.damping",
+                                                                      "pushrod.stiffness", "pushrod.damping"}))
     fit.warnings.push_back("mechanical refinement: " + w);
   fit.refined_cost = weighted_cost(lines, mechanical_model(lines, fit.refined));
   fit.refined_error = compare_response(mechanical_model(lines, fit.refined), measured_of(lines));
@@ -372,7 +372,7 @@ HydraulicFit fit_hydraulic(const Frf& yc_over_u, const linear::ValveDynamicsPara
   fit.refined = values_from(k, known);
   fit.refined.bleed = refined.bleed;  // exact, not round-tripped through Ch
   const Eigen::MatrixXd jacobian = fit::problem_jacobian(&problem);  // log-parameter columns
-  for (auto& w : fit::rank_warnings(jacobian, {"flow_coefficient", "bulk_modulus", "bleed"}))
+  for (auto& w : fit::rank_warnings(jacobian, {"valve.flow_coefficient", "cylinder.bulk_modulus", "cylinder.bleed_coefficient"}))
     fit.warnings.push_back("hydraulic refinement: " + w);
   const std::optional<Eigen::MatrixXd> own = covariance_matrix(problem, theta, 3);
   if (!own) fit.warnings.push_back("hydraulic refinement: the Jacobian is rank deficient, no standard errors");

@@ -31,7 +31,7 @@ struct Polynomial {
 struct SecondOrderDelay {
   static constexpr int N = 3;
   static constexpr bool has_delay = true, quadratic = true;
-  static std::vector<std::string> names() { return {"valve_natural_frequency", "valve_damping_ratio", "valve_delay"}; }
+  static std::vector<std::string> names() { return {"valve.natural_frequency", "valve.damping_ratio", "valve.delay"}; }
   template <typename T>
   static ComplexPair<T> response(const T& w, const T* p) {
     return linear::valve_response(w, linear::ValveDynamicsParams<T>{p[0], p[1], p[2]});
@@ -55,7 +55,7 @@ struct SecondOrderDelay {
 struct FirstOrderDelay {
   static constexpr int N = 2;
   static constexpr bool has_delay = true, quadratic = false;
-  static std::vector<std::string> names() { return {"valve_pole", "valve_delay"}; }
+  static std::vector<std::string> names() { return {"valve.pole", "valve.delay"}; }
   template <typename T>
   static ComplexPair<T> response(const T& w, const T* p) {
     return linear::first_order_lag_response(w, p[0], p[1]);
@@ -95,8 +95,8 @@ struct RealPolePair {
   static constexpr int N = WithDelay ? 3 : 2;
   static constexpr bool has_delay = WithDelay, quadratic = true;
   static std::vector<std::string> names() {
-    if (WithDelay) return {"valve_pole_1", "valve_pole_2", "valve_delay"};
-    return {"valve_pole_1", "valve_pole_2"};
+    if (WithDelay) return {"valve.pole_1", "valve.pole_2", "valve.delay"};
+    return {"valve.pole_1", "valve.pole_2"};
   }
   template <typename T>
   static ComplexPair<T> response(const T& w, const T* p) {
@@ -189,7 +189,7 @@ ValveModelFit fit_shape(const std::vector<Line>& lines, ValveModel model, bool f
   fit.free_gain = free_gain;
   fit.lines = lines.size();
   fit.names = Shape::names();
-  if (free_gain) fit.names.push_back("valve_dc_gain");
+  if (free_gain) fit.names.push_back("valve.dc_gain");
   const int size = Shape::N + (free_gain ? 1 : 0);
 
   // Delay scan (the phase makes the cost multimodal in D, hence the grid).
@@ -292,14 +292,14 @@ void second_order_warnings(const ValveModelFit& f, double band_top, std::vector<
     wn_why = relative_sigma_text(f, 0) + fmt::format(" (above {:.0f} %)", 100.0 * kMaximumRelativeSigma);
   }
   if (!wn_why.empty()) {
-    warnings->push_back(fmt::format("valve_natural_frequency not identified (second-order fit gave {:.6g} rad/s): {}",
+    warnings->push_back(fmt::format("valve.natural_frequency not identified (second-order fit gave {:.6g} rad/s): {}",
                                     wn, wn_why));
     warnings->push_back(fmt::format(
-        "valve_damping_ratio not identified (second-order fit gave {:.6g}): with wnv not identified only "
+        "valve.damping_ratio not identified (second-order fit gave {:.6g}): with wnv not identified only "
         "the low-frequency lag 2 zeta_v/wnv = {:.4g} s is constrained",
         zeta, 2.0 * zeta / wn));
   } else if (loose(f, 1)) {
-    warnings->push_back(fmt::format("valve_damping_ratio not identified: {} (above {:.0f} %)", relative_sigma_text(f, 1),
+    warnings->push_back(fmt::format("valve.damping_ratio not identified: {} (above {:.0f} %)", relative_sigma_text(f, 1),
                                     100.0 * kMaximumRelativeSigma));
   }
 }
@@ -329,14 +329,14 @@ const char* valve_model_formula(ValveModel model) {
 double ValveModelFit::value_of(const std::string& name) const {
   for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i] == name) return value[i];
-  if (name == "valve_dc_gain") return 1.0;
-  if (name == "valve_delay" && model == ValveModel::kRealPolePair) return 0.0;
+  if (name == "valve.dc_gain") return 1.0;
+  if (name == "valve.delay" && model == ValveModel::kRealPolePair) return 0.0;
   assert(false && "parameter not in this valve model");
   return 0.0;
 }
 
 std::complex<double> ValveModelFit::response(double w) const {
-  const double gain = value_of("valve_dc_gain");
+  const double gain = value_of("valve.dc_gain");
   ComplexPair<double> v;
   switch (model) {
     case ValveModel::kSecondOrderDelay: v = SecondOrderDelay::response(w, value.data()); break;

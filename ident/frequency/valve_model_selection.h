@@ -58,7 +58,7 @@ struct ValveModelFit {
   bool ok = false;
   std::string reason;
   bool free_gain = false;
-  /// Parameter names (models/linear tables: valve_natural_frequency, valve_pole_1, valve_delay,
+  /// Parameter names (models/linear tables: valve.natural_frequency, valve.pole_1, valve.delay,
   /// valve_dc_gain, ...), the gain last when free.
   std::vector<std::string> names;
   std::vector<double> start;  ///< delay scan + linear LS answer

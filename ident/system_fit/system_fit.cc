@@ -225,7 +225,7 @@ SystemFitSetup setup_from_config(const fit::FitConfig& config) {
   };
   for (const auto& e : config.experiments) s.estimation.push_back(load(e));
   for (const auto& e : config.validation) s.validation.push_back(load(e));
-  s.start = fit::read_start_parameters(config);
+  s.start = fit::read_start_parameters(config, &s.notes);
   return s;
 }
 

@@ -161,6 +161,7 @@ struct SystemFitSetup {
   std::string config_path;            ///< for messages and provenance
   JsonDocument locator;           ///< locates configuration errors ("" file = programmatic setup)
   nlohmann::json configuration;       ///< stored in the parameter file
+  std::vector<std::string> notes;     ///< decisions taken while reading (old parameter names translated)
 };
 
 /// What the fit did beyond the engine's FitResult: method and why, step and why, costs.

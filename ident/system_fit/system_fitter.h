@@ -378,6 +378,7 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   auto model = std::make_shared<SystemFitModel<S>>(options);
 
   // Signals: the configured ones, else every output all estimation experiments record.
+  job.notes = setup.notes;
   job.signals = setup.signals;
   for (auto& s : job.signals) fit::resolve_sigma(&s, setup.estimation, &job.notes);
   if (job.signals.empty()) {

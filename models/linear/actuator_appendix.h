@@ -105,35 +105,35 @@ struct ActuatorCoefficients {
 /// the values of Table 2 where the paper gives them, and otherwise plausible values for a 127 cm^2
 /// actuator of a 23 t table, marked "assumed" (the truth of tests/frequency/frf_fit_test).
 inline constexpr ParameterInfo kValveDynamicsTable[] = {
-    {"valve_natural_frequency", "wnv", "rad/s", 2.0 * 3.141592653589793 * 90.0, 2.0 * 3.141592653589793 * 5.0,
+    {"valve.natural_frequency", "wnv", "rad/s", 2.0 * 3.141592653589793 * 90.0, 2.0 * 3.141592653589793 * 5.0,
      2.0 * 3.141592653589793 * 2000.0, 500.0, "paper eq. (17); value assumed (Fig. 10 shape)",
      "third-stage spool natural frequency"},
-    {"valve_damping_ratio", "zeta_v", "-", 0.7, 0.05, 5.0, 1.0, "paper eq. (17); value assumed",
+    {"valve.damping_ratio", "zeta_v", "-", 0.7, 0.05, 5.0, 1.0, "paper eq. (17); value assumed",
      "third-stage spool damping ratio"},
-    {"valve_delay", "D", "s", 2.0e-3, 0.0, 0.05, 1e-3, "paper eq. (17); value assumed", "pure delay of the valve"},
+    {"valve.delay", "D", "s", 2.0e-3, 0.0, 0.05, 1e-3, "paper eq. (17); value assumed", "pure delay of the valve"},
 };
 
 inline constexpr ParameterInfo kMechanicalTable[] = {
-    {"table_mass", "Mt", "kg", 23000.0 / 4.0, 1.0, 1e6, 1e4,
+    {"table.mass", "Mt", "kg", 23000.0 / 4.0, 1.0, 1e6, 1e4,
      "Table 2 (23 t); share per actuator 23 t / 4 assumed", "table mass seen by one actuator (known)"},
-    {"mount_stiffness", "Km", "N/m", 1.0e9, 1e6, 1e12, 1e9, "paper eq. (A2); value assumed", "cylinder mounting stiffness"},
-    {"mount_damping", "Cm", "N s/m", 1.7e5, 0.0, 1e9, 1e5, "paper eqs. (A2), (A12); value assumed",
+    {"mount.stiffness", "Km", "N/m", 1.0e9, 1e6, 1e12, 1e9, "paper eq. (A2); value assumed", "cylinder mounting stiffness"},
+    {"mount.damping", "Cm", "N s/m", 1.7e5, 0.0, 1e9, 1e5, "paper eqs. (A2), (A12); value assumed",
      "cylinder mounting damping (weakly identifiable)"},
-    {"pushrod_stiffness", "Kp", "N/m", 2.0e9, 1e6, 1e12, 1e9, "paper eq. (A3); value assumed", "joint/pushrod stiffness"},
-    {"pushrod_damping", "Cp", "N s/m", 3.4e5, 0.0, 1e9, 1e5, "paper eqs. (A3), (A12); value assumed", "joint/pushrod damping"},
+    {"pushrod.stiffness", "Kp", "N/m", 2.0e9, 1e6, 1e12, 1e9, "paper eq. (A3); value assumed", "joint/pushrod stiffness"},
+    {"pushrod.damping", "Cp", "N s/m", 3.4e5, 0.0, 1e9, 1e5, "paper eqs. (A3), (A12); value assumed", "joint/pushrod damping"},
 };
 
 inline constexpr ParameterInfo kHydraulicTable[] = {
-    {"piston_area", "A", "m^2", 127e-4, 1e-6, 1.0, 1e-2, "Table 2", "piston area (known)"},
-    {"half_volume", "V", "m^3", 700e-6, 1e-8, 1.0, 1e-3, "Table 2", "oil volume one side at mid-stroke (known)"},
-    {"bulk_modulus", "B", "Pa", 1.4e9, 1e7, 3e9, 1e9, "paper eq. (A23); value assumed", "effective bulk modulus"},
-    {"leakage", "Cl", "m^3/(s Pa)", 11.9e-12, 0.0, 1e-8, 1e-11, "Table 2 (5 l/min at 70 bar)", "cross-piston leakage (known)"},
-    {"bleed", "Cb", "m^3/(s Pa^0.5)", 2.5e-7, 0.0, 1e-4, 1e-7, "paper eqs. (1), (A24); value assumed", "cross-port bleed coefficient"},
-    {"nominal_pressure", "dP", "Pa", 70e5, 1e3, 1e8, 1e6, "paper Sec. 4 (70 bar)", "differential where the bleed is linearised"},
-    {"flow_coefficient", "Kv", "m^3/(s Pa^0.5)", 1.73e-6, 1e-10, 1e-3, 1e-6, "paper eqs. (12), (A25); value assumed",
+    {"cylinder.piston_area", "A", "m^2", 127e-4, 1e-6, 1.0, 1e-2, "Table 2", "piston area (known)"},
+    {"cylinder.half_volume", "V", "m^3", 700e-6, 1e-8, 1.0, 1e-3, "Table 2", "oil volume one side at mid-stroke (known)"},
+    {"cylinder.bulk_modulus", "B", "Pa", 1.4e9, 1e7, 3e9, 1e9, "paper eq. (A23); value assumed", "effective bulk modulus"},
+    {"cylinder.leakage_coefficient", "Cl", "m^3/(s Pa)", 11.9e-12, 0.0, 1e-8, 1e-11, "Table 2 (5 l/min at 70 bar)", "cross-piston leakage (known)"},
+    {"cylinder.bleed_coefficient", "Cb", "m^3/(s Pa^0.5)", 2.5e-7, 0.0, 1e-4, 1e-7, "paper eqs. (1), (A24); value assumed", "cross-port bleed coefficient"},
+    {"cylinder.nominal_pressure", "dP", "Pa", 70e5, 1e3, 1e8, 1e6, "paper Sec. 4 (70 bar)", "differential where the bleed is linearised"},
+    {"valve.flow_coefficient", "Kv", "m^3/(s Pa^0.5)", 1.73e-6, 1e-10, 1e-3, 1e-6, "paper eqs. (12), (A25); value assumed",
      "valve flow coefficient"},
-    {"supply_pressure", "Ps", "Pa", 275e5, 1e5, 1e8, 1e7, "Table 2", "supply pressure (known)"},
-    {"return_pressure", "Pr", "Pa", 5e5, 0.0, 1e7, 1e5, "Table 2", "return pressure (known)"},
+    {"supply.pressure", "Ps", "Pa", 275e5, 1e5, 1e8, 1e7, "Table 2", "supply pressure (known)"},
+    {"supply.return_pressure", "Pr", "Pa", 5e5, 0.0, 1e7, 1e5, "Table 2", "return pressure (known)"},
 };
 
 // ---------------------------------------------------------------------------------------------

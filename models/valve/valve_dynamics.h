@@ -76,14 +76,14 @@ struct ValveDynamicsSmoothing {
 
 /// Parameter table, paper servovalve (actuator 5). Order matches kValveDynamicsFields.
 inline constexpr ParameterInfo kValveDynamicsParameters[] = {
-    {"valve_natural_frequency", "wnv", "rad/s", 942.5, 50.0, 5000.0, 942.5,
+    {"natural_frequency", "wnv", "rad/s", 942.5, 50.0, 5000.0, 942.5,
      "paper eq. (17); value assumed (150 Hz three-stage servovalve for a 120 Hz table; paper value unreadable)",
      "natural frequency of the spool position response x/u"},
-    {"valve_damping_ratio", "zeta_v", "-", 0.7, 0.05, 3.0, 0.7,
+    {"damping_ratio", "zeta_v", "-", 0.7, 0.05, 3.0, 0.7,
      "paper eq. (17); value assumed (paper value unreadable)", "damping ratio of the spool response"},
-    {"valve_delay", "D", "s", 1.0e-3, 0.0, 0.05, 1.0e-3,
+    {"delay", "D", "s", 1.0e-3, 0.0, 0.05, 1.0e-3,
      "paper eq. (17); value assumed (paper value unreadable)", "pure delay of the spool response"},
-    {"valve_slew_rate_limit", "Sr", "1/s", 700.0, 10.0, 1.0e4, 700.0, "paper Table 2, Fig. 7",
+    {"slew_rate_limit", "Sr", "1/s", 700.0, 10.0, 1.0e4, 700.0, "paper Table 2, Fig. 7",
      "maximum normalised spool velocity (second-stage flow limit)"},
 };
 
@@ -91,13 +91,13 @@ inline constexpr ParameterInfo kValveDynamicsParameters[] = {
 /// Valve_omega = 40.5, Valve_eta = 0.989). The report models no slew limit: switch it off with
 /// ValveDynamicsEffects{false, ...}; the Sr row is then unused.
 inline constexpr ParameterInfo kReportValveDynamicsParameters[] = {
-    {"valve_natural_frequency", "omega", "rad/s", 40.5, 5.0, 500.0, 40.5, "report valve dynamics",
+    {"natural_frequency", "omega", "rad/s", 40.5, 5.0, 500.0, 40.5, "report valve dynamics",
      "natural frequency of the spool position response"},
-    {"valve_damping_ratio", "eta", "-", 0.989, 0.05, 3.0, 0.989, "report valve dynamics",
+    {"damping_ratio", "eta", "-", 0.989, 0.05, 3.0, 0.989, "report valve dynamics",
      "damping ratio of the spool response"},
-    {"valve_delay", "D", "s", 0.03, 0.0, 0.2, 0.03, "report valve dynamics (secondorder_delay)",
+    {"delay", "D", "s", 0.03, 0.0, 0.2, 0.03, "report valve dynamics (secondorder_delay)",
      "pure delay of the spool response"},
-    {"valve_slew_rate_limit", "Sr", "1/s", 1.0e3, 1.0, 1.0e5, 1.0e3,
+    {"slew_rate_limit", "Sr", "1/s", 1.0e3, 1.0, 1.0e5, 1.0e3,
      "assumed (the report models no slew limit; unused unless switched on)",
      "maximum normalised spool velocity"},
 };

@@ -107,7 +107,7 @@ void make_files() {
   write("boom_bar.json", R"({"hydroid_parameter_file": 1, "model": "boom", "parameters": {
   "valve.natural_frequency": {"value": 40.5, "unit": "bar"}}})");
   write("valve_ms.json", R"({"hydroid_parameter_file": 1, "model": "valve_dynamics", "parameters": {
-  "valve_delay": {"value": 28, "unit": "ms"}}})");
+  "valve.delay": {"value": 28, "unit": "ms"}}})");
   write("boom_typo.json", R"({"hydroid_parameter_file": 1, "model": "boom", "parameters": {
   "valve.natural_frequncy": {"value": 40.5, "unit": "rad/s"}}})");
   write("nul_key.json", R"({"hydroid_parameter_file": 1, "model": "boom", "parameters": {
@@ -134,7 +134,7 @@ void make_files() {
   std::string valve = read(source("fits/frf_valve_servovalve.json"));
   valve.replace(valve.find("\"../datasets/"), 13, "\"" + source("datasets/"));
   write("frf_valve.json", valve);
-  valve.replace(valve.rfind('}'), 1, ", \"fixed\": {\"valve_delay\": 0}}");
+  valve.replace(valve.rfind('}'), 1, ", \"fixed\": {\"valve.delay\": 0}}");
   write("frf_valve_fixed.json", valve);
   // Generate specs.
   const std::string constant_u = R"({"type": "constant", "value": 0.1})";
@@ -206,7 +206,7 @@ const Row kRows[] = {
     {"export_non_si_unit", "export {D}/boom_bar.json --format matlab", 2,
      R"(boom_bar\.json:2:3: parameter 'valve\.natural_frequency': unit "bar", but model 'boom' expects "rad/s")"},
     {"export_non_si_unit_of_a_fit_model", "export {D}/valve_ms.json --format json", 2,
-     R"(valve_ms\.json:2:3: parameter 'valve_delay': unit "ms" is not SI \(1 ms = 0\.001 s\))"},
+     R"(valve_ms\.json:2:3: parameter 'valve\.delay': unit "ms" is not SI \(1 ms = 0\.001 s\))"},
     {"export_misspelt_name", "export {D}/boom_typo.json --format modelica", 2,
      R"(boom_typo\.json:2:3: unknown parameter 'valve\.natural_frequncy' for model 'boom' \(nearest known )"
      R"(name: 'valve\.natural_frequency'\))"},
@@ -217,7 +217,7 @@ const Row kRows[] = {
      R"(gen_rate\.json:5:\d+: sensor 'x': sample_rate must be > 0 Hz, found 0 \(leave it out for the dataset's )"
      R"(rate\) \(at /sensors/x/sample_rate\))"},
     {"valve_stage_ignores_fixed", "fit {D}/frf_valve_fixed.json -o {D}/valve.params.json --force", 2,
-     R"(frf_valve_fixed\.json:\d+:\d+: at /fixed/valve_delay: "valve_delay" is fixed, but the valve stage does )"
+     R"(frf_valve_fixed\.json:\d+:\d+: at /fixed/valve\.delay: "valve\.delay" is fixed, but the valve stage does )"
      R"(not read it \(its known values: none\))"},
     // 5. Messages that name where.
     {"configuration_columns_key", "fit {D}/fit_columns.json -o {D}/c.params.json --force", 2,

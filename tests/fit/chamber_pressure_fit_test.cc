@@ -82,8 +82,8 @@ Experiment chamber_experiment(const std::string& label, const ChamberTruth& trut
 
 const char* kConfig = R"({"model": "chamber_pressure", "options": {"cylinder": "symmetric", "flows": "closed"},
   "experiments": ["hold.csv"], "validation": ["hold2.csv"],
-  "free": {"bulk_modulus": {"start": 1.4e9}, "leakage_coefficient": {"start": 1.0e-11},
-           "bleed_coefficient": {"start": 6.3e-8}, "initial_pA": {"start": 1.0e7}, "initial_pB": {"start": 1.0e7}},
+  "free": {"cylinder.bulk_modulus": {"start": 1.4e9}, "cylinder.leakage_coefficient": {"start": 1.0e-11},
+           "cylinder.bleed_coefficient": {"start": 6.3e-8}, "cylinder.initial_pA": {"start": 1.0e7}, "cylinder.initial_pB": {"start": 1.0e7}},
   "signals": {"pA": {"sigma": 2e4}, "pB": {"sigma": 2e4}}})";
 
 TEST(ChamberPressureFit, RecoversBulkModulusLeakageAndBleed) {
@@ -96,15 +96,15 @@ TEST(ChamberPressureFit, RecoversBulkModulusLeakageAndBleed) {
   testing::print_quality(job, r, "chamber_pressure");
   ASSERT_TRUE(r.success) << r.message;
   // 4 sigma, and percentages from what the 3 s hold data resolve (sigma(B) ~ 0.1 %, Cl, Cb a few %).
-  testing::expect_recovered(job, r, "bulk_modulus", truth.B, 4.0, 0.01);
-  testing::expect_recovered(job, r, "leakage_coefficient", truth.Cl, 4.0, 0.15);
-  testing::expect_recovered(job, r, "bleed_coefficient", truth.Cb, 4.0, 0.10);
+  testing::expect_recovered(job, r, "cylinder.bulk_modulus", truth.B, 4.0, 0.01);
+  testing::expect_recovered(job, r, "cylinder.leakage_coefficient", truth.Cl, 4.0, 0.15);
+  testing::expect_recovered(job, r, "cylinder.bleed_coefficient", truth.Cb, 4.0, 0.10);
   std::vector<double> theta = r.estimate;
-  theta[job.index("bulk_modulus")] = truth.B;
-  theta[job.index("leakage_coefficient")] = truth.Cl;
-  theta[job.index("bleed_coefficient")] = truth.Cb;
-  theta[job.index("initial_pA")] = truth.p0;
-  theta[job.index("initial_pB")] = truth.p0;
+  theta[job.index("cylinder.bulk_modulus")] = truth.B;
+  theta[job.index("cylinder.leakage_coefficient")] = truth.Cl;
+  theta[job.index("cylinder.bleed_coefficient")] = truth.Cb;
+  theta[job.index("cylinder.initial_pA")] = truth.p0;
+  theta[job.index("cylinder.initial_pB")] = truth.p0;
   EXPECT_LE(r.cost, evaluate_cost(job, theta));
   ASSERT_EQ(r.validation_quality.size(), 2u);
   // The validation pressures span ~2 MPa against 20 kPa noise, so ~95 % is the noise limit of fit %:
@@ -119,7 +119,7 @@ TEST(ChamberPressureFit, MeasuredFlowsMustBePresent) {
   const ChamberTruth truth;
   const Motion m{{0.2}, {1e-4}, 3.0};
   const std::string text = R"({"model": "chamber_pressure", "options": {"flows": "measured"},
-    "experiments": ["hold.csv"], "free": {"bulk_modulus": {}}, "signals": {"pA": {"sigma": 2e4}}})";
+    "experiments": ["hold.csv"], "free": {"cylinder.bulk_modulus": {}}, "signals": {"pA": {"sigma": 2e4}}})";
   try {
     prepare_fit(parse_fit_config(text, "c.json"), {chamber_experiment("hold.csv", truth, m, 1)}, {});
     FAIL();

@@ -42,13 +42,13 @@ class FitCommand : public ::testing::Test {
   "model": "friction_force_balance", "options": {"regularisation_velocity": 1e-3},
   "experiments": [{"path": "est.csv"}],
   "validation": ["val.csv"],
-  "free": {"static_force": {"start": 1000, "lower": 0, "upper": 5000},
-           "coulomb_force": {"start": 700, "lower": 0, "upper": 5000},
-           "stribeck_velocity": {"start": 0.03, "lower": 0.001, "upper": 0.2},
-           "viscous_coefficient": {"start": 2000, "lower": 0, "upper": 20000},
-           "moving_mass": {"start": 100, "lower": 0, "upper": 1000},
-           "force_offset": {"start": 0, "lower": -3000, "upper": 3000}},
-  "fixed": {"area_A": 7.854e-3, "area_B": 5.027e-3},
+  "free": {"friction.static_force": {"start": 1000, "lower": 0, "upper": 5000},
+           "friction.coulomb_force": {"start": 700, "lower": 0, "upper": 5000},
+           "friction.stribeck_velocity": {"start": 0.03, "lower": 0.001, "upper": 0.2},
+           "friction.viscous_coefficient": {"start": 2000, "lower": 0, "upper": 20000},
+           "load.moving_mass": {"start": 100, "lower": 0, "upper": 1000},
+           "load.force_offset": {"start": 0, "lower": -3000, "upper": 3000}},
+  "fixed": {"cylinder.area_A": 7.854e-3, "cylinder.area_B": 5.027e-3},
   "signals": {"friction_force": {"sigma": 186.0}}
 })");
   }
@@ -61,19 +61,19 @@ TEST_F(FitCommand, WritesParameterFileWithProvenanceAndQuality) {
   const CommandRun r = run("fit " + (dir_ / "fit.json").string() + " -o " + out);
   std::cout << r.output;
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("static_force"));
+  EXPECT_THAT(r.output, HasSubstr("friction.static_force"));
   EXPECT_THAT(r.output, HasSubstr("fit quality, validation data"));
   const ParameterSet set = read_parameter_set(out);
   EXPECT_EQ(set.model, "friction");
   // Same data as FrictionFit.RecoversSymmetricMapFromNearStart: within 5 % (there sigma ~1.3 %).
-  EXPECT_NEAR(set.value("static_force"), 1200.0, 60.0);
-  EXPECT_NEAR(set.value("coulomb_force"), 800.0, 24.0);
-  const Parameter* fs_param = set.find("static_force");
+  EXPECT_NEAR(set.value("friction.static_force"), 1200.0, 60.0);
+  EXPECT_NEAR(set.value("friction.coulomb_force"), 800.0, 24.0);
+  const Parameter* fs_param = set.find("friction.static_force");
   ASSERT_NE(fs_param, nullptr);
   EXPECT_TRUE(fs_param->free);
   ASSERT_TRUE(fs_param->standard_error.has_value());
   EXPECT_GT(*fs_param->standard_error, 0.0);
-  EXPECT_FALSE(set.find("area_A")->free);
+  EXPECT_FALSE(set.find("cylinder.area_A")->free);
   ASSERT_EQ(set.datasets.size(), 2u);
   EXPECT_EQ(set.datasets[0].sha256.size(), 64u);
   EXPECT_EQ(set.fit_configuration["model"], "friction_force_balance");
@@ -100,7 +100,7 @@ TEST_F(FitCommand, BadConfigurationExitsTwoNamingTheLocation) {
   const CommandRun r = run("fit " + (dir_ / "bad.json").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("bad.json:4:29: at /free/coulomb_forse"));
-  EXPECT_THAT(r.output, HasSubstr("did you mean \"coulomb_force\""));
+  EXPECT_THAT(r.output, HasSubstr("did you mean \"friction.coulomb_force\""));
   EXPECT_FALSE(fs::exists(dir_ / "bad.params.json"));
 }
 

@@ -47,9 +47,9 @@ TEST(FitExamples, FrictionExampleFitsToTheKnownTruth) {
   const ParameterSet set = read_parameter_set(out.string());
   fs::remove(out);
   // Truth within 5 % (the fit's standard errors are 0.7-5.5 %, see FrictionFit tests).
-  EXPECT_NEAR(set.value("static_force"), 1200.0, 60.0);
-  EXPECT_NEAR(set.value("coulomb_force"), 800.0, 40.0);
-  EXPECT_NEAR(set.value("force_offset"), 400.0, 20.0);
+  EXPECT_NEAR(set.value("friction.static_force"), 1200.0, 60.0);
+  EXPECT_NEAR(set.value("friction.coulomb_force"), 800.0, 40.0);
+  EXPECT_NEAR(set.value("load.force_offset"), 400.0, 20.0);
 }
 
 }  // namespace

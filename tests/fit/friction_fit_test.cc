@@ -32,14 +32,14 @@ std::string symmetric_config(const std::string& global, const FrictionTruth& sta
   "experiments": [{"path": "friction_estimation.csv"}],
   "validation": [{"path": "friction_validation.csv"}],
   "free": {
-    "static_force": {"start": )" + std::to_string(1200.0 * factor) + R"(, "lower": 0, "upper": 5000},
-    "coulomb_force": {"start": )" + std::to_string(800.0 * factor) + R"(, "lower": 0, "upper": 5000},
-    "stribeck_velocity": {"start": )" + std::to_string(0.02 * factor) + R"(, "lower": 0.001, "upper": 0.2},
-    "viscous_coefficient": {"start": )" + std::to_string(3000.0 * factor) + R"(, "lower": 0, "upper": 20000},
-    "moving_mass": {"start": )" + std::to_string(150.0 * factor) + R"(, "lower": 0, "upper": 1000},
-    "force_offset": {"start": )" + std::to_string(400.0 * factor) + R"(, "lower": -3000, "upper": 3000}
+    "friction.static_force": {"start": )" + std::to_string(1200.0 * factor) + R"(, "lower": 0, "upper": 5000},
+    "friction.coulomb_force": {"start": )" + std::to_string(800.0 * factor) + R"(, "lower": 0, "upper": 5000},
+    "friction.stribeck_velocity": {"start": )" + std::to_string(0.02 * factor) + R"(, "lower": 0.001, "upper": 0.2},
+    "friction.viscous_coefficient": {"start": )" + std::to_string(3000.0 * factor) + R"(, "lower": 0, "upper": 20000},
+    "load.moving_mass": {"start": )" + std::to_string(150.0 * factor) + R"(, "lower": 0, "upper": 1000},
+    "load.force_offset": {"start": )" + std::to_string(400.0 * factor) + R"(, "lower": -3000, "upper": 3000}
   },
-  "fixed": {"area_A": 7.854e-3, "area_B": 5.027e-3},
+  "fixed": {"cylinder.area_A": 7.854e-3, "cylinder.area_B": 5.027e-3},
   "signals": {"friction_force": {"sigma": )" + std::to_string(kForceSigma) + R"(}},
   "global": )" + global + R"(
 })";
@@ -55,12 +55,12 @@ FitJob symmetric_job(const std::string& global, double factor) {
 
 std::vector<double> truth_vector(const FitJob& job, const FrictionTruth& t) {
   std::vector<double> theta = job.values();
-  theta[job.index("static_force")] = t.Fs;
-  theta[job.index("coulomb_force")] = t.Fc;
-  theta[job.index("stribeck_velocity")] = t.vs;
-  theta[job.index("viscous_coefficient")] = t.b;
-  theta[job.index("moving_mass")] = t.m;
-  theta[job.index("force_offset")] = t.F0;
+  theta[job.index("friction.static_force")] = t.Fs;
+  theta[job.index("friction.coulomb_force")] = t.Fc;
+  theta[job.index("friction.stribeck_velocity")] = t.vs;
+  theta[job.index("friction.viscous_coefficient")] = t.b;
+  theta[job.index("load.moving_mass")] = t.m;
+  theta[job.index("load.force_offset")] = t.F0;
   return theta;
 }
 
@@ -72,12 +72,12 @@ TEST(FrictionFit, RecoversSymmetricMapFromNearStart) {
   ASSERT_TRUE(r.success) << r.message;
   // k = 4 sigma: a 4-sigma excursion of one of six parameters happens with probability < 4e-4.
   // Percentages: what 8 s of data at 186 N force noise determine (sigma ~0.2-3 %), with margin.
-  testing::expect_recovered(job, r, "static_force", truth.Fs, 4.0, 0.05);
-  testing::expect_recovered(job, r, "coulomb_force", truth.Fc, 4.0, 0.03);
-  testing::expect_recovered(job, r, "stribeck_velocity", truth.vs, 4.0, 0.15);
-  testing::expect_recovered(job, r, "viscous_coefficient", truth.b, 4.0, 0.10);
-  testing::expect_recovered(job, r, "moving_mass", truth.m, 4.0, 0.10);
-  testing::expect_recovered(job, r, "force_offset", truth.F0, 4.0, 0.10);
+  testing::expect_recovered(job, r, "friction.static_force", truth.Fs, 4.0, 0.05);
+  testing::expect_recovered(job, r, "friction.coulomb_force", truth.Fc, 4.0, 0.03);
+  testing::expect_recovered(job, r, "friction.stribeck_velocity", truth.vs, 4.0, 0.15);
+  testing::expect_recovered(job, r, "friction.viscous_coefficient", truth.b, 4.0, 0.10);
+  testing::expect_recovered(job, r, "load.moving_mass", truth.m, 4.0, 0.10);
+  testing::expect_recovered(job, r, "load.force_offset", truth.F0, 4.0, 0.10);
   EXPECT_LE(r.cost, evaluate_cost(job, truth_vector(job, truth)));
   // sigma matches the noise: s^2 = 2 cost/(m - n) within 10 % of 1 (m ~ 4000: sd of s^2 ~ 2 %).
   EXPECT_NEAR(r.residual_variance, 1.0, 0.1);
@@ -96,9 +96,9 @@ TEST(FrictionFit, PoorStartConvergesWithMultistart) {
   testing::print_quality(job, r, "friction_poor_start");
   ASSERT_TRUE(r.success) << r.message;
   EXPECT_EQ(r.starts.size(), 13u);  // the given start plus 12 Latin-hypercube starts
-  testing::expect_recovered(job, r, "static_force", truth.Fs, 4.0, 0.05);
-  testing::expect_recovered(job, r, "coulomb_force", truth.Fc, 4.0, 0.03);
-  testing::expect_recovered(job, r, "stribeck_velocity", truth.vs, 4.0, 0.15);
+  testing::expect_recovered(job, r, "friction.static_force", truth.Fs, 4.0, 0.05);
+  testing::expect_recovered(job, r, "friction.coulomb_force", truth.Fc, 4.0, 0.03);
+  testing::expect_recovered(job, r, "friction.stribeck_velocity", truth.vs, 4.0, 0.15);
   EXPECT_LE(r.cost, evaluate_cost(job, truth_vector(job, truth)));
 }
 
@@ -109,8 +109,8 @@ TEST(FrictionFit, PoorStartConvergesWithNlopt) {
   const FitResult r = run_fit(job);
   testing::print_quality(job, r, "friction_nlopt");
   ASSERT_TRUE(r.success) << r.message;
-  testing::expect_recovered(job, r, "static_force", truth.Fs, 4.0, 0.05);
-  testing::expect_recovered(job, r, "coulomb_force", truth.Fc, 4.0, 0.03);
+  testing::expect_recovered(job, r, "friction.static_force", truth.Fs, 4.0, 0.05);
+  testing::expect_recovered(job, r, "friction.coulomb_force", truth.Fc, 4.0, 0.03);
   EXPECT_LE(r.cost, evaluate_cost(job, truth_vector(job, truth)));
 }
 
@@ -118,12 +118,12 @@ std::string asymmetric_config(bool offset_free) {
   return R"({
   "model": "friction_force_balance", "options": {"variant": "asymmetric", "regularisation_velocity": 1e-3},
   "experiments": [{"path": "asym.csv"}],
-  "free": {"static_force_positive": {"start": 1000}, "coulomb_force_positive": {"start": 700},
-           "stribeck_velocity_positive": {"start": 0.015}, "viscous_coefficient_positive": {"start": 2500},
-           "static_force_negative": {"start": 1300}, "coulomb_force_negative": {"start": 900},
-           "stribeck_velocity_negative": {"start": 0.025}, "viscous_coefficient_negative": {"start": 2500})" +
-         std::string(offset_free ? R"(, "force_offset": {"start": 300}}, "fixed": {"moving_mass": 150.0},)"
-                                 : R"(}, "fixed": {"moving_mass": 150.0, "force_offset": 400.0},)") +
+  "free": {"friction.static_force_positive": {"start": 1000}, "friction.coulomb_force_positive": {"start": 700},
+           "friction.stribeck_velocity_positive": {"start": 0.015}, "friction.viscous_coefficient_positive": {"start": 2500},
+           "friction.static_force_negative": {"start": 1300}, "friction.coulomb_force_negative": {"start": 900},
+           "friction.stribeck_velocity_negative": {"start": 0.025}, "friction.viscous_coefficient_negative": {"start": 2500})" +
+         std::string(offset_free ? R"(, "load.force_offset": {"start": 300}}, "fixed": {"load.moving_mass": 150.0},)"
+                                 : R"(}, "fixed": {"load.moving_mass": 150.0, "load.force_offset": 400.0},)") +
          R"(
   "signals": {"friction_force": {"sigma": )" + std::to_string(kForceSigma) + "}}}";
 }
@@ -136,12 +136,12 @@ TEST(FrictionFit, RecoversAsymmetricMap) {
   const FitResult r = run_fit(job);
   testing::print_quality(job, r, "friction_asymmetric");
   ASSERT_TRUE(r.success) << r.message;
-  testing::expect_recovered(job, r, "static_force_positive", truth.Fs, 4.0, 0.05);
-  testing::expect_recovered(job, r, "coulomb_force_positive", truth.Fc, 4.0, 0.05);
-  testing::expect_recovered(job, r, "stribeck_velocity_positive", truth.vs, 4.0, 0.15);
-  testing::expect_recovered(job, r, "static_force_negative", truth.Fs_n, 4.0, 0.05);
-  testing::expect_recovered(job, r, "coulomb_force_negative", truth.Fc_n, 4.0, 0.05);
-  testing::expect_recovered(job, r, "viscous_coefficient_negative", truth.b_n, 4.0, 0.15);
+  testing::expect_recovered(job, r, "friction.static_force_positive", truth.Fs, 4.0, 0.05);
+  testing::expect_recovered(job, r, "friction.coulomb_force_positive", truth.Fc, 4.0, 0.05);
+  testing::expect_recovered(job, r, "friction.stribeck_velocity_positive", truth.vs, 4.0, 0.15);
+  testing::expect_recovered(job, r, "friction.static_force_negative", truth.Fs_n, 4.0, 0.05);
+  testing::expect_recovered(job, r, "friction.coulomb_force_negative", truth.Fc_n, 4.0, 0.05);
+  testing::expect_recovered(job, r, "friction.viscous_coefficient_negative", truth.b_n, 4.0, 0.15);
 }
 
 TEST(FrictionFit, AsymmetricLevelsWithFreeOffsetAreFlaggedAsCorrelated) {
@@ -154,7 +154,7 @@ TEST(FrictionFit, AsymmetricLevelsWithFreeOffsetAreFlaggedAsCorrelated) {
   ASSERT_TRUE(r.success) << r.message;
   bool named = false;
   for (const auto& w : r.warnings) named = named || (w.find("nearly unidentifiable") != std::string::npos &&
-                                                     w.find("force_offset") != std::string::npos);
+                                                     w.find("load.force_offset") != std::string::npos);
   EXPECT_TRUE(named) << "no correlation warning naming force_offset";
 }
 
@@ -183,13 +183,13 @@ TEST(FrictionFitConfig, UnknownParameterSuggestsNearest) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("bad.json:4:28: at /free/static_forse"));
     EXPECT_THAT(e.what(), HasSubstr("/free/static_forse"));
-    EXPECT_THAT(e.what(), HasSubstr("did you mean \"static_force\""));
+    EXPECT_THAT(e.what(), HasSubstr("did you mean \"friction.static_force\""));
   }
 }
 
 TEST(FrictionFitConfig, UnknownSignalSuggestsNearest) {
   const std::string text = R"({"model": "friction_force_balance", "experiments": ["e.csv"],
-    "free": {"coulomb_force": {}}, "signals": {"friction_forces": {"sigma": 1}}})";
+    "free": {"friction.coulomb_force": {}}, "signals": {"friction_forces": {"sigma": 1}}})";
   try {
     prepare(text, small_experiment());
     FAIL() << "no error";
@@ -203,9 +203,9 @@ TEST(FrictionFitConfig, BoundsExcludingStartAreRejected) {
   EXPECT_THROW(
       {
         try {
-          parse_fit_config(config_with(R"({"coulomb_force": {"start": 900, "lower": 0, "upper": 500}})"), "bad.json");
+          parse_fit_config(config_with(R"({"friction.coulomb_force": {"start": 900, "lower": 0, "upper": 500}})"), "bad.json");
         } catch (const InputError& e) {
-          EXPECT_THAT(e.what(), HasSubstr("/free/coulomb_force/upper"));
+          EXPECT_THAT(e.what(), HasSubstr("/free/friction.coulomb_force/upper"));
           EXPECT_THAT(e.what(), HasSubstr("bounds exclude the start value"));
           throw;
         }
@@ -213,10 +213,10 @@ TEST(FrictionFitConfig, BoundsExcludingStartAreRejected) {
       InputError);
   // Start from the table default (Fs = 8 kN) outside explicit bounds: caught in prepare_fit.
   try {
-    prepare(config_with(R"({"static_force": {"upper": 5000}})"), small_experiment());
+    prepare(config_with(R"({"friction.static_force": {"upper": 5000}})"), small_experiment());
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("/free/static_force"));
+    EXPECT_THAT(e.what(), HasSubstr("/free/friction.static_force"));
     EXPECT_THAT(e.what(), HasSubstr("bounds exclude the start value"));
   }
 }
@@ -227,21 +227,21 @@ TEST(FrictionFitConfig, ParameterTheDataCannotInformIsRejected) {
   std::vector<double> force(e.size(), 1000.0);
   add_signal(e, "F", force);
   try {
-    prepare(config_with(R"({"coulomb_force": {"start": 800}, "area_A": {}})"), std::move(e));
+    prepare(config_with(R"({"friction.coulomb_force": {"start": 800}, "cylinder.area_A": {}})"), std::move(e));
     FAIL() << "no error";
   } catch (const InputError& err) {
-    EXPECT_THAT(err.what(), HasSubstr("/free/area_A"));
-    EXPECT_THAT(err.what(), HasSubstr("the data cannot inform free parameter \"area_A\""));
+    EXPECT_THAT(err.what(), HasSubstr("/free/cylinder.area_A"));
+    EXPECT_THAT(err.what(), HasSubstr("the data cannot inform free parameter \"cylinder.area_A\""));
   }
   // Mass free but zero acceleration recorded.
   Experiment still = small_experiment();
   for (auto& s : still.signals)
     if (s.name == "a") std::fill(s.values.begin(), s.values.end(), 0.0);
   try {
-    prepare(config_with(R"({"coulomb_force": {"start": 800}, "moving_mass": {"start": 10}})"), std::move(still));
+    prepare(config_with(R"({"friction.coulomb_force": {"start": 800}, "load.moving_mass": {"start": 10}})"), std::move(still));
     FAIL() << "no error";
   } catch (const InputError& err) {
-    EXPECT_THAT(err.what(), HasSubstr("the data cannot inform free parameter \"moving_mass\""));
+    EXPECT_THAT(err.what(), HasSubstr("the data cannot inform free parameter \"load.moving_mass\""));
   }
 }
 
@@ -249,7 +249,7 @@ TEST(FrictionFitConfig, MissingSignalIsNamed) {
   Experiment e = small_experiment();
   e.signals.erase(e.signals.begin());  // drop v
   try {
-    prepare(config_with(R"({"coulomb_force": {"start": 800}})"), std::move(e));
+    prepare(config_with(R"({"friction.coulomb_force": {"start": 800}})"), std::move(e));
     FAIL() << "no error";
   } catch (const InputError& err) {
     EXPECT_THAT(err.what(), HasSubstr("/experiments/0"));
@@ -284,13 +284,13 @@ TEST(FrictionFitConfig, UnknownKeysAndModelsSuggestNearest) {
 
 TEST(FrictionFitConfig, StribeckOffRemovesItsParametersWithALocatedError) {
   const std::string text = R"({"model": "friction_force_balance", "options": {"stribeck": false},
-    "experiments": ["e.csv"], "free": {"coulomb_force": {"start": 800}, "static_force": {}},
+    "experiments": ["e.csv"], "free": {"friction.coulomb_force": {"start": 800}, "friction.static_force": {}},
     "signals": {"friction_force": {"sigma": 186.0}}})";
   try {
     prepare(text, small_experiment());
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("/free/static_force"));
+    EXPECT_THAT(e.what(), HasSubstr("/free/friction.static_force"));
     EXPECT_THAT(e.what(), HasSubstr("belongs to the Stribeck term"));
     EXPECT_THAT(e.what(), HasSubstr("/options/stribeck"));
   }
@@ -311,23 +311,23 @@ TEST(FrictionFit, StribeckOffFitsCoulombAndViscousFriction) {
   truth.Fs = truth.Fc;
   const std::string text = R"({"model": "friction_force_balance", "options": {"stribeck": false,
     "regularisation_velocity": 1e-3}, "experiments": ["e.csv"],
-    "free": {"coulomb_force": {"start": 500}, "viscous_coefficient": {"start": 1000}, "moving_mass": {"start": 100},
-             "force_offset": {"start": 0, "lower": -3000, "upper": 3000}},
-    "fixed": {"area_A": 7.854e-3, "area_B": 5.027e-3},
+    "free": {"friction.coulomb_force": {"start": 500}, "friction.viscous_coefficient": {"start": 1000}, "load.moving_mass": {"start": 100},
+             "load.force_offset": {"start": 0, "lower": -3000, "upper": 3000}},
+    "fixed": {"cylinder.area_A": 7.854e-3, "cylinder.area_B": 5.027e-3},
     "signals": {"friction_force": {"sigma": )" + std::to_string(kForceSigma) + "}}}";
   const FitJob job =
       prepare(text, friction_experiment("e.csv", truth, false, 11, 0.12, 0.4, 0.04, 1.7));
-  EXPECT_EQ(job.index("static_force"), -1);
-  EXPECT_EQ(job.index("stribeck_velocity"), -1);
+  EXPECT_EQ(job.index("friction.static_force"), -1);
+  EXPECT_EQ(job.index("friction.stribeck_velocity"), -1);
   const FitResult r = run_fit(job);
   ASSERT_TRUE(r.success) << r.message;
-  testing::expect_recovered(job, r, "coulomb_force", truth.Fc, 4.0, 0.03);
-  testing::expect_recovered(job, r, "viscous_coefficient", truth.b, 4.0, 0.10);
+  testing::expect_recovered(job, r, "friction.coulomb_force", truth.Fc, 4.0, 0.03);
+  testing::expect_recovered(job, r, "friction.viscous_coefficient", truth.b, 4.0, 0.10);
   std::vector<double> at_truth = job.values();
-  at_truth[job.index("coulomb_force")] = truth.Fc;
-  at_truth[job.index("viscous_coefficient")] = truth.b;
-  at_truth[job.index("moving_mass")] = truth.m;
-  at_truth[job.index("force_offset")] = truth.F0;
+  at_truth[job.index("friction.coulomb_force")] = truth.Fc;
+  at_truth[job.index("friction.viscous_coefficient")] = truth.b;
+  at_truth[job.index("load.moving_mass")] = truth.m;
+  at_truth[job.index("load.force_offset")] = truth.F0;
   EXPECT_LE(r.cost, evaluate_cost(job, at_truth));
 }
 
@@ -335,14 +335,14 @@ TEST(FrictionFit, DefaultRegularisationVelocityFollowsTheDataAndAnExplicitValueW
   const Experiment e = small_experiment();
   double top = 0.0;
   for (const double v : e.require("v", "test")) top = std::max(top, std::abs(v));
-  const FitJob job = prepare(config_with(R"({"coulomb_force": {"start": 800}})"), e);
+  const FitJob job = prepare(config_with(R"({"friction.coulomb_force": {"start": 800}})"), e);
   const nlohmann::json options = job.model->resolved_options();
   EXPECT_DOUBLE_EQ(options["regularisation_velocity"].get<double>(), 1e-3 * top);
   EXPECT_EQ(options["regularisation_velocity_source"], "data");
   bool noted = false;
   for (const auto& n : job.notes) noted = noted || n.find("regularisation_velocity = ") != std::string::npos;
   EXPECT_TRUE(noted) << "the summary does not report the chosen width";
-  const FitJob given = prepare(config_with(R"({"coulomb_force": {"start": 800}})",
+  const FitJob given = prepare(config_with(R"({"friction.coulomb_force": {"start": 800}})",
                                            R"(, "options": {"regularisation_velocity": 2e-3})"),
                                e);
   EXPECT_DOUBLE_EQ(given.model->resolved_options()["regularisation_velocity"].get<double>(), 2e-3);
@@ -353,7 +353,7 @@ TEST(FrictionFit, RelativeErrorIsTheResidualNormOverTheActuatorForceNorm) {
   // Computed here from the raw signals: F_h = pA A_A - pB A_B, residual = F_h - m a - F_0 - F_f(v).
   const Experiment e = small_experiment();
   const FitJob job =
-      prepare(config_with(R"({"coulomb_force": {"start": 800}})",
+      prepare(config_with(R"({"friction.coulomb_force": {"start": 800}})",
                           R"(, "options": {"stribeck": false, "regularisation_velocity": 1e-3, "minimum_speed": 0.05})"),
               e);
   std::vector<double> theta = job.values();
@@ -361,15 +361,15 @@ TEST(FrictionFit, RelativeErrorIsTheResidualNormOverTheActuatorForceNorm) {
   const auto& a = e.require("a", "test");
   const auto& pa = e.require("pA", "test");
   const auto& pb = e.require("pB", "test");
-  const double fc = theta[job.index("coulomb_force")], b = theta[job.index("viscous_coefficient")];
+  const double fc = theta[job.index("friction.coulomb_force")], b = theta[job.index("friction.viscous_coefficient")];
   const double coefficients[4] = {fc, fc, 1.0, b};  // F_s = F_c: no Stribeck drop
   const FrictionParams<double> p = friction_params_from_array(coefficients, 1e-3);
   double error = 0.0, norm = 0.0;
   std::size_t used = 0;
   for (std::size_t k = 0; k < e.size(); ++k) {
     if (std::abs(v[k]) < 0.05) continue;
-    const double force = pa[k] * theta[job.index("area_A")] - pb[k] * theta[job.index("area_B")];
-    const double r = force - theta[job.index("moving_mass")] * a[k] - theta[job.index("force_offset")] - friction_force(v[k], p);
+    const double force = pa[k] * theta[job.index("cylinder.area_A")] - pb[k] * theta[job.index("cylinder.area_B")];
+    const double r = force - theta[job.index("load.moving_mass")] * a[k] - theta[job.index("load.force_offset")] - friction_force(v[k], p);
     error += r * r;
     norm += force * force;
     ++used;

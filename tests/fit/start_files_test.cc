@@ -1,5 +1,6 @@
-// "start" in a fit configuration: one parameter file, or several overlaid in order with their names
-// renamed (prefix, strip_prefix), so component fits can start a whole-system fit.
+// "start" in a fit configuration: one parameter file, or several overlaid in order. Fits write
+// "component.field" names, so component fits start a whole-system fit as they are; files with the
+// old names are translated with a note, and the deprecated prefix/strip_prefix still work.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "ident/core/input_error.h"
 #include "ident/fit/fit_config.h"
@@ -41,6 +43,49 @@ class StartFiles : public ::testing::Test {
   }
   fs::path dir_;
 };
+
+TEST_F(StartFiles, OldComponentNamesAreTranslatedWithANoteNamingTheFile) {
+  const FitConfig c = parse_fit_config(config(R"(["nominal.json", "flows.json", "dynamics.json"])"),
+                                       (dir_ / "fit.json").string());
+  std::vector<std::string> notes;
+  const auto start = read_start_parameters(c, &notes);
+  ASSERT_TRUE(start.has_value());
+  EXPECT_DOUBLE_EQ(start->value("valve.nominal_flow_PA"), 7.0e-4);  // flows.json's nominal_flow_PA
+  EXPECT_DOUBLE_EQ(start->value("valve.delay"), 0.0285);            // dynamics.json's valve_delay
+  EXPECT_EQ(start->find("valve_delay"), nullptr);
+  ASSERT_EQ(notes.size(), 2u);
+  EXPECT_THAT(notes[0], HasSubstr("flows.json: old parameter names read as the current ones "
+                                  "(nominal_flow_PA -> valve.nominal_flow_PA)"));
+  EXPECT_THAT(notes[1], HasSubstr("dynamics.json: old parameter names read as the current ones (valve_delay -> valve.delay)"));
+}
+
+TEST_F(StartFiles, DeprecatedPrefixLeavesCurrentNamesAloneAndSaysSo) {
+  write("current.json", R"({"hydroid_parameter_file": 1, "model": "valve_dynamics",
+  "parameters": {"valve.delay": {"value": 0.027, "unit": "s"}, "gain": {"value": 2, "unit": "-"}}})");
+  const FitConfig c = parse_fit_config(config(R"([{"file": "current.json", "prefix": "valve."}])"),
+                                       (dir_ / "fit.json").string());
+  std::vector<std::string> notes;
+  const auto start = read_start_parameters(c, &notes);
+  ASSERT_TRUE(start.has_value());
+  EXPECT_DOUBLE_EQ(start->value("valve.delay"), 0.027);  // not "valve.valve.delay"
+  EXPECT_DOUBLE_EQ(start->value("valve.gain"), 2.0);     // a name without '.' still gets the prefix
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_THAT(notes[0], HasSubstr("fit.json:2:"));
+  EXPECT_THAT(notes[0], HasSubstr("at /start/0: \"prefix\"/\"strip_prefix\" are deprecated"));
+  EXPECT_THAT(notes[0], HasSubstr("renamed 1 parameter(s) of"));
+}
+
+TEST_F(StartFiles, OldOpeningTableEntriesBelongToTheirPath) {
+  write("table.json", R"({"hydroid_parameter_file": 1, "model": "opening_table_PB",
+  "parameters": {"nominal_flow_PB": {"value": 6e-4, "unit": "m^3/s"}, "log_increment_0": {"value": -3, "unit": "-"},
+                 "spool_0": {"value": 0.1, "unit": "-"}}})");
+  const FitConfig c = parse_fit_config(config(R"("table.json")"), (dir_ / "fit.json").string());
+  const auto start = read_start_parameters(c);
+  ASSERT_TRUE(start.has_value());
+  EXPECT_DOUBLE_EQ(start->value("valve.nominal_flow_PB"), 6e-4);
+  EXPECT_DOUBLE_EQ(start->value("opening_PB.log_increment_0"), -3.0);
+  EXPECT_DOUBLE_EQ(start->value("opening_PB.spool_0"), 0.1);
+}
 
 TEST_F(StartFiles, LaterFilesOverrideEarlierOnesWithRenamedParameters) {
   const FitConfig c = parse_fit_config(

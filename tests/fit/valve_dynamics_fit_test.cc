@@ -81,9 +81,9 @@ Experiment spool_experiment(const std::string& label, const SpoolTruth& truth, u
 std::string spool_config(double wn, double zeta, double delay, const std::string& global) {
   return R"({"model": "valve_dynamics", "options": {"table": "report"},
     "experiments": ["step1.csv"], "validation": ["step2.csv"],
-    "free": {"valve_natural_frequency": {"start": )" + std::to_string(wn) + R"(, "upper": 150},
-             "valve_damping_ratio": {"start": )" + std::to_string(zeta) + R"(, "upper": 2.5},
-             "valve_delay": {"start": )" + std::to_string(delay) + R"(, "lower": 0.0, "upper": 0.1}},
+    "free": {"valve.natural_frequency": {"start": )" + std::to_string(wn) + R"(, "upper": 150},
+             "valve.damping_ratio": {"start": )" + std::to_string(zeta) + R"(, "upper": 2.5},
+             "valve.delay": {"start": )" + std::to_string(delay) + R"(, "lower": 0.0, "upper": 0.1}},
     "signals": {"x": {"sigma": 0.003}},
     "profile": {"points": 11, "refine_points": 11},
     "global": )" + global + "}";
@@ -100,13 +100,13 @@ void expect_spool_recovered(const FitJob& job, const FitResult& r) {
   // 4 sigma; and what 1500 samples at 0.003 noise resolve: sigma(wn) ~ 0.1 %, sigma(zeta) ~ 0.2 %,
   // sigma(D) ~ 0.1 ms. The allowances (1.5 %, 2 %, 1 ms) also cover the fit's own RK4 and
   // input-interpolation error at one 2 ms step per sample.
-  testing::expect_recovered(job, r, "valve_natural_frequency", truth.wn, 4.0, 0.015);
-  testing::expect_recovered(job, r, "valve_damping_ratio", truth.zeta, 4.0, 0.02);
-  testing::expect_recovered(job, r, "valve_delay", truth.delay, 4.0, 1e-3 / truth.delay);
+  testing::expect_recovered(job, r, "valve.natural_frequency", truth.wn, 4.0, 0.015);
+  testing::expect_recovered(job, r, "valve.damping_ratio", truth.zeta, 4.0, 0.02);
+  testing::expect_recovered(job, r, "valve.delay", truth.delay, 4.0, 1e-3 / truth.delay);
   std::vector<double> theta = job.values();
-  theta[job.index("valve_natural_frequency")] = truth.wn;
-  theta[job.index("valve_damping_ratio")] = truth.zeta;
-  theta[job.index("valve_delay")] = truth.delay;
+  theta[job.index("valve.natural_frequency")] = truth.wn;
+  theta[job.index("valve.damping_ratio")] = truth.zeta;
+  theta[job.index("valve.delay")] = truth.delay;
   EXPECT_LE(r.cost, evaluate_cost(job, theta));
   ASSERT_EQ(r.validation_quality.size(), 1u);
   // The spool moves over +-0.7 against 0.003 noise: fit % ~ 99; floor 97.
@@ -118,7 +118,7 @@ TEST(ValveDynamicsFit, RecoversFrequencyDampingAndProfiledDelay) {
   const FitResult r = run_fit(job);
   testing::print_quality(job, r, "valve_dynamics");
   ASSERT_TRUE(r.success) << r.message;
-  EXPECT_EQ(r.profiled_parameter, "valve_delay");
+  EXPECT_EQ(r.profiled_parameter, "valve.delay");
   EXPECT_GE(r.profile.size(), 19u);  // 11 coarse + 11 fine - 3 shared + the parabola vertex
   expect_spool_recovered(job, r);
 }

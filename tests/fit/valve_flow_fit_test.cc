@@ -65,8 +65,8 @@ TEST(NominalFlowFit, RecoversAllFourPathsFromDataFourAndFive) {
   const std::string text = R"({
   "model": "nominal_flow",
   "experiments": ["data4.csv", "data5.csv"],
-  "free": {"nominal_flow_PA": {"start": 3e-4}, "nominal_flow_PB": {"start": 3e-4},
-           "nominal_flow_AT": {"start": 3e-4}, "nominal_flow_BT": {"start": 3e-4}},
+  "free": {"valve.nominal_flow_PA": {"start": 3e-4}, "valve.nominal_flow_PB": {"start": 3e-4},
+           "valve.nominal_flow_AT": {"start": 3e-4}, "valve.nominal_flow_BT": {"start": 3e-4}},
   "signals": {"qA": {"sigma": 2e-6}, "qB": {"sigma": 2e-6}}
 })";
   const FitJob job = prepare_fit(parse_fit_config(text, "nominal.json"),
@@ -77,15 +77,15 @@ TEST(NominalFlowFit, RecoversAllFourPathsFromDataFourAndFive) {
   ASSERT_TRUE(r.success) << r.message;
   // sigma ~ 2e-6 / sqrt(1000 samples) / (sqrt(dp/dpn) ~ 3) ~ 2e-8 m^3/s (0.005 %): 4 sigma and 0.5 %
   // (the pressure noise of 10 kPa enters through sqrt(dp): < 0.1 % at the 2-20 MPa drops used).
-  testing::expect_recovered(job, r, "nominal_flow_PA", truth.PA, 4.0, 0.005);
-  testing::expect_recovered(job, r, "nominal_flow_PB", truth.PB, 4.0, 0.005);
-  testing::expect_recovered(job, r, "nominal_flow_AT", truth.AT, 4.0, 0.005);
-  testing::expect_recovered(job, r, "nominal_flow_BT", truth.BT, 4.0, 0.005);
+  testing::expect_recovered(job, r, "valve.nominal_flow_PA", truth.PA, 4.0, 0.005);
+  testing::expect_recovered(job, r, "valve.nominal_flow_PB", truth.PB, 4.0, 0.005);
+  testing::expect_recovered(job, r, "valve.nominal_flow_AT", truth.AT, 4.0, 0.005);
+  testing::expect_recovered(job, r, "valve.nominal_flow_BT", truth.BT, 4.0, 0.005);
   std::vector<double> theta = job.values();
-  theta[job.index("nominal_flow_PA")] = truth.PA;
-  theta[job.index("nominal_flow_PB")] = truth.PB;
-  theta[job.index("nominal_flow_AT")] = truth.AT;
-  theta[job.index("nominal_flow_BT")] = truth.BT;
+  theta[job.index("valve.nominal_flow_PA")] = truth.PA;
+  theta[job.index("valve.nominal_flow_PB")] = truth.PB;
+  theta[job.index("valve.nominal_flow_AT")] = truth.AT;
+  theta[job.index("valve.nominal_flow_BT")] = truth.BT;
   EXPECT_LE(r.cost, evaluate_cost(job, theta));
   for (const auto& q : r.estimation_quality) EXPECT_GT(q.fit_percent, 95.0) << q.experiment << " " << q.signal;
 }
@@ -94,14 +94,14 @@ TEST(NominalFlowFit, PathTheDataDoNotOpenIsOnlyWeaklyInformed) {
   // Data 4 alone (x = +1): P->B and A->T are closed (null leakage 6e-4 and 1e-3 of the opening), so
   // their nominal flows are determined ~1000 times worse than P->A; the relative standard error says so.
   const std::string text = R"({"model": "nominal_flow", "experiments": ["data4.csv"],
-    "free": {"nominal_flow_PA": {"start": 3e-4}, "nominal_flow_PB": {"start": 3e-4}},
+    "free": {"valve.nominal_flow_PA": {"start": 3e-4}, "valve.nominal_flow_PB": {"start": 3e-4}},
     "signals": {"qA": {"sigma": 2e-6}, "qB": {"sigma": 2e-6}}})";
   const FitJob job = prepare_fit(parse_fit_config(text, "n.json"), {valve_experiment("data4.csv", ValveTruth{}, 1.0, 3)}, {});
   const FitResult r = run_fit(job);
   ASSERT_TRUE(r.success);
-  ASSERT_EQ(r.free_names[0], "nominal_flow_PA");
-  const double rel_pa = *r.standard_error[0] / r.estimate[job.index("nominal_flow_PA")];
-  const double rel_pb = *r.standard_error[1] / r.estimate[job.index("nominal_flow_PB")];
+  ASSERT_EQ(r.free_names[0], "valve.nominal_flow_PA");
+  const double rel_pa = *r.standard_error[0] / r.estimate[job.index("valve.nominal_flow_PA")];
+  const double rel_pb = *r.standard_error[1] / r.estimate[job.index("valve.nominal_flow_PB")];
   EXPECT_LT(rel_pa, 1e-3);
   EXPECT_GT(rel_pb, 100.0 * rel_pa);
 }
@@ -139,7 +139,7 @@ TEST(OpeningTableFit, MonotoneTableFromFlowAgainstSpoolPosition) {
   const std::string text = R"({"model": "opening_table",
     "options": {"path": "PA", "breakpoints": [-1, 0, 0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 1]},
     "experiments": ["sweep.csv"], "validation": ["sweep2.csv"],
-    "fixed": {"nominal_flow_PA": 5.0e-4},
+    "fixed": {"valve.nominal_flow_PA": 5.0e-4},
     "signals": {"path_flow": {"sigma": 2e-6}},
     "global": {"method": "none"}})";
   const FitJob job = prepare_fit(parse_fit_config(text, "open.json"), {opening_experiment("sweep.csv", 4, qn)},
@@ -151,7 +151,7 @@ TEST(OpeningTableFit, MonotoneTableFromFlowAgainstSpoolPosition) {
   const std::vector<double> breakpoints{-1, 0, 0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 1};
   double previous = -1.0;
   for (std::size_t k = 0; k < breakpoints.size(); ++k) {
-    const double o = set.value("opening_" + std::to_string(k));
+    const double o = set.value("opening_PA.opening_" + std::to_string(k));
     EXPECT_GE(o, previous) << "not monotone at " << k;  // by construction
     previous = o;
     // Linear interpolation of a curved opening between breakpoints 0.15 apart: the secant error
@@ -164,15 +164,15 @@ TEST(OpeningTableFit, MonotoneTableFromFlowAgainstSpoolPosition) {
 
 TEST(OpeningTableFit, NominalFlowAndTableScaleTogetherAreRankDeficient) {
   const std::string text = R"({"model": "opening_table", "options": {"path": "PA", "breakpoints": [-1, 0, 0.5, 1]},
-    "experiments": ["sweep.csv"], "free": {"nominal_flow_PA": {"start": 4e-4}},
+    "experiments": ["sweep.csv"], "free": {"valve.nominal_flow_PA": {"start": 4e-4}},
     "signals": {"path_flow": {"sigma": 2e-6}}})";
   const FitJob job = prepare_fit(parse_fit_config(text, "open.json"), {opening_experiment("sweep.csv", 4, 5e-4)}, {});
   const FitResult r = run_fit(job);
   ASSERT_TRUE(r.success);
   bool named = false;
   for (const auto& w : r.warnings)
-    named = named || (w.find("rank-deficient") != std::string::npos && w.find("nominal_flow_PA") != std::string::npos) ||
-            (w.find("nearly unidentifiable") != std::string::npos && w.find("nominal_flow_PA") != std::string::npos);
+    named = named || (w.find("rank-deficient") != std::string::npos && w.find("valve.nominal_flow_PA") != std::string::npos) ||
+            (w.find("nearly unidentifiable") != std::string::npos && w.find("valve.nominal_flow_PA") != std::string::npos);
   EXPECT_TRUE(named) << "Qn and a common shift of all log-increments are one direction; expected a warning";
 }
 
@@ -199,7 +199,7 @@ TEST(NominalFlowFit, SigmaDefaultsToTheNoiseStatedInTheDataSidecar) {
   for (auto& s : e.signals)
     if (s.name == "qA") s.noise_std = 2e-6;  // as a sidecar "noise": {"qA": ...} would set it
   const std::string text = R"({"model": "nominal_flow", "experiments": ["data4.csv"],
-    "free": {"nominal_flow_PA": {"start": 3e-4}}, "signals": {"qA": {}, "qB": {"sigma": 5e-6}}})";
+    "free": {"valve.nominal_flow_PA": {"start": 3e-4}}, "signals": {"qA": {}, "qB": {"sigma": 5e-6}}})";
   const FitJob job = prepare_fit(parse_fit_config(text, "n.json"), {e}, {});
   ASSERT_EQ(job.signals.size(), 2u);
   EXPECT_DOUBLE_EQ(job.signals[0].sigma, 2e-6);  // from the data

@@ -82,11 +82,11 @@ TEST_F(FrfFitCommand, BundledValveConfigurationRecoversTheServovalveTruth) {
   const ParameterSet truth = read_parameter_set((root() / "datasets/truth/table_valve_chirp.truth.json").string());
   EXPECT_EQ(fitted.model, "frequency_valve");
   const double sample_period = 1.0 / 5000.0;
-  EXPECT_NEAR(fitted.value("valve_natural_frequency"), truth.value("valve.natural_frequency"),
+  EXPECT_NEAR(fitted.value("valve.natural_frequency"), truth.value("valve.natural_frequency"),
               0.02 * truth.value("valve.natural_frequency"));
-  EXPECT_NEAR(fitted.value("valve_damping_ratio"), truth.value("valve.damping_ratio"),
+  EXPECT_NEAR(fitted.value("valve.damping_ratio"), truth.value("valve.damping_ratio"),
               0.02 * truth.value("valve.damping_ratio"));
-  EXPECT_NEAR(fitted.value("valve_delay"), truth.value("valve.delay"), 0.2 * sample_period);
+  EXPECT_NEAR(fitted.value("valve.delay"), truth.value("valve.delay"), 0.2 * sample_period);
   for (const auto& p : fitted.parameters) {
     EXPECT_TRUE(p.free) << p.name;
     ASSERT_TRUE(p.standard_error.has_value()) << p.name;
@@ -139,22 +139,22 @@ TEST_F(FrfFitCommand, BundledMechanicalAndHydraulicStagesGiveSensibleValues) {
   const ParameterSet truth = read_parameter_set((root() / "datasets/truth/table_pink.truth.json").string());
   const ParameterSet mechanics = run_bundled("frf_mechanical_table", dir_);
   EXPECT_EQ(mechanics.model, "frequency_mechanical");
-  EXPECT_NEAR(mechanics.value("pushrod_stiffness"), truth.value("pushrod.stiffness"),
+  EXPECT_NEAR(mechanics.value("pushrod.stiffness"), truth.value("pushrod.stiffness"),
               0.02 * truth.value("pushrod.stiffness"));
-  EXPECT_NEAR(mechanics.value("mount_stiffness"), truth.value("mount.stiffness"), 0.10 * truth.value("mount.stiffness"));
-  EXPECT_GT(mechanics.value("pushrod_damping"), 0.5 * truth.value("pushrod.damping"));
-  EXPECT_LT(mechanics.value("pushrod_damping"), 2.0 * truth.value("pushrod.damping"));
-  EXPECT_GE(mechanics.value("mount_damping"), 0.0);
-  EXPECT_FALSE(mechanics.find("table_mass")->free);
+  EXPECT_NEAR(mechanics.value("mount.stiffness"), truth.value("mount.stiffness"), 0.10 * truth.value("mount.stiffness"));
+  EXPECT_GT(mechanics.value("pushrod.damping"), 0.5 * truth.value("pushrod.damping"));
+  EXPECT_LT(mechanics.value("pushrod.damping"), 2.0 * truth.value("pushrod.damping"));
+  EXPECT_GE(mechanics.value("mount.damping"), 0.0);
+  EXPECT_FALSE(mechanics.find("table.mass")->free);
 
   const ParameterSet hydraulics = run_bundled("frf_hydraulic_table", dir_);
   EXPECT_EQ(hydraulics.model, "frequency_hydraulic");
-  EXPECT_NEAR(hydraulics.value("bulk_modulus"), truth.value("cylinder.bulk_modulus"),
+  EXPECT_NEAR(hydraulics.value("cylinder.bulk_modulus"), truth.value("cylinder.bulk_modulus"),
               0.05 * truth.value("cylinder.bulk_modulus"));
-  EXPECT_GT(hydraulics.value("flow_coefficient"), 0.5 * truth.value("valve.flow_coefficient"));
-  EXPECT_LT(hydraulics.value("flow_coefficient"), truth.value("valve.flow_coefficient"));
-  EXPECT_GE(hydraulics.value("bleed"), 0.0);
-  EXPECT_LT(hydraulics.value("bleed"), 1e-7);
+  EXPECT_GT(hydraulics.value("valve.flow_coefficient"), 0.5 * truth.value("valve.flow_coefficient"));
+  EXPECT_LT(hydraulics.value("valve.flow_coefficient"), truth.value("valve.flow_coefficient"));
+  EXPECT_GE(hydraulics.value("cylinder.bleed_coefficient"), 0.0);
+  EXPECT_LT(hydraulics.value("cylinder.bleed_coefficient"), 1e-7);
   // V(s) and F(s) came from the committed stage files, recorded with their hashes.
   EXPECT_EQ(hydraulics.datasets.size(), 3u);
 }
@@ -164,7 +164,7 @@ TEST_F(FrfFitCommand, MissingKnownValueExitsTwo) {
   const CommandRun r = run("fit " + config.string() + " -o " + (dir_ / "p.json").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("mass.json:1:1:"));
-  EXPECT_THAT(r.output, HasSubstr("needs the known value \"table_mass\""));
+  EXPECT_THAT(r.output, HasSubstr("needs the known value \"table.mass\""));
 }
 
 TEST_F(FrfFitCommand, UnknownStageExitsTwoNamingTheLocation) {
@@ -216,7 +216,7 @@ TEST_F(FrfFitCommand, FrfFileInputAndReportWithBodePlot) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("read from"));
   const ParameterSet fitted = read_parameter_set((dir_ / "from_frf.params.json").string());
-  EXPECT_NEAR(fitted.value("valve_natural_frequency"), 942.5, 0.02 * 942.5);
+  EXPECT_NEAR(fitted.value("valve.natural_frequency"), 942.5, 0.02 * 942.5);
 
   const fs::path index = report / "index.html";
   ASSERT_TRUE(fs::exists(index));

@@ -141,17 +141,17 @@ TEST(ValveBandLimited, FreeGainChoosesTheRealPolePairWithTheTruePolesAndGain) {
   ASSERT_TRUE(f.covariance_ok);
   const double dof = double(s.residuals - f.names.size());
   EXPECT_LT(2.0 * f.cost / dof, 1.0);
-  EXPECT_NEAR(f.value_of("valve_pole_1"), kPole1, 4.0 * f.sigma[0]);
-  EXPECT_NEAR(f.value_of("valve_pole_2"), kPole2, 4.0 * f.sigma[1]);
-  EXPECT_NEAR(f.value_of("valve_dc_gain"), kDcGain, 4.0 * f.sigma[2]);
+  EXPECT_NEAR(f.value_of("valve.pole_1"), kPole1, 4.0 * f.sigma[0]);
+  EXPECT_NEAR(f.value_of("valve.pole_2"), kPole2, 4.0 * f.sigma[1]);
+  EXPECT_NEAR(f.value_of("valve.dc_gain"), kDcGain, 4.0 * f.sigma[2]);
   // The noise resolves both poles and the 1.3 % gain offset from 1.
   EXPECT_LT(f.sigma[1], 0.01 * kPole2);
   EXPECT_LT(5.0 * f.sigma[2], kDcGain - 1.0);
   // The second-order fit is overdamped with its upper pole above the band: wnv, zeta_v named.
   ASSERT_GE(s.warnings.size(), 2u);
-  EXPECT_THAT(s.warnings[0], HasSubstr("valve_natural_frequency not identified"));
+  EXPECT_THAT(s.warnings[0], HasSubstr("valve.natural_frequency not identified"));
   EXPECT_THAT(s.warnings[0], HasSubstr("upper pole lies above the band's top"));
-  EXPECT_THAT(s.warnings[1], HasSubstr("valve_damping_ratio not identified"));
+  EXPECT_THAT(s.warnings[1], HasSubstr("valve.damping_ratio not identified"));
   // The criterion's margin over each alternative is stated, not just the winner.
   for (const auto& c : s.candidates)
     if (c.model != f.model) EXPECT_GT(c.criterion, f.criterion) << frequency::valve_model_name(c.model);
@@ -165,8 +165,8 @@ TEST(ValveBandLimited, FixedGainWarnsThatTheSecondOrderIsNotIdentified) {
   const frequency::ValveModelFit& second = candidate(s, frequency::ValveModel::kSecondOrderDelay);
   ASSERT_TRUE(second.ok);
   ASSERT_GE(s.warnings.size(), 2u);
-  EXPECT_THAT(s.warnings[0], HasSubstr("valve_natural_frequency not identified"));
-  EXPECT_THAT(s.warnings[1], HasSubstr("valve_damping_ratio not identified"));
+  EXPECT_THAT(s.warnings[0], HasSubstr("valve.natural_frequency not identified"));
+  EXPECT_THAT(s.warnings[1], HasSubstr("valve.damping_ratio not identified"));
   EXPECT_EQ(s.chosen_fit().model, frequency::ValveModel::kRealPolePair) << s.why;
 }
 
@@ -232,26 +232,26 @@ TEST_F(ValveBandLimitedCommand, FitCommandReportsTheCandidatesTheWarningAndRecor
   const ParameterSet set = read_parameter_set((dir_ / "valve.params.json").string());
   EXPECT_EQ(set.fit_quality["details"]["valve_model"]["chosen"], "real_pole_pair");
   EXPECT_EQ(set.fit_quality["details"]["valve_model"]["candidates"].size(), 4u);
-  EXPECT_TRUE(set.find("valve_pole_1")->free);
-  EXPECT_NEAR(set.value("valve_pole_1"), kPole1, 4.0 * *set.find("valve_pole_1")->standard_error);
-  EXPECT_NEAR(set.value("valve_pole_2"), kPole2, 4.0 * *set.find("valve_pole_2")->standard_error);
-  EXPECT_NEAR(set.value("valve_dc_gain"), kDcGain, 4.0 * *set.find("valve_dc_gain")->standard_error);
+  EXPECT_TRUE(set.find("valve.pole_1")->free);
+  EXPECT_NEAR(set.value("valve.pole_1"), kPole1, 4.0 * *set.find("valve.pole_1")->standard_error);
+  EXPECT_NEAR(set.value("valve.pole_2"), kPole2, 4.0 * *set.find("valve.pole_2")->standard_error);
+  EXPECT_NEAR(set.value("valve.dc_gain"), kDcGain, 4.0 * *set.find("valve.dc_gain")->standard_error);
   // The eq. (17) form for the hydraulic stage: wnv = sqrt(p1 p2), zeta_v = (p1 + p2)/(2 wnv), D = 0.
-  EXPECT_FALSE(set.find("valve_natural_frequency")->free);
-  EXPECT_NEAR(set.value("valve_natural_frequency"), std::sqrt(set.value("valve_pole_1") * set.value("valve_pole_2")),
-              1e-9 * set.value("valve_natural_frequency"));
-  EXPECT_EQ(set.value("valve_delay"), 0.0);
+  EXPECT_FALSE(set.find("valve.natural_frequency")->free);
+  EXPECT_NEAR(set.value("valve.natural_frequency"), std::sqrt(set.value("valve.pole_1") * set.value("valve.pole_2")),
+              1e-9 * set.value("valve.natural_frequency"));
+  EXPECT_EQ(set.value("valve.delay"), 0.0);
 
   // K fixed (the default): the warning names wnv and zeta_v, in the summary and the file.
   const test_support::CommandRun fixed = test_support::run_hydroid("fit " + (dir_ / "fixed.json").string());
   ASSERT_EQ(fixed.code, 0) << fixed.output;
   std::cout << fixed.output;
-  EXPECT_THAT(fixed.output, HasSubstr("warning: valve_natural_frequency not identified"));
+  EXPECT_THAT(fixed.output, HasSubstr("warning: valve.natural_frequency not identified"));
   EXPECT_THAT(fixed.output, HasSubstr("overdamped"));
-  EXPECT_THAT(fixed.output, HasSubstr("warning: valve_damping_ratio not identified"));
+  EXPECT_THAT(fixed.output, HasSubstr("warning: valve.damping_ratio not identified"));
   const ParameterSet f = read_parameter_set((dir_ / "fixed.params.json").string());
   ASSERT_GE(f.fit_quality["warnings"].size(), 2u);
-  EXPECT_THAT(f.fit_quality["warnings"][0].get<std::string>(), HasSubstr("valve_natural_frequency not identified"));
+  EXPECT_THAT(f.fit_quality["warnings"][0].get<std::string>(), HasSubstr("valve.natural_frequency not identified"));
 }
 
 }  // namespace

@@ -655,10 +655,10 @@ TEST_F(HtmlReport, BundledFitReportFromTheCommandLine) {
   const ParameterSet set = read_parameter_set(params.string());
   if (!chromium_available()) GTEST_SKIP() << "chromium not installed at " << kChromium << "; browser checks skipped";
   const auto rows = parameter_rows(check_in_browser(dir, images_in(dir), work_));
-  ASSERT_EQ(rows.count("coulomb_force"), 1u);
+  ASSERT_EQ(rows.count("friction.coulomb_force"), 1u);
   // The table shows the value the parameter file holds (data-value round-trips exactly).
-  EXPECT_EQ(rows.at("coulomb_force").second, set.value("coulomb_force"));
-  EXPECT_EQ(rows.at("static_force").second, set.value("static_force"));
+  EXPECT_EQ(rows.at("friction.coulomb_force").second, set.value("friction.coulomb_force"));
+  EXPECT_EQ(rows.at("friction.static_force").second, set.value("friction.static_force"));
 }
 
 TEST_F(HtmlReport, DiagnosisReportFromTheCommandLine) {
