@@ -14,16 +14,13 @@
 #include <string>
 
 #include "apps/command_registry.h"
-#include "ident/core/run_failure.h"
+#include "ident/fit/configured_fit.h"
 #include "ident/fit/fit_config.h"
-#include "ident/fit/fit_engine.h"
-#include "ident/frequency/frequency_fit.h"
 #include "ident/io/output_file.h"
 #include "ident/params/parameter_set.h"
 #include "ident/report/from_fit.h"
 #include "ident/report/from_frequency_fit.h"
 #include "ident/report/html_report.h"
-#include "ident/system_fit/system_fit.h"
 
 namespace hydroid {
 namespace {
@@ -42,14 +39,6 @@ std::string default_output(const std::string& config) {
   return (p.parent_path() / (p.stem().string() + ".params.json")).string();
 }
 
-void write_fit_report(const fit::FitJob& job, const fit::FitResult& result, const ParameterSet& set,
-                      const std::string& summary, const std::string& dir, bool force) {
-  const ReportData report = fit_report(job, result, set, summary);
-  ReportOptions options;
-  options.force = force;
-  write_report(report, dir, options);
-}
-
 int run_fit_command(const FitArgs& args) {
   if (args.list_models) {
     for (const auto& [name, description] : fit::fit_model_names()) std::cout << name << "  " << description << "\n";
@@ -61,53 +50,23 @@ int run_fit_command(const FitArgs& args) {
   check_may_write(output, args.force);
   if (!args.report.empty()) check_may_create_directory(args.report, args.force);
 
-  if (config.model == "frequency") {
-    // Frequency-domain stage (valve, mechanical, hydraulic): linear LS answer, then the refinement.
-    const frequency::FrequencyFitSetup setup = frequency::setup_frequency_fit(config);
-    const frequency::FrequencyFitOutcome outcome = frequency::run_frequency_fit(setup);
-    if (!outcome.ok) throw RunFailure("fit of " + args.config + " failed: " + outcome.reason);
-    const ParameterSet set = frequency::to_parameter_set(setup, outcome);
-    const std::string summary = frequency::format_frequency_fit_summary(setup, outcome);
-    write_parameter_set(set, output, args.force);
-    if (!args.quiet) std::cout << summary;
-    if (!args.report.empty()) {
-      ReportOptions options;
-      options.force = args.force;
-      write_report(frequency_fit_report(setup, outcome, set, summary), args.report, options);
-    }
-    std::cout << "wrote " << output << (args.report.empty() ? "" : " and report " + args.report) << "\n";
-    return 0;
-  }
-
-  fit::FitJob job;
-  fit::FitResult result;
-  ParameterSet set;
-  std::string summary;
-  if (config.model == "system") {
-    // Whole-system fit by simulation error (ident/system_fit): method, step and cost lines come first.
-    system_fit::SystemFitOutcome outcome = system_fit::run_system_fit(system_fit::setup_from_config(config));
-    if (!outcome.result.success) throw RunFailure("fit of " + args.config + " failed: " + outcome.result.message);
-    set = system_fit::to_parameter_set(outcome);
-    summary = system_fit::format_system_fit_summary(outcome);
-    job = std::move(outcome.job);
-    result = std::move(outcome.result);
-  } else {
-    job = fit::prepare_fit(config);
-    fit::RunOptions options;
-    if (!args.quiet && isatty(STDOUT_FILENO)) options.progress = &std::cout;
-    result = fit::run_fit(job, options);
-    if (!result.success) throw RunFailure("fit of " + args.config + " failed: " + result.message);
-    set = fit::to_parameter_set(job, result);
-    summary = fit::format_fit_summary(job, result);
-  }
-
-  write_parameter_set(set, output, args.force);
+  const bool show_progress = !args.quiet && isatty(STDOUT_FILENO);
+  const fit::ConfiguredFit fitted = fit::run_configured_fit(config, show_progress ? &std::cout : nullptr);
+  write_parameter_set(fitted.parameters, output, args.force);
   if (args.quiet) {
-    for (const auto& w : result.warnings) std::cout << "warning: " << w << "\n";
+    for (const auto& w : fitted.warnings) std::cout << "warning: " << w << "\n";
   } else {
-    std::cout << summary;
+    std::cout << fitted.summary;
   }
-  if (!args.report.empty()) write_fit_report(job, result, set, summary, args.report, args.force);
+  if (!args.report.empty()) {
+    const ReportData report =
+        fitted.frequency_setup
+            ? frequency_fit_report(*fitted.frequency_setup, fitted.frequency_outcome, fitted.parameters, fitted.summary)
+            : fit_report(fitted.job, fitted.result, fitted.parameters, fitted.summary);
+    ReportOptions options;
+    options.force = args.force;
+    write_report(report, args.report, options);
+  }
   std::cout << "wrote " << output << (args.report.empty() ? "" : " and report " + args.report) << "\n";
   return 0;
 }
