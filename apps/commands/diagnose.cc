@@ -20,7 +20,6 @@
 #include "ident/params/parameter_set.h"
 #include "ident/report/from_diagnosis.h"
 #include "ident/report/html_report.h"
-#include "ident/system_fit/system_fit.h"
 
 namespace hydroid {
 namespace {
@@ -45,25 +44,17 @@ std::string default_output(const std::string& config) {
 int run_diagnose(const DiagnoseArgs& args) {
   if (args.config.empty()) throw InputError("hydroid diagnose: a configuration file is required");
   const fit::FitConfig config = fit::read_fit_config(args.config);
-  if (config.model != "system")
-    throw config.locator.error("/model", "hydroid diagnose needs a whole-system fit configuration (\"model\": \"system\")");
   const std::string output = args.output.empty() ? default_output(args.config) : args.output;
   check_may_write(output, args.force);
   if (!args.json.empty()) check_may_write(args.json, args.force);
   if (!args.report.empty()) check_may_create_directory(args.report, args.force);
-  const system_fit::SystemFitSetup setup = system_fit::setup_from_config(config);
 
   diagnosis::DiagnoseOptions options;
   options.threads = args.threads;
   options.max_accepted = args.max_accepted;
-  for (const auto& name : args.candidates) {
-    const auto e = effect_from_name(name);
-    if (!e) throw InputError("--candidates: unknown effect '" + name + "'; effects: " + all_effect_names());
-    options.candidates.push_back(*e);
-  }
-  options.candidate_settings = diagnosis::candidate_settings_from_config(config.json, setup.options.system, config.locator);
+  options.candidates = diagnosis::effects_from_names(args.candidates, "--candidates");
   if (!args.quiet) options.progress = &std::cerr;
-  const diagnosis::DiagnosisResult result = diagnosis::diagnose(setup, options);
+  const diagnosis::DiagnosisResult result = diagnosis::diagnose_configuration(config, options);
 
   std::cout << diagnosis::format_summary(result);
   if (result.final_model.parameter_set) write_parameter_set(*result.final_model.parameter_set, output, args.force);

@@ -74,6 +74,24 @@ double ModelEvaluation::mean_noise_nrmse() const {
   return mean_over(validation, [](const SignalMetrics& m) { return m.noise_nrmse; });
 }
 
+DiagnosisResult diagnose_configuration(const fit::FitConfig& config, DiagnoseOptions options) {
+  if (config.model != "system")
+    throw config.locator.error("/model", "hydroid diagnose needs a whole-system fit configuration (\"model\": \"system\")");
+  const system_fit::SystemFitSetup setup = system_fit::setup_from_config(config);
+  options.candidate_settings = candidate_settings_from_config(config.json, setup.options.system, config.locator);
+  return diagnose(setup, options);
+}
+
+std::vector<Effect> effects_from_names(const std::vector<std::string>& names, const std::string& what) {
+  std::vector<Effect> effects;
+  for (const auto& name : names) {
+    const auto e = effect_from_name(name);
+    if (!e) throw InputError(what + ": unknown effect '" + name + "'; effects: " + all_effect_names());
+    effects.push_back(*e);
+  }
+  return effects;
+}
+
 std::string separating_experiment(Effect a, Effect b) {
   auto is = [&](Effect x, Effect y) { return (a == x && b == y) || (a == y && b == x); };
   using E = Effect;

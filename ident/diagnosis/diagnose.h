@@ -235,10 +235,19 @@ struct DiagnosisResult {
 /// fit that fails gives RunFailure.
 DiagnosisResult diagnose(const system_fit::SystemFitSetup& setup, const DiagnoseOptions& options = {});
 
+/// `hydroid diagnose` on a read configuration: InputError at "/model" unless it is a whole-system
+/// fit ("model": "system"); the system fit's setup; the configuration's "diagnose" block into
+/// options.candidate_settings; then diagnose().
+DiagnosisResult diagnose_configuration(const fit::FitConfig& config, DiagnoseOptions options);
+
 /// The "diagnose" block of a configuration's JSON `config` (absent: none) read against the system
 /// `system` (boom or actuator; candidate_settings.h). Throws InputError located by `locator`.
 CandidateSettings candidate_settings_from_config(const nlohmann::json& config, const std::string& system,
                                                  const JsonDocument& locator);
+
+/// The effects `names` spell (hydroid diagnose --candidates). Throws InputError "WHAT: unknown effect
+/// 'x'; effects: ..." for a name no effect has.
+std::vector<Effect> effects_from_names(const std::vector<std::string>& names, const std::string& what);
 
 /// The experiment that separates two candidate effects (a sentence).
 std::string separating_experiment(Effect a, Effect b);
