@@ -1,9 +1,12 @@
 #include "ident/core/json_document.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+
+#include "ident/core/nearest_name.h"
 
 namespace hydroid {
 namespace {
@@ -351,6 +354,20 @@ bool JsonDocument::contains(const std::string& pointer) const { return index_ &&
 
 InputError JsonDocument::error(const std::string& pointer, const std::string& message) const {
   return InputError(at(pointer), "at " + (pointer.empty() ? std::string("/") : pointer) + ": " + message);
+}
+
+void JsonDocument::require_known_keys(const nlohmann::json& value, const std::string& pointer,
+                                      const std::vector<std::string>& allowed) const {
+  if (!value.is_object()) throw error(pointer, "expected an object, found " + std::string(value.type_name()));
+  for (const auto& [key, member] : value.items()) {
+    (void)member;
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    const std::string near = nearest_name(key, allowed);
+    std::string message = "unknown key \"" + key + "\"";
+    message += near.empty() ? "; expected one of:" : " (did you mean \"" + near + "\"?); expected one of:";
+    for (const auto& a : allowed) message += " " + a;
+    throw error(json_pointer(pointer, key), message);
+  }
 }
 
 const std::vector<JsonDocument::DuplicateKey>& JsonDocument::duplicate_keys() const {

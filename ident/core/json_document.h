@@ -64,6 +64,12 @@ class JsonDocument {
   /// InputError "file:line:column: at POINTER: message" (at(pointer)).
   InputError error(const std::string& pointer, const std::string& message) const;
 
+  /// Throws error(pointer, "expected an object ...") unless `value` (the value at `pointer`) is an
+  /// object, and error at the first member whose key is not in `allowed`: "unknown key \"k\" (did you
+  /// mean \"near\"?); expected one of: a b c".
+  void require_known_keys(const nlohmann::json& value, const std::string& pointer,
+                          const std::vector<std::string>& allowed) const;
+
   struct DuplicateKey {
     std::string pointer;   ///< the member whose key appears twice
     std::string key;

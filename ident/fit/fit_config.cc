@@ -25,19 +25,7 @@ class Reader {
   Reader(const JsonDocument& locator) : loc_(locator) {}
 
   void keys(const json& j, const std::string& pointer, const std::vector<std::string>& allowed) const {
-    if (!j.is_object()) throw loc_.error(pointer, "expected an object, found " + std::string(j.type_name()));
-    for (const auto& [key, value] : j.items()) {
-      (void)value;
-      bool ok = false;
-      for (const auto& a : allowed) ok = ok || a == key;
-      if (!ok) {
-        const std::string near = nearest_name(key, allowed);
-        std::string msg = "unknown key \"" + key + "\"";
-        msg += near.empty() ? "; expected one of:" : " (did you mean \"" + near + "\"?); expected one of:";
-        for (const auto& a : allowed) msg += " " + a;
-        throw loc_.error(json_pointer(pointer, key), msg);
-      }
-    }
+    loc_.require_known_keys(j, pointer, allowed);
   }
 
   double number(const json& j, const std::string& pointer) const {
