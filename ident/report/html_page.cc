@@ -24,7 +24,7 @@ table{border-collapse:collapse;margin:.5em 0 1em;font-size:.9em}
 th,td{border:1px solid #cfd5dc;padding:.22em .55em;text-align:left;vertical-align:top}
 th{background:#eef1f5}td.num{text-align:right;font-family:"DejaVu Sans Mono",monospace;white-space:nowrap}
 td.hash{font-family:"DejaVu Sans Mono",monospace;font-size:.85em;word-break:break-all}
-tr.fixed td{color:#666}tr.recommended td{background:#eaf6ea}
+tr.fixed td{color:#666}tr.recommended td{background:#eaf6ea}tr.failed td{background:#fbeaea}tr.skipped td{color:#555}
 .flag{color:#a33;font-weight:bold}
 .warning{background:#fff4d6;border:1px solid #e0a800;border-left:6px solid #e0a800;padding:.6em 1em;margin:1em 0}
 figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #e3e6ea}
@@ -66,6 +66,7 @@ std::string page_html(const ReportData& data, const std::vector<std::string>& wa
   const std::string title = data.title.empty() ? std::string("hydroid ") + to_string(data.kind) + " report" : data.title;
   const char* kind_heading = data.kind == ReportKind::kDiagnosis   ? "Diagnosis report"
                              : data.kind == ReportKind::kFrequency ? "Frequency-domain fit report"
+                             : data.kind == ReportKind::kBatch     ? "Batch summary"
                                                                    : "Fit report";
   html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
        << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"

@@ -25,6 +25,7 @@ const char* to_string(ReportKind kind) {
     case ReportKind::kFit: return "fit";
     case ReportKind::kDiagnosis: return "diagnosis";
     case ReportKind::kFrequency: return "frequency";
+    case ReportKind::kBatch: return "batch";
   }
   return "fit";
 }

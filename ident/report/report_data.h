@@ -16,10 +16,10 @@
 
 namespace hydroid {
 
-enum class ReportKind { kFit, kDiagnosis, kFrequency };
+enum class ReportKind { kFit, kDiagnosis, kFrequency, kBatch };
 enum class ExperimentRole { kEstimation, kValidation };
 
-/// "fit", "diagnosis", "frequency".
+/// "fit", "diagnosis", "frequency", "batch".
 const char* to_string(ReportKind kind);
 /// "estimation", "validation".
 const char* to_string(ExperimentRole role);
@@ -103,6 +103,30 @@ struct BeforeAfterComparison {
   std::string after_label = "after";
 };
 
+/// One fitted parameter of one group (a rig) over a series of batch items, with the straight line
+/// fitted through it (ident/batch/parameter_trend.h).
+struct TrendSeries {
+  std::string parameter;              ///< e.g. "cylinder.leakage_coefficient"
+  std::string group;                  ///< e.g. the rig "B"
+  std::string unit;                   ///< SI unit of value and standard_error
+  std::string x_label;                ///< e.g. "days since 2026-12-01"
+  std::vector<double> x;
+  std::vector<double> value;          ///< same length as x
+  std::vector<double> standard_error; ///< same length as x; NaN = not available
+  double intercept = 0.0;             ///< value = intercept + slope x
+  double slope = 0.0;                 ///< [unit per x]
+  double slope_standard_error = 0.0;  ///< NaN = not available
+  bool drifting = false;              ///< |slope| beyond the batch's drift_sigma slope standard errors
+};
+
+/// Rows of text with a header (a batch's items: status, verdict, error). row_class, when given,
+/// becomes each row's HTML class ("failed", "skipped").
+struct TextTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> row_class;
+};
+
 struct Provenance {
   std::vector<DatasetReference> datasets;  ///< data files and their sha256
   nlohmann::json configuration;            ///< configuration that produced the result (null if none)
@@ -130,6 +154,9 @@ struct ReportData {
   std::vector<Candidate> candidates;
   std::string candidate_metric = "validation fit [%]";  ///< what validation_before/after measure
   std::vector<BeforeAfterComparison> before_after;
+
+  std::vector<TrendSeries> trends;         ///< batch: per parameter and rig, in page order
+  TextTable items;                         ///< batch: one row per item
 
   Provenance provenance;
 };

@@ -17,6 +17,8 @@ std::string section_title(const std::string& id) {
       {"diagnostics", "Diagnostics"},
       {"candidates", "Candidate effects"},
       {"before-after", "Validation before and after"},
+      {"trends", "Trends per rig"},
+      {"items", "Items"},
       {"provenance", "Provenance"}};
   return titles.at(id);
 }
@@ -32,6 +34,11 @@ std::string PageSections::body() {
     if (!html.empty()) sections.emplace_back(id, std::move(html));
   };
   switch (data_.kind) {
+    case ReportKind::kBatch:
+      add("trends", trends());
+      add("items", items());
+      add("parameters", parameters());
+      break;
     case ReportKind::kDiagnosis:
       add("diagnostics", diagnostics());
       add("candidates", candidates());

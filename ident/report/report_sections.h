@@ -2,7 +2,7 @@
 // The sections of a report page (tables and plot placeholders), built from a ReportData. One file
 // per section: section_time_series.cc (measured and simulated, validation before and after),
 // section_correlation.cc, section_parameters.cc, section_frequency.cc, section_diagnosis.cc
-// (diagnostics, candidate effects), section_provenance.cc; report_sections.cc orders them.
+// (diagnostics, candidate effects), section_batch.cc (a batch's items and trends), section_provenance.cc; report_sections.cc orders them.
 // write_report (html_report.cc) draws the plots and puts the page together (html_page.h).
 
 #include <string>
@@ -42,6 +42,9 @@ class PageSections {
   std::string diagnostic_plot(const Diagnostic& d);
   std::string candidates();
   std::string provenance();
+  std::string trends();
+  std::string trend_plot(const std::string& parameter, const std::vector<const TrendSeries*>& series);
+  std::string items();
 
   const ReportData& data_;
   const ReportOptions& options_;
