@@ -25,6 +25,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(Liquid REQUIRED)  # liquid-dsp: Butterworth design for derived signals and decimation
+# MPI for `mpirun -n N hydroid batch` (apps/batch_over_mpi.h; the MPI C API, found through FindMPI's
+# CXX component since the project enables C++ only): built when found, into the executable only, so
+# the exported hydroid::ident never depends on it.
+find_package(MPI COMPONENTS CXX QUIET)
+option(HYDROID_WITH_MPI "hydroid batch distributes its items over MPI ranks under mpirun" ${MPI_CXX_FOUND})
+if(HYDROID_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "HYDROID_WITH_MPI is ON but no MPI was found (Debian: libopenmpi-dev openmpi-bin)")
+endif()
 
 # Warnings apply to hydroid's own sources only, not to consumers of the exported targets.
 add_compile_options(-Wall -Wextra -Wpedantic)
