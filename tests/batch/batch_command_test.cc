@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "tests/batch/batch_test_files.h"
 #include "tests/support/command_line.h"
@@ -177,34 +178,29 @@ TEST(BatchManifest, ErrorsNameTheManifestLineAndKey) {
   const fs::path dir = fs::temp_directory_path() / ("hydroid_batch_manifest_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   write(dir / "template.fit.json", kTemplate);
-  write(dir / "typo.json", "{\n  \"configuration\": \"template.fit.json\",\n  \"output\": \"out\",\n  \"itemz\": []\n}\n");
-  auto run = run_hydroid("batch " + (dir / "typo.json").string());
-  EXPECT_EQ(run.code, 2);
-  EXPECT_THAT(run.output, HasSubstr("typo.json:4:12: at /itemz: unknown key \"itemz\" (did you mean \"items\"?)"));
-
-  write(dir / "nomatch.json",
-        "{\"configuration\": \"template.fit.json\", \"output\": \"out\",\n"
-        " \"globs\": [{\"experiments\": \"data/{rig}/{date}.csv\"}]}\n");
-  run = run_hydroid("batch " + (dir / "nomatch.json").string());
-  EXPECT_EQ(run.code, 2);
-  EXPECT_THAT(run.output, HasSubstr("nomatch.json:2:28: at /globs/0/experiments: pattern \"data/{rig}/{date}.csv\" "
-                                    "matches no file"));
-
-  write(dir / "twice.json",
-        "{\"configuration\": \"template.fit.json\", \"output\": \"out\", \"items\": [\n"
-        " {\"rig\": \"A\", \"experiments\": [\"a.csv\"]},\n {\"rig\": \"A\", \"experiments\": [\"b.csv\"]}]}\n");
-  run = run_hydroid("batch " + (dir / "twice.json").string());
-  EXPECT_EQ(run.code, 2);
-  EXPECT_THAT(run.output, HasSubstr("twice.json:3:2: at /items/1: item name \"A\" repeats the item of /items/0 "
-                                    "(" + (dir / "twice.json").string() + ":2:2)"));
-
-  write(dir / "count.json",
-        "{\"configuration\": \"template.fit.json\", \"output\": \"out\", \"items\": [\n"
-        " {\"name\": \"two\", \"experiments\": [\"a.csv\", \"b.csv\"]}]}\n");
-  run = run_hydroid("batch " + (dir / "count.json").string() + " --quiet");
-  EXPECT_EQ(run.code, 2);
-  EXPECT_THAT(run.output, HasSubstr("failed two (exit class 2): item \"two\" (" + (dir / "count.json").string() +
-                                    ":2:2, /items/0): gives 2 \"experiments\" recording(s), but the configuration"));
+  const std::string head = "{\"configuration\": \"template.fit.json\", \"output\": \"out\", ";
+  struct Case {
+    std::string file, text, expected;  // expected: after the manifest's own path
+  };
+  const std::vector<Case> cases = {
+      {"typo.json", "{\n  \"configuration\": \"template.fit.json\",\n  \"output\": \"out\",\n  \"itemz\": []\n}\n",
+       ":4:12: at /itemz: unknown key \"itemz\" (did you mean \"items\"?)"},
+      {"nomatch.json", head + "\n \"globs\": [{\"experiments\": \"data/{rig}/{date}.csv\"}]}\n",
+       ":2:28: at /globs/0/experiments: pattern \"data/{rig}/{date}.csv\" matches no file"},
+      {"twice.json",
+       head + "\"items\": [\n {\"rig\": \"A\", \"experiments\": [\"a.csv\"]},\n {\"rig\": \"A\", \"experiments\": [\"b.csv\"]}]}\n",
+       ":3:2: at /items/1: item name \"A\" repeats the item of /items/0 (" + (dir / "twice.json").string() + ":2:2)"},
+      // An item's own problem fails that item (exit class 2), not the manifest.
+      {"count.json", head + "\"items\": [\n {\"name\": \"two\", \"experiments\": [\"a.csv\", \"b.csv\"]}]}\n",
+       ":2:2, /items/0): gives 2 \"experiments\" recording(s), but the configuration " +
+           (dir / "template.fit.json").string() + " has 1"},
+  };
+  for (const Case& c : cases) {
+    write(dir / c.file, c.text);
+    const auto run = run_hydroid("batch " + (dir / c.file).string() + " --quiet");
+    EXPECT_EQ(run.code, 2) << c.file;
+    EXPECT_THAT(run.output, HasSubstr((dir / c.file).string() + c.expected)) << c.file;
+  }
   fs::remove_all(dir);
 }
 
