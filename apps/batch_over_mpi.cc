@@ -2,11 +2,13 @@
 
 #include <mpi.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace hydroid {
 namespace {
@@ -16,6 +18,7 @@ namespace {
 constexpr int kResult = 1;
 constexpr int kWork = 2;
 constexpr int kNoMoreWork = -1;
+constexpr std::chrono::milliseconds kPollInterval{1};
 
 void check(int code, const char* what) {
   if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed (code " + std::to_string(code) + ")");
@@ -46,8 +49,15 @@ std::vector<batch::ItemOutcome> coordinate(const batch::BatchManifest& manifest,
   batch::BatchProgress progress(manifest.items.size(), options.progress);
   int next = 0, finished = 0, stopped = 0;
   while (stopped < ranks - 1) {
+    // Open MPI's blocking probe spins on a core; rank 0 would take that core from a worker for the
+    // whole batch. Polling every millisecond costs an item at most that much latency.
     MPI_Status status;
-    check(MPI_Probe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &status), "MPI_Probe");
+    int arrived = 0;
+    for (;;) {
+      check(MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &arrived, &status), "MPI_Iprobe");
+      if (arrived) break;
+      std::this_thread::sleep_for(kPollInterval);
+    }
     int length = 0;
     check(MPI_Get_count(&status, MPI_CHAR, &length), "MPI_Get_count");
     std::string text(static_cast<std::size_t>(length), '\0');
