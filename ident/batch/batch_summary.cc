@@ -140,8 +140,7 @@ std::vector<std::string> drift_lines(const BatchSummary& s) {
   for (const ParameterTrend& t : s.trends) {
     if (!t.drifting) continue;
     lines.push_back(t.parameter + " on rig " + (t.rig.empty() ? "(none)" : t.rig) + " (" +
-                    (t.slope > 0 ? "+" : "") + message_number(t.slope, 3) + " " + t.unit + " per " +
-                    (t.x_label.rfind("days", 0) == 0 ? std::string("day") : std::string("item")) + ", " +
+                    (t.slope > 0 ? "+" : "") + message_number(t.slope, 3) + " " + t.unit + " per " + t.x_unit + ", " +
                     message_number(std::fabs(t.slope) / t.slope_standard_error, 3) + " standard errors)");
   }
   return lines;
@@ -194,6 +193,7 @@ nlohmann::ordered_json summary_json(const BatchSummary& s) {
     tj["rig"] = t.rig;
     tj["unit"] = t.unit;
     tj["x"] = t.x_label;
+    tj["slope_per"] = t.x_unit;
     tj["items"] = t.points.size();
     tj["weighted"] = t.weighted;
     tj["intercept"] = optional_number(t.intercept);

@@ -42,6 +42,7 @@ ParameterTrend fit_trend(std::string parameter, std::string rig, std::string uni
   t.x.resize(n);
   for (std::size_t i = 0; i < n; ++i) t.x[i] = dated ? static_cast<double>(days[i] - days[0]) : static_cast<double>(i);
   t.x_label = dated ? "days since " + points[0].date : "item (date order)";
+  t.x_unit = dated ? "day" : "item";
 
   t.weighted = n > 0 && std::all_of(points.begin(), points.end(), [](const TrendPoint& p) {
                  return std::isfinite(p.standard_error) && p.standard_error > 0.0;

@@ -31,6 +31,7 @@ struct ParameterTrend {
   std::string rig;
   std::string unit;        ///< SI
   std::string x_label;     ///< "days since 2026-12-01" or "item (date order)"
+  std::string x_unit;      ///< what one step of x is: "day" or "item"
   std::vector<TrendPoint> points;  ///< date order
   std::vector<double> x;   ///< per point
   bool weighted = false;   ///< every point had a standard error

@@ -23,6 +23,7 @@ ReportData batch_report(const batch::BatchSummary& s, const batch::BatchManifest
     series.group = t.rig.empty() ? "(none)" : t.rig;
     series.unit = t.unit;
     series.x_label = t.x_label;
+    series.x_unit = t.x_unit;
     series.x = t.x;
     for (const batch::TrendPoint& p : t.points) {
       series.value.push_back(p.value);

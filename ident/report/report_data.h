@@ -110,6 +110,7 @@ struct TrendSeries {
   std::string group;                  ///< e.g. the rig "B"
   std::string unit;                   ///< SI unit of value and standard_error
   std::string x_label;                ///< e.g. "days since 2026-12-01"
+  std::string x_unit;                 ///< one step of x, e.g. "day": the slope is per x_unit
   std::vector<double> x;
   std::vector<double> value;          ///< same length as x
   std::vector<double> standard_error; ///< same length as x; NaN = not available

@@ -45,7 +45,7 @@ std::string PageSections::trends() {
     html << "<tr class=\"trend" << (t.drifting ? " drifting" : "") << "\" data-parameter=\"" << html_escape(t.parameter)
          << "\" data-rig=\"" << html_escape(t.group) << "\"><td>" << html_escape(t.parameter) << "</td><td>"
          << html_escape(t.group) << "</td><td class=\"num\">" << t.x.size() << "</td><td class=\"num\">"
-         << table_number(t.slope / u.factor, 4) << " <small>per " << html_escape(t.x_label) << "</small></td><td class=\"num\">"
+         << table_number(t.slope / u.factor, 4) << " <small>per " << html_escape(t.x_unit) << "</small></td><td class=\"num\">"
          << table_number(t.slope_standard_error / u.factor, 3) << "</td><td class=\"num\">" << table_number(ratio, 3)
          << "</td><td class=\"num\">" << table_number(t.slope * span / u.factor, 4) << "</td><td>" << html_escape(u.name)
          << "</td><td>" << (t.drifting ? "<span class=\"flag\">drifting</span>" : "steady") << "</td></tr>\n";

@@ -36,6 +36,7 @@ TEST(FitTrend, EqualWeightsGiveTheOrdinarySlopeAndItsStandardError) {
   const std::vector<double> v = {1.1, 1.4, 2.1, 2.4, 3.0};
   const ParameterTrend t = fit_trend("p", "A", "m", points(v, 0.1), 3.0);
   EXPECT_EQ(t.x_label, "days since 2026-12-01");
+  EXPECT_EQ(t.x_unit, "day");
   // b = sum (x - 2)(y - ybar) / 10 with ybar = 2: (-2)(-0.9) + (-1)(-0.6) + 0 + (1)(0.4) + 2(1.0) = 4.8
   EXPECT_NEAR(t.slope, 0.48, 1e-12);
   EXPECT_NEAR(t.intercept, 2.0 - 0.48 * 2.0, 1e-12);
@@ -72,6 +73,7 @@ TEST(FitTrend, UndatedItemsUseTheirOrderAndFewPointsGiveNoDrift) {
   std::vector<TrendPoint> p = {{"b", "later", 2.0, 0.1}, {"a", "early", 1.0, 0.1}};
   const ParameterTrend t = fit_trend("p", "A", "m", p, 3.0);
   EXPECT_EQ(t.x_label, "item (date order)");
+  EXPECT_EQ(t.x_unit, "item");
   EXPECT_EQ(t.points[0].item, "a");  // "early" < "later"
   EXPECT_NEAR(t.slope, 1.0, 1e-12);
   EXPECT_TRUE(std::isnan(t.slope_standard_error));
