@@ -60,73 +60,77 @@ fs::path Fleet::dir_;
 test_support::CommandRun Fleet::run_;
 nlohmann::json Fleet::summary_;
 
-TEST_F(Fleet, EveryItemFitted) {
-  EXPECT_EQ(run_.code, 0) << run_.output;
-  EXPECT_EQ(summary_["items"], 24);
-  EXPECT_EQ(summary_["done"], 24);
-  EXPECT_EQ(summary_["failed"], 0);
-}
-
-TEST_F(Fleet, SummaryNamesTheDriftingParameterAndRig) {
-  const nlohmann::json expected = nlohmann::json::parse(
-      R"([{"parameter": "cylinder.leakage_coefficient", "rig": "B"},
-          {"parameter": "friction.viscous_coefficient", "rig": "C"}])");
-  EXPECT_EQ(summary_["drifting"], expected) << summary_["trends"].dump(1);
-  EXPECT_THAT(run_.output, HasSubstr("drifting: cylinder.leakage_coefficient on rig B (+"));
-  EXPECT_THAT(run_.output, HasSubstr("drifting: friction.viscous_coefficient on rig C (+"));
-}
-
-TEST_F(Fleet, SlopesAreTheGeneratingOnesWithinTheirStandardErrors) {
-  struct Case {
-    const char* parameter;
-    const char* rig;
-    double slope;  // per day, as make_fleet.sh generates
-  };
-  for (const Case& c : {Case{"cylinder.leakage_coefficient", "B", 2.0e-12},
-                        Case{"friction.viscous_coefficient", "C", 200.0}}) {
-    const nlohmann::json& t = trend(c.parameter, c.rig);
-    const double b = t["slope"], s = t["slope_standard_error"];
-    EXPECT_EQ(t["x"], "days since 2026-12-01");
-    EXPECT_GT(b, 0.0) << c.parameter;
-    EXPECT_GT(b, 10.0 * s) << c.parameter << " " << c.rig;
-    EXPECT_LT(std::abs(b - c.slope), 3.0 * s) << c.parameter << " " << c.rig << ": " << b << " +- " << s;
+// One test: each of its parts needs the 24 generated records and their batch, made once.
+TEST_F(Fleet, DriftsAreNamedWithTheirSlopesAndPlotted) {
+  {
+    SCOPED_TRACE("every item fitted");
+    EXPECT_EQ(run_.code, 0) << run_.output;
+    EXPECT_EQ(summary_["items"], 24);
+    EXPECT_EQ(summary_["done"], 24);
+    EXPECT_EQ(summary_["failed"], 0);
   }
-  for (const char* rig : {"A", "B", "C"}) {
-    for (const char* p : {"cylinder.leakage_coefficient", "friction.viscous_coefficient", "friction.coulomb_force"}) {
-      const bool drifts = (std::string(p) == "cylinder.leakage_coefficient" && std::string(rig) == "B") ||
-                          (std::string(p) == "friction.viscous_coefficient" && std::string(rig) == "C");
-      if (drifts) continue;
-      const nlohmann::json& t = trend(p, rig);
-      EXPECT_LT(std::abs(t["slope"].get<double>()), 4.0 * t["slope_standard_error"].get<double>()) << p << " " << rig;
+  {
+    SCOPED_TRACE("the summary names the drifting parameter and rig");
+    const nlohmann::json expected = nlohmann::json::parse(
+        R"([{"parameter": "cylinder.leakage_coefficient", "rig": "B"},
+            {"parameter": "friction.viscous_coefficient", "rig": "C"}])");
+    EXPECT_EQ(summary_["drifting"], expected) << summary_["trends"].dump(1);
+    EXPECT_THAT(run_.output, HasSubstr("drifting: cylinder.leakage_coefficient on rig B (+"));
+    EXPECT_THAT(run_.output, HasSubstr("drifting: friction.viscous_coefficient on rig C (+"));
+  }
+  {
+    SCOPED_TRACE("slopes are the generating ones within their standard errors");
+    struct Case {
+      const char* parameter;
+      const char* rig;
+      double slope;  // per day, as make_fleet.sh generates
+    };
+    for (const Case& c : {Case{"cylinder.leakage_coefficient", "B", 2.0e-12},
+                          Case{"friction.viscous_coefficient", "C", 200.0}}) {
+      const nlohmann::json& t = trend(c.parameter, c.rig);
+      const double b = t["slope"], s = t["slope_standard_error"];
+      EXPECT_EQ(t["x"], "days since 2026-12-01");
+      EXPECT_GT(b, 0.0) << c.parameter;
+      EXPECT_GT(b, 10.0 * s) << c.parameter << " " << c.rig;
+      EXPECT_LT(std::abs(b - c.slope), 3.0 * s) << c.parameter << " " << c.rig << ": " << b << " +- " << s;
+    }
+    for (const char* rig : {"A", "B", "C"}) {
+      for (const char* p : {"cylinder.leakage_coefficient", "friction.viscous_coefficient", "friction.coulomb_force"}) {
+        const bool drifts = (std::string(p) == "cylinder.leakage_coefficient" && std::string(rig) == "B") ||
+                            (std::string(p) == "friction.viscous_coefficient" && std::string(rig) == "C");
+        if (drifts) continue;
+        const nlohmann::json& t = trend(p, rig);
+        EXPECT_LT(std::abs(t["slope"].get<double>()), 4.0 * t["slope_standard_error"].get<double>()) << p << " " << rig;
+      }
     }
   }
-}
-
-TEST_F(Fleet, SummaryPageShowsTheTrendsWithErrorBars) {
-  const fs::path page = dir_ / "results" / "summary" / "index.html";
-  const std::string html = read(page);
-  EXPECT_THAT(html, HasSubstr("Batch summary"));
-  EXPECT_THAT(html, HasSubstr("data-parameter=\"cylinder.leakage_coefficient\" data-rig=\"B\""));
-  EXPECT_THAT(html, HasSubstr("<span class=\"flag\">drifting</span>"));
-  // One plot per summary parameter, each drawn from error-bar data (value, standard error columns).
-  const std::string script = read(dir_ / "results" / "summary" / "data" / "trend_001.gp");
-  EXPECT_THAT(script, HasSubstr("using 1:2:3 with yerrorbars"));
-  if (::access("/usr/bin/gnuplot", X_OK) == 0) {
-    for (const char* img : {"trend_001.png", "trend_002.png", "trend_003.png"})
-      EXPECT_GT(fs::file_size(dir_ / "results" / "summary" / "img" / img), 1000u) << img;
+  {
+    SCOPED_TRACE("the summary page shows the trends with error bars");
+    const fs::path page = dir_ / "results" / "summary" / "index.html";
+    const std::string html = read(page);
+    EXPECT_THAT(html, HasSubstr("Batch summary"));
+    EXPECT_THAT(html, HasSubstr("data-parameter=\"cylinder.leakage_coefficient\" data-rig=\"B\""));
+    EXPECT_THAT(html, HasSubstr("<span class=\"flag\">drifting</span>"));
+    // One plot per summary parameter, each drawn from error-bar data (value, standard error columns).
+    const std::string script = read(dir_ / "results" / "summary" / "data" / "trend_001.gp");
+    EXPECT_THAT(script, HasSubstr("using 1:2:3 with yerrorbars"));
+    if (::access("/usr/bin/gnuplot", X_OK) == 0) {
+      for (const char* img : {"trend_001.png", "trend_002.png", "trend_003.png"})
+        EXPECT_GT(fs::file_size(dir_ / "results" / "summary" / "img" / img), 1000u) << img;
+    }
+    if (::access("/usr/bin/chromium", X_OK) != 0) GTEST_SKIP() << "no /usr/bin/chromium: page not rendered";
+    const fs::path profile = dir_ / "chromium-profile";
+    const std::string command =
+        "timeout 90 /usr/bin/chromium --headless --no-sandbox --disable-gpu --no-first-run "
+        "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
+        profile.string() + " --allow-file-access-from-files --virtual-time-budget=5000 --dump-dom 'file://" +
+        page.string() + "' > " + (dir_ / "dom.html").string() + " 2> " + (dir_ / "chromium.log").string();
+    ASSERT_EQ(std::system(command.c_str()), 0) << read(dir_ / "chromium.log");
+    const std::string dom = read(dir_ / "dom.html");
+    const std::regex image("<img src=\"img/trend_00[1-3]\\.png\"");
+    EXPECT_EQ(std::distance(std::sregex_iterator(dom.begin(), dom.end(), image), std::sregex_iterator()), 3) << dom;
+    EXPECT_THAT(dom, HasSubstr("Drifting: cylinder.leakage_coefficient on rig B"));
   }
-  if (::access("/usr/bin/chromium", X_OK) != 0) GTEST_SKIP() << "no /usr/bin/chromium: page not rendered";
-  const fs::path profile = dir_ / "chromium-profile";
-  const std::string command =
-      "timeout 90 /usr/bin/chromium --headless --no-sandbox --disable-gpu --no-first-run "
-      "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
-      profile.string() + " --allow-file-access-from-files --virtual-time-budget=5000 --dump-dom 'file://" +
-      page.string() + "' > " + (dir_ / "dom.html").string() + " 2> " + (dir_ / "chromium.log").string();
-  ASSERT_EQ(std::system(command.c_str()), 0) << read(dir_ / "chromium.log");
-  const std::string dom = read(dir_ / "dom.html");
-  const std::regex image("<img src=\"img/trend_00[1-3]\\.png\"");
-  EXPECT_EQ(std::distance(std::sregex_iterator(dom.begin(), dom.end(), image), std::sregex_iterator()), 3) << dom;
-  EXPECT_THAT(dom, HasSubstr("Drifting: cylinder.leakage_coefficient on rig B"));
 }
 
 }  // namespace
