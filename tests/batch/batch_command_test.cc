@@ -1,6 +1,7 @@
 // hydroid batch end to end on three small items, one of them bad: the two good parameter files are
 // written, the bad item's located error and exit class are in the summary, the batch exits 2; a
-// rerun skips the good items (their files untouched); a recording made newer reruns its item only;
+// rerun skips the good items (their files untouched); a recording made newer reruns its item only,
+// a template made newer every item;
 // and every good output equals what `hydroid fit` writes for the same configuration alone.
 // Recordings: `hydroid generate` (Rosenbrock reference on a 10x finer grid, seeded noise), 1.2 s
 // at 500 Hz, so each fit takes a fraction of a second.
@@ -161,6 +162,16 @@ TEST_F(BatchCommand, RerunSkipsUpToDateItemsAndRetriesTheFailedOne) {
   EXPECT_EQ(s["rows"][1]["status"], "done");
   EXPECT_EQ(fs::last_write_time(out1), t1);
   EXPECT_GT(fs::last_write_time(out2), t2);
+
+  // A template newer than every output: every item runs again.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  fs::last_write_time(dir_ / "config" / "template.fit.json", fs::file_time_type::clock::now());
+  const auto fourth = run_hydroid("batch " + (dir_ / "manifest.json").string() + " --quiet");
+  EXPECT_EQ(fourth.code, 2) << fourth.output;
+  s = summary();
+  EXPECT_EQ(s["skipped"], 0);
+  EXPECT_EQ(s["done"], 2);
+  EXPECT_GT(fs::last_write_time(out1), t1);
 }
 
 TEST_F(BatchCommand, TwoJobsWriteTheSameFilesAsOne) {
