@@ -243,7 +243,7 @@ const Row kRows[] = {
     {"ceres_log_lines_hidden", "fit {D}/frf_valve.json -o {D}/valve.params.json --force", 0,
      R"(real_pole_pair .*\(1 sigma: rank-deficient\)\n +the covariance is rank deficient at this estimate: )"
      R"(rank-deficient Jacobian \(singular value ratio [\d.e+-]+\): the data cannot separate the direction )"
-     R"([+-]0\.\d\d\*valve_pole_1 [+-]0\.\d\d\*valve_pole_2)",
+     R"([+-]0\.\d\d\*valve\.pole_1 [+-]0\.\d\d\*valve\.pole_2)",
      "InitGoogleLogging|covariance_impl\\.cc"},
     {"ceres_log_lines_with_verbose", "fit {D}/frf_valve.json -o {D}/valve.params.json --force --verbose", 0,
      R"(covariance_impl\.cc)", "InitGoogleLogging"},
