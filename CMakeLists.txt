@@ -11,6 +11,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(HYDROID_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HYDROID_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(HYDROID_BUILD_FUZZERS "Build the libFuzzer harnesses (fuzz/, clang only; scripts/fuzz)" OFF)
+option(HYDROID_BUILD_FUZZ_REPLAY "Build the harnesses with a corpus-replay main (fuzz/, scripts/sanitize)" OFF)
 
 # Every dependency is a Debian 12 package (scripts/setup installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -25,6 +27,17 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(Liquid REQUIRED)  # liquid-dsp: Butterworth design for derived signals and decimation
+
+if(HYDROID_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HYDROID_BUILD_FUZZERS needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure with -DCMAKE_CXX_COMPILER=clang++-14 (scripts/fuzz does)")
+  endif()
+  # Coverage and sanitizers on every library a harness links; the harnesses add libFuzzer's main
+  # (fuzz/CMakeLists.txt). Eigen under ASan: see scripts/sanitize for EIGEN_MALLOC_ALREADY_ALIGNED.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 
 # Warnings apply to hydroid's own sources only, not to consumers of the exported targets.
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -45,6 +58,9 @@ endif()
 if(HYDROID_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(HYDROID_BUILD_FUZZERS OR HYDROID_BUILD_FUZZ_REPLAY)
+  add_subdirectory(fuzz)
 endif()
 
 # Exported CMake package: find_package(hydroid) then link hydroid::ident or hydroid::models.
