@@ -192,6 +192,16 @@ RawTable read_mat_table(const std::string& path, const std::string& mat_variable
                                          " struct array; expected a 1x1 struct");
     }
     const unsigned field_count = Mat_VarGetNumberOfFields(var.get());
+    // libmatio takes the count from the header's field-name sizes, not from the fields stored: an
+    // 848-byte file can claim 68 million (found by fuzz/mat_reader_fuzz.cc; describing each took
+    // minutes). Every stored field takes at least a data element's 8-byte tag, so more fields than
+    // file size / 8 cannot be in the file.
+    const std::uintmax_t file_size = std::filesystem::file_size(path);
+    if (field_count > file_size / 8) {
+      throw InputError({path, 0, 0}, "struct '" + chosen + "' declares " + std::to_string(field_count) +
+                                         " fields, more than a file of " + std::to_string(file_size) +
+                                         " bytes can hold (each takes at least 8 bytes): the file is corrupt");
+    }
     char* const* names = Mat_VarGetStructFieldnames(var.get());
     for (unsigned i = 0; i < field_count; ++i) {
       const matvar_t* field = Mat_VarGetStructFieldByIndex(var.get(), i, 0);

@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -205,6 +207,37 @@ TEST(MatLoader, BadContentsAreNamedByFieldAndElement) {
   const std::string not_mat = write_temp("not_really.mat", "t,u\n0,1\n");
   EXPECT_THAT(message_of(not_mat), HasSubstr("not_really.mat: not a MATLAB .mat file"));
   EXPECT_THAT(message_of((temp_dir() / "absent.mat").string()), HasSubstr("absent.mat: cannot open data file"));
+}
+
+TEST(MatLoader, AStructDeclaringMoreFieldsThanTheFileCanHoldIsRefusedAtOnce) {
+  // Found by fuzz/mat_reader_fuzz.cc: libmatio counts a struct's fields from the size its header
+  // gives the field-name block (size / name length), not from the fields stored, so an 848-byte
+  // file declared 68 million and the reader spent minutes describing fields that were not there.
+  // Here the valve struct's name block is made to claim 1 MiB (tens of thousands of fields).
+  const std::string path = (temp_dir() / "field_count_claim.mat").string();
+  std::filesystem::remove(path);
+  ASSERT_TRUE(write_mat(path, MAT_FT_MAT5, {{"data1", valve_fields(11)}}));
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // MAT v5 struct: the field-name length is a small int32 element (tag 05 00 04 00, then the
+  // value), followed by the names as an int8 element (type 01 00 00 00, then its size in bytes).
+  const std::string name_length_tag("\x05\x00\x04\x00", 4);
+  const std::size_t at = bytes.find(name_length_tag, 128);
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_EQ(bytes.substr(at + 8, 4), std::string("\x01\x00\x00\x00", 4));
+  const std::string one_mebibyte("\x00\x00\x10\x00", 4);  // little-endian 0x00100000
+  bytes.replace(at + 12, 4, one_mebibyte);
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << bytes;
+  }
+  const std::string message = message_of(path);
+  EXPECT_THAT(message, HasSubstr("field_count_claim.mat: struct 'data1' declares "));
+  EXPECT_THAT(message, HasSubstr(" fields, more than a file of " + std::to_string(bytes.size()) +
+                                 " bytes can hold (each takes at least 8 bytes): the file is corrupt"));
 }
 
 }  // namespace
