@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 
 #include "ident/data/raw_table.h"
@@ -96,6 +97,47 @@ std::string describe(const std::string& mat_path, const matvar_t* var) {
   return mat_path + " (" + class_name(var->class_type) + " " + shape_of(var) + ")";
 }
 
+// libmatio believes a header's sizes: it allocates what dimensions and field-name sizes declare, and
+// returns variables whose data the file does not hold. Found by fuzz/mat_reader_fuzz.cc: an 848-byte
+// file declaring 68 million struct fields (minutes spent describing them), a 483-byte file declaring
+// a vector of 5 GB (`inspect` took 60 s and 5.4 GB before refusing its time column). What the file
+// can hold bounds both: a stored field takes at least a data element's 8-byte tag, and data expands
+// at most 1032-fold (deflate's limit; v5 compressed variables, v7.3's HDF5 filter).
+constexpr std::uintmax_t kMinBytesPerStructField = 8;
+constexpr double kMaxDeflateExpansion = 1032.0;
+
+/// Throws InputError when `var` (named `mat_path`; a variable's info or the variable, its struct
+/// fields checked too) declares more than a file of `file_size` bytes can hold.
+void check_declared_size(const std::string& path, const std::string& mat_path, const matvar_t* var,
+                         std::uintmax_t file_size) {
+  if (var == nullptr) return;
+  if (var->class_type == MAT_C_STRUCT) {
+    const unsigned field_count = Mat_VarGetNumberOfFields(const_cast<matvar_t*>(var));
+    if (field_count > file_size / kMinBytesPerStructField) {
+      throw InputError({path, 0, 0}, "struct '" + mat_path + "' declares " + std::to_string(field_count) +
+                                         " fields, more than a file of " + std::to_string(file_size) +
+                                         " bytes can hold (each takes at least 8 bytes): the file is corrupt");
+    }
+    char* const* names = Mat_VarGetStructFieldnames(var);
+    for (unsigned i = 0; i < field_count; ++i) {
+      const matvar_t* field = Mat_VarGetStructFieldByIndex(const_cast<matvar_t*>(var), i, 0);
+      check_declared_size(path, mat_path + "." + (names != nullptr && names[i] != nullptr ? names[i] : "?"),
+                          field, file_size);
+    }
+    return;
+  }
+  if (!is_numeric_class(var->class_type)) return;
+  double bytes = static_cast<double>(Mat_SizeOfClass(var->class_type)) * (var->isComplex ? 2.0 : 1.0);
+  for (int i = 0; i < var->rank; ++i) bytes *= static_cast<double>(var->dims[i]);  // double: no overflow
+  if (bytes > kMaxDeflateExpansion * static_cast<double>(file_size)) {
+    const double most = static_cast<double>(std::numeric_limits<std::uintmax_t>::max());
+    throw InputError({path, 0, 0}, mat_path + ": declares a " + shape_of(var) + " array (" +
+                                       format_file_size(static_cast<std::uintmax_t>(std::min(bytes, most))) +
+                                       "), more than a file of " + format_file_size(file_size) +
+                                       " can hold: the file is corrupt");
+  }
+}
+
 /// What hydroid reads from a .mat file and how to save data so that it can.
 const char* kMatLayoutHelp =
     "hydroid reads a 1x1 struct whose fields are real numeric vectors, or top-level numeric vectors; nested "
@@ -148,6 +190,7 @@ RawTable read_mat_table(const std::string& path, const std::string& mat_variable
   RawTable table;
   table.path = path;
   table.is_csv = false;
+  const std::uintmax_t file_size = std::filesystem::file_size(path);
 
   // Inventory: names and classes of the top-level variables.
   std::vector<std::string> structs;
@@ -156,6 +199,7 @@ RawTable read_mat_table(const std::string& path, const std::string& mat_variable
     MatVar info(Mat_VarReadNextInfo(file.get()));
     if (!info) break;
     if (info->name == nullptr) continue;
+    check_declared_size(path, info->name, info.get(), file_size);
     (info->class_type == MAT_C_STRUCT ? structs : others).push_back(info->name);
   }
   if (structs.empty() && others.empty()) {
@@ -187,21 +231,12 @@ RawTable read_mat_table(const std::string& path, const std::string& mat_variable
       throw InputError({path, 0, 0}, "variable '" + chosen + "' is not a struct; expected a struct whose fields "
                                      "are equal-length vectors");
     }
+    check_declared_size(path, chosen, var.get(), file_size);
     if (element_count(var.get()) != 1) {
       throw InputError({path, 0, 0}, "variable '" + chosen + "' is a " + shape_of(var.get()) +
                                          " struct array; expected a 1x1 struct");
     }
     const unsigned field_count = Mat_VarGetNumberOfFields(var.get());
-    // libmatio takes the count from the header's field-name sizes, not from the fields stored: an
-    // 848-byte file can claim 68 million (found by fuzz/mat_reader_fuzz.cc; describing each took
-    // minutes). Every stored field takes at least a data element's 8-byte tag, so more fields than
-    // file size / 8 cannot be in the file.
-    const std::uintmax_t file_size = std::filesystem::file_size(path);
-    if (field_count > file_size / 8) {
-      throw InputError({path, 0, 0}, "struct '" + chosen + "' declares " + std::to_string(field_count) +
-                                         " fields, more than a file of " + std::to_string(file_size) +
-                                         " bytes can hold (each takes at least 8 bytes): the file is corrupt");
-    }
     char* const* names = Mat_VarGetStructFieldnames(var.get());
     for (unsigned i = 0; i < field_count; ++i) {
       const matvar_t* field = Mat_VarGetStructFieldByIndex(var.get(), i, 0);
@@ -213,6 +248,7 @@ RawTable read_mat_table(const std::string& path, const std::string& mat_variable
   } else {
     for (const auto& name : others) {
       MatVar var(Mat_VarRead(file.get(), name.c_str()));
+      check_declared_size(path, name, var.get(), file_size);
       add_column(path, name, var.get(), table);
       found += (found.empty() ? "" : ", ") + describe(name, var.get());
     }

@@ -240,5 +240,34 @@ TEST(MatLoader, AStructDeclaringMoreFieldsThanTheFileCanHoldIsRefusedAtOnce) {
                                  " bytes can hold (each takes at least 8 bytes): the file is corrupt"));
 }
 
+TEST(MatLoader, AVectorDeclaringMoreDataThanTheFileCanHoldIsRefusedBeforeItIsRead) {
+  // Found by fuzz/mat_reader_fuzz.cc: a 483-byte file whose header declared a vector of gigabytes
+  // made `hydroid inspect` take 60 s and 5.4 GB (libmatio allocates what the header says). Here
+  // the time vector's first dimension is made 1 000 000 (7.63 MiB of doubles) in a file of a few
+  // hundred bytes; deflate expands at most 1032-fold, so no .mat file of that size holds it.
+  const std::string path = (temp_dir() / "dims_claim.mat").string();
+  std::filesystem::remove(path);
+  ASSERT_TRUE(write_mat(path, MAT_FT_MAT5, {}, {{"time", {0.0, 0.1, 0.2}}, {"u", {1.0, 2.0, 3.0}}}));
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // MAT v5 array: the dimensions are an int32 element (type 05 00 00 00, size 08 00 00 00), then
+  // rows and columns, little-endian.
+  const std::string dims_tag("\x05\x00\x00\x00\x08\x00\x00\x00", 8);
+  const std::size_t at = bytes.find(dims_tag, 128);
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_EQ(bytes.substr(at + 8, 4), std::string("\x03\x00\x00\x00", 4));  // 3 rows
+  bytes.replace(at + 8, 4, std::string("\x40\x42\x0f\x00", 4));             // 1 000 000 rows
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << bytes;
+  }
+  EXPECT_THAT(message_of(path), HasSubstr("dims_claim.mat: time: declares a 1000000x1 array (7.63 MiB), more than "
+                                          "a file of " + std::to_string(bytes.size()) +
+                                          " bytes can hold: the file is corrupt"));
+}
+
 }  // namespace
 }  // namespace hydroid
