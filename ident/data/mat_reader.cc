@@ -30,6 +30,9 @@ using MatFile = std::unique_ptr<mat_t, MatFileCloser>;
 using MatVar = std::unique_ptr<matvar_t, MatVarFreer>;
 
 std::size_t element_count(const matvar_t* var) {
+  // A header without dimensions (rank 0, found by fuzz/mat_reader_fuzz.cc) holds nothing; the
+  // empty product would say one element, and libmatio would then index a struct's missing fields.
+  if (var->rank <= 0) return 0;
   std::size_t count = 1;
   for (int i = 0; i < var->rank; ++i) count *= var->dims[i];
   return count;
@@ -72,6 +75,7 @@ std::vector<double> to_doubles(const matvar_t* var) {
 }
 
 std::string shape_of(const matvar_t* var) {
+  if (var->rank <= 0) return "0-dimensional";
   std::string out;
   for (int i = 0; i < var->rank; ++i) out += (i ? "x" : "") + std::to_string(var->dims[i]);
   return out;
@@ -118,6 +122,8 @@ void check_declared_size(const std::string& path, const std::string& mat_path, c
                                          " fields, more than a file of " + std::to_string(file_size) +
                                          " bytes can hold (each takes at least 8 bytes): the file is corrupt");
     }
+    // Fields an info holds without their data (or none at all: a struct with no elements).
+    if (var->data == nullptr || element_count(var) == 0) return;
     char* const* names = Mat_VarGetStructFieldnames(var);
     for (unsigned i = 0; i < field_count; ++i) {
       const matvar_t* field = Mat_VarGetStructFieldByIndex(const_cast<matvar_t*>(var), i, 0);
@@ -235,6 +241,9 @@ RawTable read_mat_table(const std::string& path, const std::string& mat_variable
     if (element_count(var.get()) != 1) {
       throw InputError({path, 0, 0}, "variable '" + chosen + "' is a " + shape_of(var.get()) +
                                          " struct array; expected a 1x1 struct");
+    }
+    if (var->data == nullptr) {
+      throw InputError({path, 0, 0}, "struct '" + chosen + "': libmatio could not read its fields. " + kMatLayoutHelp);
     }
     const unsigned field_count = Mat_VarGetNumberOfFields(var.get());
     char* const* names = Mat_VarGetStructFieldnames(var.get());

@@ -269,5 +269,15 @@ TEST(MatLoader, AVectorDeclaringMoreDataThanTheFileCanHoldIsRefusedBeforeItIsRea
                                           " bytes can hold: the file is corrupt"));
 }
 
+TEST(MatLoader, AStructWithoutDimensionsIsRefusedNotIndexed) {
+  // Found by fuzz/mat_reader_fuzz.cc (the file, 297 bytes, is kept as it was found): a struct whose
+  // header has no dimensions (rank 0). The empty product counted it as 1x1 and libmatio was asked
+  // for fields it never read: a segmentation fault in Mat_VarGetStructFieldByIndex.
+  const std::string path = std::string(HYDROID_SOURCE_DIR) + "/tests/data/mat_fuzz_cases/struct_without_dimensions.mat";
+  const std::string message = message_of(path);
+  EXPECT_THAT(message, HasSubstr("struct_without_dimensions.mat: variable "));
+  EXPECT_THAT(message, HasSubstr(" is a 0-dimensional struct array; expected a 1x1 struct"));
+}
+
 }  // namespace
 }  // namespace hydroid
