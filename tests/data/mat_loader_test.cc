@@ -70,6 +70,16 @@ std::vector<Field> valve_fields(std::size_t n) {
   return {t, spool, qa};
 }
 
+/// The bytes of a file written by write_mat, to be edited into a corrupt header.
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+void rewrite(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << bytes;
+}
+
 std::string message_of(const std::string& path, const LoadOptions& options = {}) {
   try {
     load_experiment(path, options);
@@ -217,11 +227,7 @@ TEST(MatLoader, AStructDeclaringMoreFieldsThanTheFileCanHoldIsRefusedAtOnce) {
   const std::string path = (temp_dir() / "field_count_claim.mat").string();
   std::filesystem::remove(path);
   ASSERT_TRUE(write_mat(path, MAT_FT_MAT5, {{"data1", valve_fields(11)}}));
-  std::string bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string bytes = file_bytes(path);
   // MAT v5 struct: the field-name length is a small int32 element (tag 05 00 04 00, then the
   // value), followed by the names as an int8 element (type 01 00 00 00, then its size in bytes).
   const std::string name_length_tag("\x05\x00\x04\x00", 4);
@@ -230,10 +236,7 @@ TEST(MatLoader, AStructDeclaringMoreFieldsThanTheFileCanHoldIsRefusedAtOnce) {
   ASSERT_EQ(bytes.substr(at + 8, 4), std::string("\x01\x00\x00\x00", 4));
   const std::string one_mebibyte("\x00\x00\x10\x00", 4);  // little-endian 0x00100000
   bytes.replace(at + 12, 4, one_mebibyte);
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out << bytes;
-  }
+  rewrite(path, bytes);
   const std::string message = message_of(path);
   EXPECT_THAT(message, HasSubstr("field_count_claim.mat: struct 'data1' declares "));
   EXPECT_THAT(message, HasSubstr(" fields, more than a file of " + std::to_string(bytes.size()) +
@@ -248,11 +251,7 @@ TEST(MatLoader, AVectorDeclaringMoreDataThanTheFileCanHoldIsRefusedBeforeItIsRea
   const std::string path = (temp_dir() / "dims_claim.mat").string();
   std::filesystem::remove(path);
   ASSERT_TRUE(write_mat(path, MAT_FT_MAT5, {}, {{"time", {0.0, 0.1, 0.2}}, {"u", {1.0, 2.0, 3.0}}}));
-  std::string bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string bytes = file_bytes(path);
   // MAT v5 array: the dimensions are an int32 element (type 05 00 00 00, size 08 00 00 00), then
   // rows and columns, little-endian.
   const std::string dims_tag("\x05\x00\x00\x00\x08\x00\x00\x00", 8);
@@ -260,10 +259,7 @@ TEST(MatLoader, AVectorDeclaringMoreDataThanTheFileCanHoldIsRefusedBeforeItIsRea
   ASSERT_NE(at, std::string::npos);
   ASSERT_EQ(bytes.substr(at + 8, 4), std::string("\x03\x00\x00\x00", 4));  // 3 rows
   bytes.replace(at + 8, 4, std::string("\x40\x42\x0f\x00", 4));             // 1 000 000 rows
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out << bytes;
-  }
+  rewrite(path, bytes);
   EXPECT_THAT(message_of(path), HasSubstr("dims_claim.mat: time: declares a 1000000x1 array (7.63 MiB), more than "
                                           "a file of " + std::to_string(bytes.size()) +
                                           " bytes can hold: the file is corrupt"));
