@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 
 #include "ident/data/raw_table.h"
@@ -29,6 +30,9 @@ using MatFile = std::unique_ptr<mat_t, MatFileCloser>;
 using MatVar = std::unique_ptr<matvar_t, MatVarFreer>;
 
 std::size_t element_count(const matvar_t* var) {
+  // A header without dimensions (rank 0, found by fuzz/mat_reader_fuzz.cc) holds nothing; the
+  // empty product would say one element, and libmatio would then index a struct's missing fields.
+  if (var->rank <= 0) return 0;
   std::size_t count = 1;
   for (int i = 0; i < var->rank; ++i) count *= var->dims[i];
   return count;
@@ -71,6 +75,7 @@ std::vector<double> to_doubles(const matvar_t* var) {
 }
 
 std::string shape_of(const matvar_t* var) {
+  if (var->rank <= 0) return "0-dimensional";
   std::string out;
   for (int i = 0; i < var->rank; ++i) out += (i ? "x" : "") + std::to_string(var->dims[i]);
   return out;
@@ -94,6 +99,49 @@ const char* class_name(matio_classes c) {
 std::string describe(const std::string& mat_path, const matvar_t* var) {
   if (var == nullptr) return mat_path + " (not readable by libmatio)";
   return mat_path + " (" + class_name(var->class_type) + " " + shape_of(var) + ")";
+}
+
+// libmatio believes a header's sizes: it allocates what dimensions and field-name sizes declare, and
+// returns variables whose data the file does not hold. Found by fuzz/mat_reader_fuzz.cc: an 848-byte
+// file declaring 68 million struct fields (minutes spent describing them), a 483-byte file declaring
+// a vector of 5 GB (`inspect` took 60 s and 5.4 GB before refusing its time column). What the file
+// can hold bounds both: a stored field takes at least a data element's 8-byte tag, and data expands
+// at most 1032-fold (deflate's limit; v5 compressed variables, v7.3's HDF5 filter).
+constexpr std::uintmax_t kMinBytesPerStructField = 8;
+constexpr double kMaxDeflateExpansion = 1032.0;
+
+/// Throws InputError when `var` (named `mat_path`; a variable's info or the variable, its struct
+/// fields checked too) declares more than a file of `file_size` bytes can hold.
+void check_declared_size(const std::string& path, const std::string& mat_path, const matvar_t* var,
+                         std::uintmax_t file_size) {
+  if (var == nullptr) return;
+  if (var->class_type == MAT_C_STRUCT) {
+    const unsigned field_count = Mat_VarGetNumberOfFields(const_cast<matvar_t*>(var));
+    if (field_count > file_size / kMinBytesPerStructField) {
+      throw InputError({path, 0, 0}, "struct '" + mat_path + "' declares " + std::to_string(field_count) +
+                                         " fields, more than a file of " + std::to_string(file_size) +
+                                         " bytes can hold (each takes at least 8 bytes): the file is corrupt");
+    }
+    // Fields an info holds without their data (or none at all: a struct with no elements).
+    if (var->data == nullptr || element_count(var) == 0) return;
+    char* const* names = Mat_VarGetStructFieldnames(var);
+    for (unsigned i = 0; i < field_count; ++i) {
+      const matvar_t* field = Mat_VarGetStructFieldByIndex(const_cast<matvar_t*>(var), i, 0);
+      check_declared_size(path, mat_path + "." + (names != nullptr && names[i] != nullptr ? names[i] : "?"),
+                          field, file_size);
+    }
+    return;
+  }
+  if (!is_numeric_class(var->class_type)) return;
+  double bytes = static_cast<double>(Mat_SizeOfClass(var->class_type)) * (var->isComplex ? 2.0 : 1.0);
+  for (int i = 0; i < var->rank; ++i) bytes *= static_cast<double>(var->dims[i]);  // double: no overflow
+  if (bytes > kMaxDeflateExpansion * static_cast<double>(file_size)) {
+    const double most = static_cast<double>(std::numeric_limits<std::uintmax_t>::max());
+    throw InputError({path, 0, 0}, mat_path + ": declares a " + shape_of(var) + " array (" +
+                                       format_file_size(static_cast<std::uintmax_t>(std::min(bytes, most))) +
+                                       "), more than a file of " + format_file_size(file_size) +
+                                       " can hold: the file is corrupt");
+  }
 }
 
 /// What hydroid reads from a .mat file and how to save data so that it can.
@@ -148,6 +196,7 @@ RawTable read_mat_table(const std::string& path, const std::string& mat_variable
   RawTable table;
   table.path = path;
   table.is_csv = false;
+  const std::uintmax_t file_size = std::filesystem::file_size(path);
 
   // Inventory: names and classes of the top-level variables.
   std::vector<std::string> structs;
@@ -156,6 +205,7 @@ RawTable read_mat_table(const std::string& path, const std::string& mat_variable
     MatVar info(Mat_VarReadNextInfo(file.get()));
     if (!info) break;
     if (info->name == nullptr) continue;
+    check_declared_size(path, info->name, info.get(), file_size);
     (info->class_type == MAT_C_STRUCT ? structs : others).push_back(info->name);
   }
   if (structs.empty() && others.empty()) {
@@ -187,9 +237,13 @@ RawTable read_mat_table(const std::string& path, const std::string& mat_variable
       throw InputError({path, 0, 0}, "variable '" + chosen + "' is not a struct; expected a struct whose fields "
                                      "are equal-length vectors");
     }
+    check_declared_size(path, chosen, var.get(), file_size);
     if (element_count(var.get()) != 1) {
       throw InputError({path, 0, 0}, "variable '" + chosen + "' is a " + shape_of(var.get()) +
                                          " struct array; expected a 1x1 struct");
+    }
+    if (var->data == nullptr) {
+      throw InputError({path, 0, 0}, "struct '" + chosen + "': libmatio could not read its fields. " + kMatLayoutHelp);
     }
     const unsigned field_count = Mat_VarGetNumberOfFields(var.get());
     char* const* names = Mat_VarGetStructFieldnames(var.get());
@@ -203,6 +257,7 @@ RawTable read_mat_table(const std::string& path, const std::string& mat_variable
   } else {
     for (const auto& name : others) {
       MatVar var(Mat_VarRead(file.get(), name.c_str()));
+      check_declared_size(path, name, var.get(), file_size);
       add_column(path, name, var.get(), table);
       found += (found.empty() ? "" : ", ") + describe(name, var.get());
     }

@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -66,6 +68,16 @@ std::vector<Field> valve_fields(std::size_t n) {
     qa.values.push_back(30.0 * spool.values.back());  // l/min
   }
   return {t, spool, qa};
+}
+
+/// The bytes of a file written by write_mat, to be edited into a corrupt header.
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+void rewrite(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << bytes;
 }
 
 std::string message_of(const std::string& path, const LoadOptions& options = {}) {
@@ -205,6 +217,62 @@ TEST(MatLoader, BadContentsAreNamedByFieldAndElement) {
   const std::string not_mat = write_temp("not_really.mat", "t,u\n0,1\n");
   EXPECT_THAT(message_of(not_mat), HasSubstr("not_really.mat: not a MATLAB .mat file"));
   EXPECT_THAT(message_of((temp_dir() / "absent.mat").string()), HasSubstr("absent.mat: cannot open data file"));
+}
+
+TEST(MatLoader, AStructDeclaringMoreFieldsThanTheFileCanHoldIsRefusedAtOnce) {
+  // Found by fuzz/mat_reader_fuzz.cc: libmatio counts a struct's fields from the size its header
+  // gives the field-name block (size / name length), not from the fields stored, so an 848-byte
+  // file declared 68 million and the reader spent minutes describing fields that were not there.
+  // Here the valve struct's name block is made to claim 1 MiB (tens of thousands of fields).
+  const std::string path = (temp_dir() / "field_count_claim.mat").string();
+  std::filesystem::remove(path);
+  ASSERT_TRUE(write_mat(path, MAT_FT_MAT5, {{"data1", valve_fields(11)}}));
+  std::string bytes = file_bytes(path);
+  // MAT v5 struct: the field-name length is a small int32 element (tag 05 00 04 00, then the
+  // value), followed by the names as an int8 element (type 01 00 00 00, then its size in bytes).
+  const std::string name_length_tag("\x05\x00\x04\x00", 4);
+  const std::size_t at = bytes.find(name_length_tag, 128);
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_EQ(bytes.substr(at + 8, 4), std::string("\x01\x00\x00\x00", 4));
+  const std::string one_mebibyte("\x00\x00\x10\x00", 4);  // little-endian 0x00100000
+  bytes.replace(at + 12, 4, one_mebibyte);
+  rewrite(path, bytes);
+  const std::string message = message_of(path);
+  EXPECT_THAT(message, HasSubstr("field_count_claim.mat: struct 'data1' declares "));
+  EXPECT_THAT(message, HasSubstr(" fields, more than a file of " + std::to_string(bytes.size()) +
+                                 " bytes can hold (each takes at least 8 bytes): the file is corrupt"));
+}
+
+TEST(MatLoader, AVectorDeclaringMoreDataThanTheFileCanHoldIsRefusedBeforeItIsRead) {
+  // Found by fuzz/mat_reader_fuzz.cc: a 483-byte file whose header declared a vector of gigabytes
+  // made `hydroid inspect` take 60 s and 5.4 GB (libmatio allocates what the header says). Here
+  // the time vector's first dimension is made 1 000 000 (7.63 MiB of doubles) in a file of a few
+  // hundred bytes; deflate expands at most 1032-fold, so no .mat file of that size holds it.
+  const std::string path = (temp_dir() / "dims_claim.mat").string();
+  std::filesystem::remove(path);
+  ASSERT_TRUE(write_mat(path, MAT_FT_MAT5, {}, {{"time", {0.0, 0.1, 0.2}}, {"u", {1.0, 2.0, 3.0}}}));
+  std::string bytes = file_bytes(path);
+  // MAT v5 array: the dimensions are an int32 element (type 05 00 00 00, size 08 00 00 00), then
+  // rows and columns, little-endian.
+  const std::string dims_tag("\x05\x00\x00\x00\x08\x00\x00\x00", 8);
+  const std::size_t at = bytes.find(dims_tag, 128);
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_EQ(bytes.substr(at + 8, 4), std::string("\x03\x00\x00\x00", 4));  // 3 rows
+  bytes.replace(at + 8, 4, std::string("\x40\x42\x0f\x00", 4));             // 1 000 000 rows
+  rewrite(path, bytes);
+  EXPECT_THAT(message_of(path), HasSubstr("dims_claim.mat: time: declares a 1000000x1 array (7.63 MiB), more than "
+                                          "a file of " + std::to_string(bytes.size()) +
+                                          " bytes can hold: the file is corrupt"));
+}
+
+TEST(MatLoader, AStructWithoutDimensionsIsRefusedNotIndexed) {
+  // Found by fuzz/mat_reader_fuzz.cc (the file, 297 bytes, is kept as it was found): a struct whose
+  // header has no dimensions (rank 0). The empty product counted it as 1x1 and libmatio was asked
+  // for fields it never read: a segmentation fault in Mat_VarGetStructFieldByIndex.
+  const std::string path = std::string(HYDROID_SOURCE_DIR) + "/tests/data/mat_fuzz_cases/struct_without_dimensions.mat";
+  const std::string message = message_of(path);
+  EXPECT_THAT(message, HasSubstr("struct_without_dimensions.mat: variable "));
+  EXPECT_THAT(message, HasSubstr(" is a 0-dimensional struct array; expected a 1x1 struct"));
 }
 
 }  // namespace
