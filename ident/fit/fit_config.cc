@@ -378,16 +378,6 @@ FitConfig parse_fit_config(const std::string& text, const std::string& path) {
   return c;
 }
 
-namespace {
-
-// "config.json:L:C at /start/1" for a note about a configuration entry.
-std::string located_text(const JsonDocument& locator, const std::string& pointer) {
-  const SourceLocation where = locator.at(pointer);
-  return where.file + ":" + std::to_string(where.line) + ":" + std::to_string(where.column) + " at " + pointer;
-}
-
-}  // namespace
-
 ParameterSet read_start_file(const StartFile& file, const JsonDocument& locator, std::vector<std::string>* notes) {
   if (!std::filesystem::exists(file.path))
     throw locator.error(file.pointer, "start parameter file not found: " + file.path);
@@ -407,7 +397,7 @@ ParameterSet read_start_file(const StartFile& file, const JsonDocument& locator,
     ++renamed;
   }
   if (notes != nullptr)
-    notes->push_back(located_text(locator, file.pointer) + ": \"prefix\"/\"strip_prefix\" are deprecated (fits write "
+    notes->push_back(format_location(locator.at(file.pointer)) + "at " + file.pointer + ": \"prefix\"/\"strip_prefix\" are deprecated (fits write "
                      "\"component.field\" names, and old names are translated when read); they renamed " +
                      std::to_string(renamed) + " parameter(s) of " + file.path);
   return set;
