@@ -1,12 +1,12 @@
 #include "ident/batch/batch_run.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
-#include <thread>
+
+#include "ident/core/parallel_for.h"
 
 namespace hydroid::batch {
 
@@ -59,18 +59,10 @@ std::vector<ItemOutcome> run_items(const BatchManifest& manifest, const fit::Fit
   const std::size_t n = manifest.items.size();
   std::vector<ItemOutcome> outcomes(n);
   BatchProgress progress(n, options.progress);
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i = next++; i < n; i = next++) {
-      outcomes[i] = run_item(manifest, base, manifest.items[i]);
-      progress.finished(manifest.items[i], outcomes[i]);
-    }
-  };
-  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, options.jobs)), n);
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& thread : pool) thread.join();
+  parallel_for(n, options.jobs, [&](std::size_t i) {
+    outcomes[i] = run_item(manifest, base, manifest.items[i]);
+    progress.finished(manifest.items[i], outcomes[i]);
+  });
   return outcomes;
 }
 

@@ -5,7 +5,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <boost/math/distributions/fisher_f.hpp>
 #include <boost/math/special_functions/gamma.hpp>
 #include <chrono>
@@ -13,9 +12,9 @@
 #include <limits>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "ident/core/input_error.h"
+#include "ident/core/parallel_for.h"
 #include "ident/core/run_failure.h"
 #include "ident/quality/fit_quality.h"
 #include "ident/system_fit/system_fit.h"
@@ -738,7 +737,6 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitEntry& fits, const sy
     }
     std::vector<CandidateResult> cands(todo.size());
     std::vector<std::vector<DiagnosticData>> cand_diag(todo.size());
-    std::atomic<std::size_t> next{0};
     std::mutex log_mutex;
     // One refit of a candidate from `effect_starts`: its model, parameters and statistics in *c, its
     // diagnostics' data in *c_diag, the setup it used in *used.
@@ -778,75 +776,68 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitEntry& fits, const sy
       return c.model.success &&
              c.model.chi2 <= current.chi2 + std::max(options.restart_chi2, options.restart_share * current.chi2);
     };
-    auto worker = [&] {
-      for (;;) {
-        const std::size_t i = next++;
-        if (i >= todo.size()) return;
-        CandidateResult& c = cands[i];
-        c.effect = todo[i];
-        c.diagnostic_score = r.effect_scores.count(c.effect) ? r.effect_scores.at(c.effect) : 0.0;
-        const auto tc = Clock::now();
-        // A configured start takes precedence over the diagnostics' one.
-        std::map<std::string, double> first = starts;
-        if (const auto ce = options.candidate_settings.find(c.effect); ce != options.candidate_settings.end())
-          for (const auto& [name, search] : ce->second)
-            if (search.start) first.erase(name);
-        system_fit::SystemFitSetup cs;
-        attempt(first, &c, &cand_diag[i], &cs);
-        c.first_delta_bic = c.delta_bic;
-        if (!converged(c)) {
-          // Restarts: the diagnostics' starts (when they differ from the first), then a short
-          // multistart of the effect parameters over their search range, until one converges; the
-          // lowest chi^2 is kept.
-          const std::vector<std::string>& own = d.effect_info(c.effect)->parameters;
-          std::vector<std::pair<std::string, std::map<std::string, double>>> plan;
-          std::map<std::string, double> from_diagnostics;
-          for (const auto& name : own)
-            if (starts.count(name) && !first.count(name)) from_diagnostics[name] = starts.at(name);
-          if (!from_diagnostics.empty()) plan.emplace_back("diagnostics' start", from_diagnostics);
-          for (int k = 0; k < options.multistart_points; ++k)
-            plan.emplace_back(fmt::format("multistart {}/{}", k + 1, options.multistart_points),
-                              multistart_point(cs, own, (k + 0.5) / options.multistart_points));
-          for (const auto& [from, restart_starts] : plan) {
-            CandidateResult t;
-            t.effect = c.effect;
-            t.diagnostic_score = c.diagnostic_score;
-            std::vector<DiagnosticData> t_diag;
-            system_fit::SystemFitSetup t_setup;
-            attempt(restart_starts, &t, &t_diag, &t_setup);
-            c.restarts.push_back({from, restart_starts, t.model.success, t.delta_bic});
-            if (t.model.success && (!c.model.success || t.model.chi2 < c.model.chi2)) {
-              t.first_delta_bic = c.first_delta_bic;
-              t.restarts = std::move(c.restarts);
-              c = std::move(t);
-              cand_diag[i] = std::move(t_diag);
-              cs = std::move(t_setup);
-            }
-            if (converged(c)) break;  // a short multistart: until one converges
+    auto refit_candidate = [&](std::size_t i) {
+      CandidateResult& c = cands[i];
+      c.effect = todo[i];
+      c.diagnostic_score = r.effect_scores.count(c.effect) ? r.effect_scores.at(c.effect) : 0.0;
+      const auto tc = Clock::now();
+      // A configured start takes precedence over the diagnostics' one.
+      std::map<std::string, double> first = starts;
+      if (const auto ce = options.candidate_settings.find(c.effect); ce != options.candidate_settings.end())
+        for (const auto& [name, search] : ce->second)
+          if (search.start) first.erase(name);
+      system_fit::SystemFitSetup cs;
+      attempt(first, &c, &cand_diag[i], &cs);
+      c.first_delta_bic = c.delta_bic;
+      if (!converged(c)) {
+        // Restarts: the diagnostics' starts (when they differ from the first), then a short
+        // multistart of the effect parameters over their search range, until one converges; the
+        // lowest chi^2 is kept.
+        const std::vector<std::string>& own = d.effect_info(c.effect)->parameters;
+        std::vector<std::pair<std::string, std::map<std::string, double>>> plan;
+        std::map<std::string, double> from_diagnostics;
+        for (const auto& name : own)
+          if (starts.count(name) && !first.count(name)) from_diagnostics[name] = starts.at(name);
+        if (!from_diagnostics.empty()) plan.emplace_back("diagnostics' start", from_diagnostics);
+        for (int k = 0; k < options.multistart_points; ++k)
+          plan.emplace_back(fmt::format("multistart {}/{}", k + 1, options.multistart_points),
+                            multistart_point(cs, own, (k + 0.5) / options.multistart_points));
+        for (const auto& [from, restart_starts] : plan) {
+          CandidateResult t;
+          t.effect = c.effect;
+          t.diagnostic_score = c.diagnostic_score;
+          std::vector<DiagnosticData> t_diag;
+          system_fit::SystemFitSetup t_setup;
+          attempt(restart_starts, &t, &t_diag, &t_setup);
+          c.restarts.push_back({from, restart_starts, t.model.success, t.delta_bic});
+          if (t.model.success && (!c.model.success || t.model.chi2 < c.model.chi2)) {
+            t.first_delta_bic = c.first_delta_bic;
+            t.restarts = std::move(c.restarts);
+            c = std::move(t);
+            cand_diag[i] = std::move(t_diag);
+            cs = std::move(t_setup);
           }
+          if (converged(c)) break;  // a short multistart: until one converges
         }
-        if (c.significant) {
-          if (const std::string why = compensation(d, c, cs); !why.empty()) {
-            c.significant = false;
-            c.compensating = true;
-            c.reason = "compensating: " + why + " (otherwise significant: " + c.reason + ")";
-          }
-        }
-        std::lock_guard<std::mutex> lock(log_mutex);
-        log(fmt::format("  round {}: {} ({:.1f} s; {}last fit {}): dBIC {:+.1f}, validation MS {:.3g} -> {:.3g}{}{}",
-                        round + 1, effect_name(c.effect), seconds_since(tc),
-                        c.fit_stage.empty() ? std::string() : c.fit_stage + "; ", c.model.fit_cost, c.delta_bic,
-                        current.validation_mean_square,
-                        c.model.validation_mean_square, c.significant ? " significant" : "",
-                        c.restarts.empty() ? std::string()
-                                           : fmt::format(" ({} restarts; first refit dBIC {:+.3g})", c.restarts.size(),
-                                                         c.first_delta_bic)));
       }
+      if (c.significant) {
+        if (const std::string why = compensation(d, c, cs); !why.empty()) {
+          c.significant = false;
+          c.compensating = true;
+          c.reason = "compensating: " + why + " (otherwise significant: " + c.reason + ")";
+        }
+      }
+      std::lock_guard<std::mutex> lock(log_mutex);
+      log(fmt::format("  round {}: {} ({:.1f} s; {}last fit {}): dBIC {:+.1f}, validation MS {:.3g} -> {:.3g}{}{}",
+                      round + 1, effect_name(c.effect), seconds_since(tc),
+                      c.fit_stage.empty() ? std::string() : c.fit_stage + "; ", c.model.fit_cost, c.delta_bic,
+                      current.validation_mean_square,
+                      c.model.validation_mean_square, c.significant ? " significant" : "",
+                      c.restarts.empty() ? std::string()
+                                         : fmt::format(" ({} restarts; first refit dBIC {:+.3g})", c.restarts.size(),
+                                                       c.first_delta_bic)));
     };
-    std::vector<std::thread> pool;
-    const int n = std::min<int>(options.threads, static_cast<int>(todo.size()));
-    for (int k = 0; k < n; ++k) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
+    parallel_for(todo.size(), options.threads, refit_candidate);
 
     std::vector<std::size_t> order(cands.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
