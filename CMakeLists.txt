@@ -25,6 +25,7 @@ find_package(fmt REQUIRED)
 find_package(OpenSSL REQUIRED)  # SHA-256 content hashes in provenance
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+find_package(ZLIB REQUIRED)  # inflating compressed .mat headers to check them before libmatio does
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(Liquid REQUIRED)  # liquid-dsp: Butterworth design for derived signals and decimation
 # MPI for `mpirun -n N hydroid batch` (apps/batch_over_mpi.h; the MPI C API, found through FindMPI's

@@ -43,7 +43,7 @@ target_include_directories(hydroid_ident PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hydroid>)
 target_link_libraries(hydroid_ident
   PUBLIC hydroid_models Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE NLopt::nlopt PkgConfig::MATIO fmt::fmt OpenSSL::Crypto Liquid::liquid)
+  PRIVATE NLopt::nlopt PkgConfig::MATIO ZLIB::ZLIB fmt::fmt OpenSSL::Crypto Liquid::liquid)
 target_compile_definitions(hydroid_ident PUBLIC HYDROID_VERSION="${PROJECT_VERSION}")
 install(TARGETS hydroid_ident EXPORT hydroidTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

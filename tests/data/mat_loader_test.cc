@@ -237,10 +237,58 @@ TEST(MatLoader, AStructDeclaringMoreFieldsThanTheFileCanHoldIsRefusedAtOnce) {
   const std::string one_mebibyte("\x00\x00\x10\x00", 4);  // little-endian 0x00100000
   bytes.replace(at + 12, 4, one_mebibyte);
   rewrite(path, bytes);
-  const std::string message = message_of(path);
-  EXPECT_THAT(message, HasSubstr("field_count_claim.mat: struct 'data1' declares "));
-  EXPECT_THAT(message, HasSubstr(" fields, more than a file of " + std::to_string(bytes.size()) +
-                                 " bytes can hold (each takes at least 8 bytes): the file is corrupt"));
+  // Refused from the file's own tags before libmatio reads the header (ident/data/mat_v5_claims.h).
+  EXPECT_THAT(message_of(path), HasSubstr("field_count_claim.mat: struct 'data1' declares a field-name block of "
+                                          "1048576 bytes (65536 fields), more than the "));
+}
+
+TEST(MatLoader, FieldNameBlocksClaimingMillionsOfFieldsAreRefusedBeforeLibmatioAllocatesThem) {
+  // Found by fuzz/mat_reader_fuzz.cc, kept as found: libmatio's Mat_VarReadNextInfo allocates one
+  // matvar per field a struct header declares, before hydroid could look at the count. The
+  // uncompressed 431-byte file cost 5.5 s and 1.3 GB before it was refused; the compressed 622-byte
+  // one (the declaration inside its deflate stream) more than 60 s and 12 GB (killed).
+  const std::string cases = std::string(HYDROID_SOURCE_DIR) + "/tests/data/mat_fuzz_cases/";
+  EXPECT_THAT(message_of(cases + "struct_field_names_claim_uncompressed.mat"),
+              HasSubstr("struct_field_names_claim_uncompressed.mat: struct 'data1' declares a field-name block of "
+                        "1280590157 bytes (128059015 fields), more than the 239 bytes left in its variable: the file "
+                        "is corrupt"));
+  EXPECT_THAT(message_of(cases + "struct_field_names_claim_compressed.mat"),
+              HasSubstr("struct_field_names_claim_compressed.mat: struct 'data1' declares a field-name block of "
+                        "673720360 bytes (67372036 fields), more than the 9 bytes left in its variable: the file "
+                        "is corrupt"));
+}
+
+TEST(MatLoader, CompressedStructsWithNestedStructsAndCellsPassTheHeaderCheck) {
+  // The claim check walks every level (fields, cells, nested structs) of compressed and plain
+  // variables; files libmatio writes must pass it and load as before.
+  for (const matio_compression compression : {MAT_COMPRESSION_NONE, MAT_COMPRESSION_ZLIB}) {
+    const std::string path = (temp_dir() / ("nested_cells_" + std::to_string(compression) + ".mat")).string();
+    std::filesystem::remove(path);
+    mat_t* file = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
+    ASSERT_NE(file, nullptr);
+    size_t one[2] = {1, 1};
+    size_t two[2] = {1, 2};
+    const char* names[] = {"t", "QA", "notes", "meta"};
+    const char* meta_names[] = {"rig"};
+    matvar_t* data = Mat_VarCreateStruct("data1", 2, one, names, 4);
+    const auto fields = valve_fields(101);
+    Mat_VarSetStructFieldByName(data, "t", 0, vector_var(fields[0]));
+    Mat_VarSetStructFieldByName(data, "QA", 0, vector_var(fields[2]));
+    matvar_t* notes = Mat_VarCreate("notes", MAT_C_CELL, MAT_T_CELL, 2, two, nullptr, 0);
+    Mat_VarSetCell(notes, 0, vector_var({"", {1.0, 2.0}}));
+    Mat_VarSetCell(notes, 1, vector_var({"", {3.0}}));
+    Mat_VarSetStructFieldByName(data, "notes", 0, notes);
+    matvar_t* meta = Mat_VarCreateStruct("meta", 2, one, meta_names, 1);
+    Mat_VarSetStructFieldByName(meta, "rig", 0, vector_var({"rig", {7.0}}));
+    Mat_VarSetStructFieldByName(data, "meta", 0, meta);
+    ASSERT_EQ(Mat_VarWrite(file, data, compression), 0);
+    Mat_VarFree(data);
+    Mat_Close(file);
+    const Experiment e = load_experiment(path);
+    EXPECT_EQ(e.size(), 101u) << path;
+    ASSERT_NE(e.find("QA"), nullptr) << path;
+    EXPECT_EQ(e.find("QA")->values.back(), 30.0) << path;
+  }
 }
 
 TEST(MatLoader, AVectorDeclaringMoreDataThanTheFileCanHoldIsRefusedBeforeItIsRead) {
@@ -270,9 +318,11 @@ TEST(MatLoader, AStructWithoutDimensionsIsRefusedNotIndexed) {
   // header has no dimensions (rank 0). The empty product counted it as 1x1 and libmatio was asked
   // for fields it never read: a segmentation fault in Mat_VarGetStructFieldByIndex.
   const std::string path = std::string(HYDROID_SOURCE_DIR) + "/tests/data/mat_fuzz_cases/struct_without_dimensions.mat";
-  const std::string message = message_of(path);
-  EXPECT_THAT(message, HasSubstr("struct_without_dimensions.mat: variable "));
-  EXPECT_THAT(message, HasSubstr(" is a 0-dimensional struct array; expected a 1x1 struct"));
+  // Its dimensions are a small data element declaring 42 bytes (at most 4 fit): refused from the
+  // tags now, before libmatio reads them (ident/data/mat_v5_claims.h).
+  EXPECT_THAT(message_of(path), HasSubstr("struct_without_dimensions.mat: the variable at byte 128: its dimensions "
+                                          "element is a small data element declaring 42 bytes, more than the 4 it "
+                                          "can hold: the file is corrupt"));
 }
 
 }  // namespace
