@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HYDROID_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HYDROID_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(HYDROID_BUILD_FUZZERS "Build the libFuzzer harnesses (fuzz/, clang only; scripts/fuzz)" OFF)
+option(HYDROID_PRECOMPILED_HEADERS "Precompile the Ceres, Eigen, nlohmann-json (and, for the tests, GoogleTest) headers" ON)
 option(HYDROID_BUILD_FUZZ_REPLAY "Build the harnesses with a corpus-replay main (fuzz/, scripts/sanitize)" OFF)
 
 # Every dependency is a Debian 12 package (scripts/setup installs them).
@@ -47,6 +48,13 @@ if(HYDROID_BUILD_FUZZERS)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
+
+# Parsing Ceres, Eigen and nlohmann-json costs ~5 s of CPU per translation unit, a third of a
+# build: hydroid_ident, the hydroid executable and the tests each precompile them once
+# (with ccache, set CCACHE_SLOPPINESS=pch_defines,time_macros so that such compilations are cached).
+set(HYDROID_PRECOMPILED_HEADER_LIST
+    <ceres/ceres.h> <Eigen/Core> <Eigen/Dense> <nlohmann/json.hpp>
+    <algorithm> <cmath> <functional> <map> <memory> <optional> <stdexcept> <string> <vector>)
 
 # Warnings apply to hydroid's own sources only, not to consumers of the exported targets.
 add_compile_options(-Wall -Wextra -Wpedantic)

@@ -13,7 +13,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "ident/system_fit/system_fitter.h"
+#include "ident/system_fit/system_fit.h"
 #include "models/systems/actuator.h"
 #include "models/systems/boom.h"
 #include "tests/testing/fit_data.h"
@@ -96,7 +96,7 @@ void BM_ActuatorFit(benchmark::State& state) {
   s.estimation = {hydroid::testing::make_synthetic(S(effects), defaults<S>(), spec)};
   s.solver.max_iterations = 50;
   hs::SystemFitOutcome o;
-  for (auto _ : state) o = hs::fit_system<S>(s);
+  for (auto _ : state) o = hs::find_system_fit(S::declaration().name)->fit(s);
   report(state, o, spec.time.size());
 }
 
@@ -132,7 +132,7 @@ void BM_BoomFit(benchmark::State& state) {
   s.estimation = {hydroid::testing::make_synthetic(S(effects, "open_loop"), defaults<S>(), spec)};
   s.solver.max_iterations = 50;
   hs::SystemFitOutcome o;
-  for (auto _ : state) o = hs::fit_system<S>(s);
+  for (auto _ : state) o = hs::find_system_fit(S::declaration().name)->fit(s);
   report(state, o, spec.time.size());
 }
 

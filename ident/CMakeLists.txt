@@ -45,6 +45,9 @@ target_link_libraries(hydroid_ident
   PUBLIC hydroid_models Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE NLopt::nlopt PkgConfig::MATIO ZLIB::ZLIB fmt::fmt OpenSSL::Crypto Liquid::liquid)
 target_compile_definitions(hydroid_ident PUBLIC HYDROID_VERSION="${PROJECT_VERSION}")
+if(HYDROID_PRECOMPILED_HEADERS)
+  target_precompile_headers(hydroid_ident PRIVATE ${HYDROID_PRECOMPILED_HEADER_LIST})
+endif()
 install(TARGETS hydroid_ident EXPORT hydroidTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # Only the public headers: those apps/ and tests/install/consumer include, and what those include

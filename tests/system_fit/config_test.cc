@@ -51,7 +51,7 @@ Experiment toy_experiment(double duration, unsigned seed) {
 class SystemFitFromFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    static const bool registered = register_system_fit<ToyCylinder>();
+    static const bool registered = testing::register_toy_cylinder_fit();
     ASSERT_TRUE(registered);
     dir_ = fs::temp_directory_path() / ("hydroid_system_fit_" + std::to_string(::getpid()));
     fs::create_directories(dir_);

@@ -93,7 +93,7 @@ SystemFitSetup setup(bool declared) {
 }
 
 bool ensure_registered() {
-  static const bool registered = register_system_fit<ToyCylinder>();
+  static const bool registered = testing::register_toy_cylinder_fit();
   return registered;
 }
 

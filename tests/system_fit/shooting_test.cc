@@ -262,7 +262,7 @@ TEST(SystemFitOptions, ConfigurationErrorsNameTheLocation) {
 }
 
 TEST(SystemFitSetup, UnknownNamesAndMissingInputsAreInputErrors) {
-  static const bool registered = register_system_fit<ToyCylinder>();
+  static const bool registered = testing::register_toy_cylinder_fit();
   ASSERT_TRUE(registered);
   testing::SyntheticSpec spec;
   spec.label = "short.csv";

@@ -7,8 +7,9 @@
 
 #include <cmath>
 #include <iostream>
+#include <stdexcept>
 
-#include "ident/system_fit/system_fitter.h"
+#include "ident/system_fit/system_fit.h"
 #include "models/systems/actuator.h"
 #include "models/systems/boom.h"
 #include "tests/testing/fit_data.h"
@@ -30,6 +31,15 @@ fit::ParameterSpec free_at(const std::string& name, double factor) {
   p.free = true;
   p.start = S::declaration().parameters[S::declaration().parameter_index(name)].default_value * factor;
   return p;
+}
+
+/// The system's registered fit (ident/systems/NAME.cc), as `hydroid fit` and diagnosis run it;
+/// calling fit_system<S> here would compile its eight Jet widths once more in this test.
+template <typename S>
+SystemFitOutcome registered_fit(const SystemFitSetup& setup) {
+  const SystemFitEntry* entry = find_system_fit(S::declaration().name);
+  if (entry == nullptr) throw std::logic_error("no registered fit for " + S::declaration().name);
+  return entry->fit(setup);
 }
 
 /// |estimate - truth| < 4 sigma + 1 % |truth| (4 sigma: noise; 1 %: fixed-step RK4 against the
@@ -90,7 +100,7 @@ TEST(ActuatorSystemFit, NineParametersAndAnOffsetFromStartsOffByTwo) {
   s.estimation = {actuator_experiment("actuator_estimation", 1.0, {1.7, 4.3, 9.1, 17.0, 33.0, 61.0, 97.0, 151.0}, 0.035, 3)};
   s.validation = {actuator_experiment("actuator_validation", 0.5, {2.3, 7.1, 23.0, 47.0, 83.0, 127.0}, 0.04, 5)};
   s.solver.max_iterations = 40;
-  const SystemFitOutcome o = fit_system<S>(s);
+  const SystemFitOutcome o = registered_fit<S>(s);
   std::cout << format_system_fit_summary(o);
   ASSERT_TRUE(o.result.success) << o.result.message;
   std::vector<double> truth = defaults<S>();
@@ -152,7 +162,7 @@ TEST(BoomSystemFit, EightParametersOpenLoopWithMeasuredSupplyPressure) {
   s.estimation = {boom_experiment("boom_estimation", 3.0, {0.4, 1.1, 2.3, 4.1, 7.3}, 0.08, 7)};
   s.validation = {boom_experiment("boom_validation", 2.0, {0.6, 1.7, 3.1, 5.9}, 0.09, 9)};
   s.solver.max_iterations = 40;
-  const SystemFitOutcome o = fit_system<S>(s);
+  const SystemFitOutcome o = registered_fit<S>(s);
   std::cout << format_system_fit_summary(o);
   ASSERT_TRUE(o.result.success) << o.result.message;
   expect_recovered(o, defaults<S>());

@@ -136,4 +136,9 @@ inline std::vector<double> toy_truth() {
   return p;
 }
 
+/// Registers the toy's fit entry (fit_system<ToyCylinder>) once per process; compiled once in
+/// hydroid_toy_system_fit (toy_cylinder_fit.cc) for every test that fits the toy, as its eight Jet
+/// widths cost ~40 s of compilation in each translation unit that instantiates them.
+bool register_toy_cylinder_fit();
+
 }  // namespace hydroid::testing

@@ -42,7 +42,7 @@ Experiment experiment(const std::string& label, double duration, const std::vect
 }
 
 bool ensure_registered() {
-  static const bool registered = register_system_fit<ToyCylinder>();
+  static const bool registered = testing::register_toy_cylinder_fit();
   return registered;
 }
 
