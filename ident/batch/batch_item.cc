@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 /// `recording` as a configuration file in `config_path`'s folder would name it.
 std::string relative_to_configuration(const std::string& recording, const std::string& config_path) {
-  const fs::path from = fs::absolute(fs::path(config_path).parent_path()).lexically_normal();
+  // absolute() before parent_path(): "template.fit.json" has the folder "", which absolute() refuses.
+  const fs::path from = fs::absolute(config_path).parent_path().lexically_normal();
   const fs::path to = fs::absolute(recording).lexically_normal();
   const fs::path relative = to.lexically_relative(from);
   return relative.empty() ? to.string() : relative.generic_string();
