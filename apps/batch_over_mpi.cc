@@ -2,26 +2,44 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <future>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <thread>
 
+#include "ident/batch/item_dispatch.h"
+#include "ident/core/number_text.h"
+#include "ident/core/run_failure.h"
+
 namespace hydroid {
 namespace {
 
-// Tags: a worker sends kResult (its last outcome, or "" before its first item); rank 0 answers
-// kWork with the next item index, or -1 when none is left.
+// Tags. Worker -> rank 0: kResult (its last outcome, or "" when asking for its first item) and
+// kHeartbeat (empty). Rank 0 -> worker: kWork (two ints: the item index or ItemDispatch::kStop, and
+// 1 to rerun it even if up to date) and kHeartbeat (empty, while the worker waits for work).
 constexpr int kResult = 1;
 constexpr int kWork = 2;
-constexpr int kNoMoreWork = -1;
+constexpr int kHeartbeat = 3;
 constexpr std::chrono::milliseconds kPollInterval{1};
+using Clock = std::chrono::steady_clock;
+using batch::ItemDispatch;
 
 void check(int code, const char* what) {
   if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed (code " + std::to_string(code) + ")");
+}
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+/// A heartbeat every second, or ten per timeout when that is shorter: a rank is given up only after
+/// missing about ten in a row.
+std::chrono::duration<double> heartbeat_interval(double timeout) {
+  return std::chrono::duration<double>(std::min(1.0, timeout / 10.0));
 }
 
 std::string encode(int index, const batch::ItemOutcome& o) {
@@ -42,56 +60,154 @@ int decode(const std::string& text, batch::ItemOutcome* o) {
   return j.at("index").get<int>();
 }
 
-std::vector<batch::ItemOutcome> coordinate(const batch::BatchManifest& manifest, int ranks,
-                                           const batch::BatchRunOptions& options) {
-  const int n = static_cast<int>(manifest.items.size());
-  std::vector<batch::ItemOutcome> outcomes(manifest.items.size());
-  batch::BatchProgress progress(manifest.items.size(), options.progress);
-  int next = 0, finished = 0, stopped = 0;
-  while (stopped < ranks - 1) {
-    // Open MPI's blocking probe spins on a core; rank 0 would take that core from a worker for the
-    // whole batch. Polling every millisecond costs an item at most that much latency.
-    MPI_Status status;
-    int arrived = 0;
-    for (;;) {
-      check(MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &arrived, &status), "MPI_Iprobe");
-      if (arrived) break;
-      std::this_thread::sleep_for(kPollInterval);
-    }
-    int length = 0;
-    check(MPI_Get_count(&status, MPI_CHAR, &length), "MPI_Get_count");
-    std::string text(static_cast<std::size_t>(length), '\0');
-    check(MPI_Recv(text.data(), length, MPI_CHAR, status.MPI_SOURCE, kResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
-          "MPI_Recv");
-    if (!text.empty()) {
-      batch::ItemOutcome outcome;
-      const int index = decode(text, &outcome);
-      outcomes[static_cast<std::size_t>(index)] = outcome;
-      progress.finished(manifest.items[static_cast<std::size_t>(index)], outcome);
-      ++finished;
-    }
-    int work = next < n ? next++ : kNoMoreWork;
-    if (work == kNoMoreWork) ++stopped;
-    check(MPI_Send(&work, 1, MPI_INT, status.MPI_SOURCE, kWork, MPI_COMM_WORLD), "MPI_Send");
-  }
-  if (finished != n) throw std::logic_error("MPI batch: " + std::to_string(finished) + " of " + std::to_string(n) + " items reported");
-  return outcomes;
+/// The probed message's text (empty for a heartbeat).
+std::string receive_text(const MPI_Status& probed) {
+  int length = 0;
+  check(MPI_Get_count(&probed, MPI_CHAR, &length), "MPI_Get_count");
+  std::string text(static_cast<std::size_t>(length), '\0');
+  check(MPI_Recv(text.data(), length, MPI_CHAR, probed.MPI_SOURCE, probed.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+        "MPI_Recv");
+  return text;
 }
 
-void work(const batch::BatchManifest& manifest, const fit::FitConfig& base) {
+void send_heartbeat(int rank) { check(MPI_Send(nullptr, 0, MPI_CHAR, rank, kHeartbeat, MPI_COMM_WORLD), "MPI_Send"); }
+
+/// Rank 0's sends to a worker may fail once the worker is dead (MPI_ERRORS_RETURN); its silence
+/// tells rank 0 so, so the error itself is not needed.
+void send_to_worker(int rank, int tag, const int* data, int count) {
+  MPI_Send(data, count, MPI_INT, rank, tag, MPI_COMM_WORLD);
+}
+
+void send_order(const ItemDispatch::Order& order) {
+  const int message[2] = {order.item, order.rerun ? 1 : 0};
+  send_to_worker(order.rank, kWork, message, 2);
+}
+
+std::vector<batch::ItemOutcome> coordinate(const batch::BatchManifest& manifest, int ranks,
+                                           const batch::BatchRunOptions& options, double timeout) {
+  const Clock::time_point start = Clock::now();
+  std::vector<int> workers;
+  for (int r = 1; r < ranks; ++r) workers.push_back(r);
+  ItemDispatch dispatch(manifest.items.size(), workers, timeout, 0.0);
+  batch::BatchProgress progress(manifest.items.size(), options.progress);
+  auto name = [&](int item) { return manifest.items[static_cast<std::size_t>(item)].name; };
+  auto report_finished = [&](std::size_t item) { progress.finished(manifest.items[item], dispatch.outcomes()[item]); };
+  const double beat = heartbeat_interval(timeout).count();
+  double last_beat = 0.0;
+  while (!dispatch.over()) {
+    // Every message that has arrived before any rank is judged silent: rank 0 itself may have been
+    // descheduled for a while, and the messages waiting meanwhile show who is alive.
+    bool any = false;
+    for (;;) {
+      MPI_Status status;
+      int arrived = 0;
+      check(MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status), "MPI_Iprobe");
+      if (!arrived) break;
+      any = true;
+      const std::string text = receive_text(status);
+      dispatch.heard(status.MPI_SOURCE, seconds_since(start));
+      if (status.MPI_TAG != kResult) continue;
+      if (text.empty()) {
+        dispatch.ready(status.MPI_SOURCE);
+        continue;
+      }
+      batch::ItemOutcome outcome;
+      const int index = decode(text, &outcome);
+      if (dispatch.finished(status.MPI_SOURCE, static_cast<std::size_t>(index), outcome))
+        report_finished(static_cast<std::size_t>(index));
+    }
+    for (const ItemDispatch::Order& order : dispatch.orders()) {
+      if (order.rerun && options.progress != nullptr)
+        *options.progress << "batch: retrying " << name(order.item) << " on rank " << order.rank << "\n" << std::flush;
+      send_order(order);
+    }
+    for (const ItemDispatch::Loss& loss : dispatch.lose_silent(seconds_since(start))) {
+      if (options.progress != nullptr) {
+        std::ostream& out = *options.progress;
+        out << "batch: rank " << loss.rank << " lost: silent for more than " << message_number(timeout, 3) << " s";
+        if (loss.item < 0) {
+          out << " (no item lost)";
+        } else if (loss.retried) {
+          out << " while running " << name(loss.item) << ", which goes to the next free rank";
+        } else {
+          out << " while running " << name(loss.item) << ", lost before with another rank: failed";
+        }
+        out << "\n" << std::flush;
+      }
+      // A rank that was only slow stops after its item (a dead one never reads this).
+      send_order({loss.rank, ItemDispatch::kStop, false});
+      if (loss.item >= 0 && !loss.retried) report_finished(static_cast<std::size_t>(loss.item));
+    }
+    if (seconds_since(start) - last_beat >= beat) {
+      for (int rank : dispatch.waiting()) send_to_worker(rank, kHeartbeat, nullptr, 0);
+      last_beat = seconds_since(start);
+    }
+    if (!any) std::this_thread::sleep_for(kPollInterval);
+  }
+  for (std::size_t item : dispatch.abandon()) report_finished(item);
+  return dispatch.outcomes();
+}
+
+/// The next order from rank 0, heartbeats going out meanwhile. Throws RunFailure when rank 0 has
+/// sent nothing (no order, no heartbeat) for longer than `timeout` seconds.
+ItemDispatch::Order wait_for_order(int rank, double timeout) {
+  const std::chrono::duration<double> beat = heartbeat_interval(timeout);
+  Clock::time_point heard = Clock::now(), beaten = Clock::now();
+  for (;;) {
+    MPI_Status status;
+    int arrived = 0;
+    check(MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status), "MPI_Iprobe");
+    if (arrived && status.MPI_TAG == kWork) {
+      int message[2] = {ItemDispatch::kStop, 0};
+      check(MPI_Recv(message, 2, MPI_INT, 0, kWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+      return {rank, message[0], message[1] != 0};
+    }
+    if (arrived) {
+      receive_text(status);
+      heard = Clock::now();
+      continue;
+    }
+    if (seconds_since(heard) > timeout)
+      throw RunFailure("MPI rank " + std::to_string(rank) + ": rank 0, which hands out the items, sent nothing for " +
+                       "more than " + message_number(timeout, 3) + " s (--rank-timeout); ending the job");
+    if (Clock::now() - beaten >= beat) {
+      send_heartbeat(0);
+      beaten = Clock::now();
+    }
+    std::this_thread::sleep_for(kPollInterval);
+  }
+}
+
+void work(const batch::BatchManifest& manifest, const fit::FitConfig& base, int rank, double timeout) {
+  const std::chrono::duration<double> beat = heartbeat_interval(timeout);
   std::string result;  // empty: asking for the first item
   for (;;) {
     check(MPI_Send(result.data(), static_cast<int>(result.size()), MPI_CHAR, 0, kResult, MPI_COMM_WORLD), "MPI_Send");
-    int index = kNoMoreWork;
-    check(MPI_Recv(&index, 1, MPI_INT, 0, kWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
-    if (index == kNoMoreWork) return;
-    result = encode(index, batch::run_item(manifest, base, manifest.items[static_cast<std::size_t>(index)]));
+    const ItemDispatch::Order order = wait_for_order(rank, timeout);
+    if (order.item == ItemDispatch::kStop) return;
+    // The item on its own thread, MPI on this one (MPI_THREAD_FUNNELED): the heartbeats go out
+    // however long the item takes.
+    const batch::BatchItem& item = manifest.items[static_cast<std::size_t>(order.item)];
+    std::future<batch::ItemOutcome> running =
+        std::async(std::launch::async, [&] { return batch::run_item(manifest, base, item, order.rerun); });
+    while (running.wait_for(beat) != std::future_status::ready) send_heartbeat(0);
+    result = encode(order.item, running.get());
   }
 }
 
 /// MPI_Init .. MPI_Finalize around the run (also when it throws).
+/// Errors returned rather than fatal, so that rank 0's send to a dead worker does not end the job.
 struct MpiSession {
-  MpiSession() { check(MPI_Init(nullptr, nullptr), "MPI_Init"); }
+  MpiSession() {
+    int provided = MPI_THREAD_SINGLE;
+    check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
+    if (provided < MPI_THREAD_FUNNELED) {
+      MPI_Finalize();
+      throw RunFailure("this MPI provides thread level " + std::to_string(provided) +
+                       ", below MPI_THREAD_FUNNELED: hydroid batch runs each item on a thread beside the MPI calls");
+    }
+    check(MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN), "MPI_Comm_set_errhandler");
+  }
   ~MpiSession() { MPI_Finalize(); }
 };
 
@@ -102,6 +218,11 @@ int environment_size(const char* name) {
 
 }  // namespace
 
+bool exit_code_hidden_by_launcher() {
+  const char* recovery = std::getenv("OMPI_MCA_orte_enable_recovery");
+  return recovery != nullptr && (std::string(recovery) == "1" || std::string(recovery) == "true");
+}
+
 bool launched_with_several_ranks() {
   for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
     if (environment_size(name) > 1) return true;
@@ -110,15 +231,20 @@ bool launched_with_several_ranks() {
 
 std::optional<std::vector<batch::ItemOutcome>> run_items_over_mpi(const batch::BatchManifest& manifest,
                                                                   const fit::FitConfig& base,
-                                                                  const batch::BatchRunOptions& options) {
+                                                                  const batch::BatchRunOptions& options,
+                                                                  double rank_timeout) {
   MpiSession session;
   int rank = 0, ranks = 1;
   check(MPI_Comm_rank(MPI_COMM_WORLD, &rank), "MPI_Comm_rank");
   check(MPI_Comm_size(MPI_COMM_WORLD, &ranks), "MPI_Comm_size");
   if (ranks < 2) return batch::run_items(manifest, base, options);
   try {
-    if (rank == 0) return coordinate(manifest, ranks, options);
-    work(manifest, base);
+    if (rank == 0) return coordinate(manifest, ranks, options, rank_timeout);
+    work(manifest, base, rank, rank_timeout);
+  } catch (const RunFailure& e) {
+    // Rank 0 is gone. MPI_Finalize would wait for it forever; MPI_Abort ends the job.
+    std::fprintf(stderr, "hydroid: %s\n", e.what());
+    MPI_Abort(MPI_COMM_WORLD, 3);
   } catch (const std::exception& e) {
     // run_item records every item's own failure, so this is a broken exchange: the other ranks
     // would wait for it forever.

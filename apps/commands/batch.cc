@@ -1,4 +1,4 @@
-// hydroid batch MANIFEST.json [--jobs N] [--quiet] [--gnuplot PROGRAM]
+// hydroid batch MANIFEST.json [--jobs N] [--quiet] [--gnuplot PROGRAM] [--rank-timeout SECONDS]
 // One fit or diagnosis configuration over many recordings (ident/batch, docs/batch.md): each item of
 // the manifest runs in-process on a pool of --jobs threads and writes its parameter file / diagnosis
 // JSON into the manifest's output folder; an item whose output is newer than its inputs is skipped,
@@ -7,7 +7,8 @@
 // drifting parameters, and exits 0 when every item succeeded, else the worst item's exit class
 // (2 bad input, 3 a fit that failed). Under `mpirun -n N` (a build with HYDROID_WITH_MPI) rank 0
 // hands the items out to ranks 1..N-1 (apps/batch_over_mpi.h) and writes the summary; --jobs is then
-// not used (one item per rank at a time).
+// not used (one item per rank at a time). A worker rank silent for --rank-timeout seconds is given
+// up and its item retried once on another rank (mpirun --enable-recovery keeps the job alive).
 
 #include <filesystem>
 #include <iostream>
@@ -36,6 +37,9 @@ struct BatchArgs {
   int jobs = 1;
   bool quiet = false;
   std::string gnuplot = "gnuplot";
+  // Heartbeats go out every second; on an oversubscribed or swapping machine a rank may be
+  // descheduled for many seconds, and giving a live rank up costs a rerun of its item.
+  double rank_timeout = 60.0;
 };
 
 int run_batch(const BatchArgs& args) {
@@ -54,7 +58,8 @@ int run_batch(const BatchArgs& args) {
 #ifdef HYDROID_WITH_MPI
   if (launched_with_several_ranks()) {
     // Rank 0 gets the outcomes and writes the summary; the other ranks only ran items.
-    std::optional<std::vector<batch::ItemOutcome>> gathered = run_items_over_mpi(manifest, base, options);
+    std::optional<std::vector<batch::ItemOutcome>> gathered =
+        run_items_over_mpi(manifest, base, options, args.rank_timeout);
     if (!gathered) return 0;
     outcomes = std::move(*gathered);
   } else {
@@ -76,10 +81,18 @@ int run_batch(const BatchArgs& args) {
     if (row.outcome.status == batch::ItemStatus::kFailed)
       std::cout << "failed " << row.item.name << " (exit class " << row.outcome.exit_class << "): " << row.outcome.error
                 << "\n";
+  for (const batch::SummaryRow& row : summary.rows)
+    if (!row.outcome.note.empty()) std::cout << "note on " << row.item.name << ": " << row.outcome.note << "\n";
   for (const std::string& line : batch::drift_lines(summary)) std::cout << "drifting: " << line << "\n";
   const std::filesystem::path out(manifest.output);
   std::cout << "wrote " << (out / "summary.csv").string() << ", " << (out / "summary.json").string() << " and "
             << (out / "summary" / "index.html").string() << "\n";
+#ifdef HYDROID_WITH_MPI
+  if (summary.exit_code() != 0 && launched_with_several_ranks() && exit_code_hidden_by_launcher())
+    std::cerr << "hydroid: the batch exits " << summary.exit_code()
+              << ", but mpirun --enable-recovery exits 0 whatever its ranks return; summary.json's \"exit_code\" "
+                 "has the batch's\n";
+#endif
   return summary.exit_code();
 }
 
@@ -90,6 +103,10 @@ std::function<int()> setup(CLI::App& app) {
       ->check(CLI::Range(1, 256));
   app.add_flag("--quiet", args->quiet, "no progress lines on stderr");
   app.add_option("--gnuplot", args->gnuplot, "gnuplot program for the summary page's plots (\"\" = tables only)");
+  app.add_option("--rank-timeout", args->rank_timeout,
+                 "under mpirun: seconds without a message (heartbeats go out every second) after which a worker "
+                 "rank is given up and its item retried on another rank (default 60)")
+      ->check(CLI::Range(0.5, 86400.0));
   return [args] { return run_batch(*args); };
 }
 

@@ -129,13 +129,14 @@ const char* to_string(ItemStatus status) {
   return "failed";
 }
 
-ItemOutcome run_item(const BatchManifest& manifest, const fit::FitConfig& base, const BatchItem& item) {
+ItemOutcome run_item(const BatchManifest& manifest, const fit::FitConfig& base, const BatchItem& item,
+                     bool rerun) {
   ItemOutcome outcome;
   const auto start = std::chrono::steady_clock::now();
   try {
     const fit::FitConfig config = item_configuration(manifest, base, item);
     const std::vector<std::string> outputs = item_outputs(manifest, item);
-    if (up_to_date(outputs.back(), item_inputs(config))) {
+    if (!rerun && up_to_date(outputs.back(), item_inputs(config))) {
       outcome.status = ItemStatus::kSkipped;
       return outcome;
     }

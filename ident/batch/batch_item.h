@@ -46,10 +46,13 @@ struct ItemOutcome {
   int exit_class = 0;     ///< as hydroid's exit code: 0 ok, 2 bad input, 3 a fit that failed
   std::string error;      ///< the message `hydroid fit` would print (names the file), "" if ok
   double seconds = 0.0;   ///< wall time of the run (0 when skipped)
+  std::string note;       ///< how it came about when not plainly ("retried on rank 2: rank 1 stopped
+                          ///< responding while running it"; batch_over_mpi), "" otherwise
 };
 
-/// Runs the item unless up to date and writes its outputs. Never throws for the item's own
-/// problems: an InputError gives exit class 2, a RunFailure or another exception 3.
-ItemOutcome run_item(const BatchManifest& manifest, const fit::FitConfig& base, const BatchItem& item);
+/// Runs the item unless up to date (or `rerun`) and writes its outputs. Never throws for the item's
+/// own problems: an InputError gives exit class 2, a RunFailure or another exception 3.
+ItemOutcome run_item(const BatchManifest& manifest, const fit::FitConfig& base, const BatchItem& item,
+                     bool rerun = false);
 
 }  // namespace hydroid::batch

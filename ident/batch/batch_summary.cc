@@ -123,14 +123,14 @@ std::string summary_csv(const BatchSummary& s) {
   out << "item,rig,date,test,status,exit_class,output";
   if (s.kind == BatchKind::kDiagnose) out << ",verdict";
   for (const std::string& p : s.parameters) out << "," << csv_cell(p) << "," << csv_cell(p + ".standard_error");
-  out << ",error\n";
+  out << ",error,note\n";
   for (const SummaryRow& r : s.rows) {
     out << csv_cell(r.item.name) << "," << csv_cell(r.item.rig) << "," << csv_cell(r.item.date) << ","
         << csv_cell(r.item.test) << "," << to_string(r.outcome.status) << "," << r.outcome.exit_class << ","
         << csv_cell(r.outcome.status == ItemStatus::kFailed ? "" : r.output);
     if (s.kind == BatchKind::kDiagnose) out << "," << csv_cell(r.verdict);
     for (const SummaryValue& v : r.values) out << "," << number_cell(v.value) << "," << number_cell(v.standard_error);
-    out << "," << csv_cell(r.outcome.error) << "\n";
+    out << "," << csv_cell(r.outcome.error) << "," << csv_cell(r.outcome.note) << "\n";
   }
   return out.str();
 }
@@ -153,6 +153,7 @@ nlohmann::ordered_json summary_json(const BatchSummary& s) {
   j["done"] = s.done;
   j["skipped"] = s.skipped;
   j["failed"] = s.failed;
+  j["exit_code"] = s.exit_code();  // also for launchers that hide it (mpirun --enable-recovery)
   j["drift_sigma"] = s.drift_sigma;
   nlohmann::ordered_json drifting = nlohmann::ordered_json::array();
   for (const ParameterTrend& t : s.trends)
@@ -183,6 +184,7 @@ nlohmann::ordered_json summary_json(const BatchSummary& s) {
     }
     row["parameters"] = values;
     if (!r.outcome.error.empty()) row["error"] = r.outcome.error;
+    if (!r.outcome.note.empty()) row["note"] = r.outcome.note;
     rows.push_back(row);
   }
   j["rows"] = rows;

@@ -2,7 +2,8 @@
 // The summary of a batch, read back from the items' output files (so an item skipped as up to date
 // appears with the values it was fitted with), written to the output folder as
 //   summary.csv     one row per item: keys, status, exit class, output file, verdict (diagnose),
-//                   each summary parameter's value and standard error (SI), error message
+//                   each summary parameter's value and standard error (SI), error message, note
+//                   (how the item came about when not plainly: a retry after a lost MPI rank)
 //   summary.json    the same rows, the trends per parameter and rig, and "drifting": the
 //                   parameters and rigs whose slope is beyond drift_sigma standard errors
 // and the command adds summary/, the HTML page (ident/report/from_batch.h): trends with error bars,

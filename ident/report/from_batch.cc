@@ -1,5 +1,6 @@
 #include "ident/report/from_batch.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "ident/core/number_text.h"
@@ -41,6 +42,9 @@ ReportData batch_report(const batch::BatchSummary& s, const batch::BatchManifest
   if (s.kind == batch::BatchKind::kDiagnose) table.header.push_back("Verdict");
   for (const std::string& p : s.parameters) table.header.push_back(p);
   table.header.push_back("Error");
+  // A note (a retry after a lost MPI rank) is rare: its column only when some item has one.
+  const bool notes = std::any_of(s.rows.begin(), s.rows.end(), [](const batch::SummaryRow& r) { return !r.outcome.note.empty(); });
+  if (notes) table.header.push_back("Note");
   for (const batch::SummaryRow& r : s.rows) {
     std::vector<std::string> cells = {r.item.name, r.item.rig, r.item.date, r.item.test, batch::to_string(r.outcome.status)};
     if (s.kind == batch::BatchKind::kDiagnose) cells.push_back(r.verdict);
@@ -50,6 +54,7 @@ ReportData batch_report(const batch::BatchSummary& s, const batch::BatchManifest
       cells.push_back(cell);
     }
     cells.push_back(r.outcome.error);
+    if (notes) cells.push_back(r.outcome.note);
     table.rows.push_back(std::move(cells));
     table.row_class.push_back(batch::to_string(r.outcome.status));
   }

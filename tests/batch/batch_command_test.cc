@@ -93,7 +93,7 @@ TEST_F(BatchCommand, GoodItemsWrittenBadItemRecordedWithItsFileAndExitClass) {
   const std::string csv = read(dir_ / "out" / "summary.csv");
   EXPECT_THAT(csv, HasSubstr("item,rig,date,test,status,exit_class,output,cylinder.leakage_coefficient,"
                              "cylinder.leakage_coefficient.standard_error,friction.viscous_coefficient,"
-                             "friction.viscous_coefficient.standard_error,error\n"));
+                             "friction.viscous_coefficient.standard_error,error,note\n"));
   EXPECT_THAT(csv, HasSubstr("\nrig2_2026-12-01,rig2,2026-12-01,,failed,2,,,,,,"));
   EXPECT_THAT(csv, HasSubstr("rig2_day1.csv:5:2: expected a number in column 'u'"));
   EXPECT_TRUE(fs::exists(dir_ / "out" / "summary" / "index.html"));

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/command_line.h"
+
 namespace hydroid::batch_test {
 
 namespace fs = std::filesystem;
@@ -80,6 +82,39 @@ inline void write_bad_record(const fs::path& good, const fs::path& bad) {
     text += line + "\n";
   }
   write(bad, text);
+}
+
+/// The MPI tests' campaign in `dir`: records data/r_d1..r_dN.csv by `hydroid generate` from
+/// generate_spec (day d: leakage (2 + 0.2 d)e-11, viscous friction 3000 + 50 d, seed 60 + d) with
+/// `spec_changes` merged in, data/r_d9.csv made bad from r_d1, and template.fit.json (kTemplate on
+/// r_d1). Returns "" or the output of the generate that failed.
+inline std::string write_campaign(const fs::path& dir, int days, const nlohmann::json& spec_changes = nlohmann::json::object()) {
+  fs::create_directories(dir / "data");
+  for (int day = 1; day <= days; ++day) {
+    const std::string name = "r_d" + std::to_string(day);
+    nlohmann::json spec = nlohmann::json::parse(generate_spec(name, (2.0 + 0.2 * day) * 1e-11, 3000.0 + 50 * day, 60 + day));
+    spec.merge_patch(spec_changes);
+    write(dir / (name + ".spec.json"), spec.dump(2));
+    const auto run = test_support::run_hydroid("generate " + (dir / (name + ".spec.json")).string() + " -o " +
+                                               (dir / "data").string());
+    if (run.code != 0) return run.output;
+  }
+  write_bad_record(dir / "data" / "r_d1.csv", dir / "data" / "r_d9.csv");
+  nlohmann::ordered_json config = nlohmann::ordered_json::parse(kTemplate);
+  config["experiments"][0] = "data/r_d1.csv";
+  write(dir / "template.fit.json", config.dump(2));
+  return "";
+}
+
+/// A manifest OUTPUT.json in `dir` fitting the template to every data/{rig}_d{date}.csv into OUTPUT/,
+/// summarising the leakage; returns its path.
+inline std::string write_campaign_manifest(const fs::path& dir, const std::string& output) {
+  nlohmann::ordered_json m = {{"configuration", "template.fit.json"},
+                              {"output", output},
+                              {"globs", {{{"experiments", "data/{rig}_d{date}.csv"}}}},
+                              {"summary", {{"parameters", {"cylinder.leakage_coefficient"}}}}};
+  write(dir / (output + ".json"), m.dump(2));
+  return (dir / (output + ".json")).string();
 }
 
 }  // namespace hydroid::batch_test

@@ -29,26 +29,8 @@ TEST(MpiBatch, RanksWriteTheSameFilesAsOneProcess) {
 #else
   const fs::path dir = fs::temp_directory_path() / ("hydroid_mpi_batch_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  fs::create_directories(dir / "data");
-  for (int day = 1; day <= 4; ++day) {
-    const std::string name = "r_d" + std::to_string(day);
-    write(dir / (name + ".spec.json"), generate_spec(name, (2.0 + 0.2 * day) * 1e-11, 3000.0 + 50 * day, 60 + day));
-    const auto run = test_support::run_hydroid("generate " + (dir / (name + ".spec.json")).string() + " -o " +
-                                               (dir / "data").string());
-    ASSERT_EQ(run.code, 0) << run.output;
-  }
-  write_bad_record(dir / "data" / "r_d1.csv", dir / "data" / "r_d9.csv");
-  nlohmann::ordered_json config = nlohmann::ordered_json::parse(kTemplate);
-  config["experiments"][0] = "data/r_d1.csv";
-  write(dir / "template.fit.json", config.dump(2));
-  auto manifest = [&](const std::string& output) {
-    nlohmann::ordered_json m = {{"configuration", "template.fit.json"},
-                                {"output", output},
-                                {"globs", {{{"experiments", "data/{rig}_d{date}.csv"}}}},
-                                {"summary", {{"parameters", {"cylinder.leakage_coefficient"}}}}};
-    write(dir / (output + ".json"), m.dump(2));
-    return (dir / (output + ".json")).string();
-  };
+  ASSERT_EQ(write_campaign(dir, 4), "");
+  auto manifest = [&](const std::string& output) { return write_campaign_manifest(dir, output); };
 
   const auto serial = test_support::run_hydroid("batch " + manifest("serial") + " --quiet");
   ASSERT_EQ(serial.code, 2) << serial.output;  // the bad record
