@@ -185,6 +185,23 @@ TEST_F(BatchCommand, TwoJobsWriteTheSameFilesAsOne) {
   }
 }
 
+TEST_F(BatchCommand, ManifestBesideTheTemplateRunsFromItsOwnFolder) {
+  // `cd config && hydroid batch here.json`: the template's path has no folder part
+  // ("template.fit.json"), and the item's recording is still found and fitted as from elsewhere.
+  write(dir_ / "config" / "here.json",
+        R"({"configuration": "template.fit.json", "output": "out_here",
+            "items": [{"rig": "rig1", "date": "2026-12-01", "experiments": ["data/rig1_day1.csv"]}]})");
+  const fs::path before = fs::current_path();
+  fs::current_path(dir_ / "config");
+  const auto run = run_hydroid("batch here.json --quiet --gnuplot ''");
+  fs::current_path(before);
+  EXPECT_EQ(run.code, 0) << run.output;
+  const std::string name = "rig1_2026-12-01.params.json";
+  ASSERT_TRUE(fs::exists(dir_ / "config" / "out_here" / name)) << run.output;
+  EXPECT_EQ(nlohmann::json::parse(read(dir_ / "config" / "out_here" / name))["parameters"].dump(2),
+            nlohmann::json::parse(read(dir_ / "out" / name))["parameters"].dump(2));
+}
+
 TEST(BatchManifest, ErrorsNameTheManifestLineAndKey) {
   const fs::path dir = fs::temp_directory_path() / ("hydroid_batch_manifest_" + std::to_string(::getpid()));
   fs::create_directories(dir);
