@@ -195,7 +195,7 @@ void work(const batch::BatchManifest& manifest, const fit::FitConfig& base, int 
   }
 }
 
-/// MPI_Init .. MPI_Finalize around the run (also when it throws).
+/// MPI_Init_thread .. MPI_Finalize around the run (also when it throws).
 /// Errors returned rather than fatal, so that rank 0's send to a dead worker does not end the job.
 struct MpiSession {
   MpiSession() {
