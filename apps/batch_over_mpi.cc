@@ -70,17 +70,17 @@ std::string receive_text(const MPI_Status& probed) {
   return text;
 }
 
-void send_heartbeat(int rank) { check(MPI_Send(nullptr, 0, MPI_CHAR, rank, kHeartbeat, MPI_COMM_WORLD), "MPI_Send"); }
-
-/// Rank 0's sends to a worker may fail once the worker is dead (MPI_ERRORS_RETURN); its silence
-/// tells rank 0 so, so the error itself is not needed.
-void send_to_worker(int rank, int tag, const int* data, int count) {
-  MPI_Send(data, count, MPI_INT, rank, tag, MPI_COMM_WORLD);
+/// Every send, either way, ignores its error (MPI_ERRORS_RETURN): a send to a dead rank may fail
+/// or may not, and the silence that follows is what tells the other side.
+void send(int rank, int tag, const void* data, int count, MPI_Datatype type) {
+  MPI_Send(data, count, type, rank, tag, MPI_COMM_WORLD);
 }
+
+void send_heartbeat(int rank) { send(rank, kHeartbeat, nullptr, 0, MPI_CHAR); }
 
 void send_order(const ItemDispatch::Order& order) {
   const int message[2] = {order.item, order.rerun ? 1 : 0};
-  send_to_worker(order.rank, kWork, message, 2);
+  send(order.rank, kWork, message, 2, MPI_INT);
 }
 
 std::vector<batch::ItemOutcome> coordinate(const batch::BatchManifest& manifest, int ranks,
@@ -139,7 +139,7 @@ std::vector<batch::ItemOutcome> coordinate(const batch::BatchManifest& manifest,
       if (loss.item >= 0 && !loss.retried) report_finished(static_cast<std::size_t>(loss.item));
     }
     if (seconds_since(start) - last_beat >= beat) {
-      for (int rank : dispatch.waiting()) send_to_worker(rank, kHeartbeat, nullptr, 0);
+      for (int rank : dispatch.waiting()) send_heartbeat(rank);
       last_beat = seconds_since(start);
     }
     if (!any) std::this_thread::sleep_for(kPollInterval);
@@ -182,7 +182,7 @@ void work(const batch::BatchManifest& manifest, const fit::FitConfig& base, int 
   const std::chrono::duration<double> beat = heartbeat_interval(timeout);
   std::string result;  // empty: asking for the first item
   for (;;) {
-    check(MPI_Send(result.data(), static_cast<int>(result.size()), MPI_CHAR, 0, kResult, MPI_COMM_WORLD), "MPI_Send");
+    send(0, kResult, result.data(), static_cast<int>(result.size()), MPI_CHAR);
     const ItemDispatch::Order order = wait_for_order(rank, timeout);
     if (order.item == ItemDispatch::kStop) return;
     // The item on its own thread, MPI on this one (MPI_THREAD_FUNNELED): the heartbeats go out
@@ -195,10 +195,21 @@ void work(const batch::BatchManifest& manifest, const fit::FitConfig& base, int 
   }
 }
 
+bool open_mpi_recovery_enabled() {
+  const char* recovery = std::getenv("OMPI_MCA_orte_enable_recovery");
+  return recovery != nullptr && (std::string(recovery) == "1" || std::string(recovery) == "true");
+}
+
 /// MPI_Init_thread .. MPI_Finalize around the run (also when it throws).
-/// Errors returned rather than fatal, so that rank 0's send to a dead worker does not end the job.
+/// Errors returned rather than fatal, so that a send to a dead rank does not end the job.
 struct MpiSession {
   MpiSession() {
+    // After a rank died, MPI_Finalize's barrier (a PMIx fence over every rank) now and then waits
+    // for it forever: 2 of 8 runs with rank 1 killed (Open MPI 4.1.4, --enable-recovery), 0 of 25
+    // without the barrier. Rank 0 finalizes once it has every result and has sent each live worker
+    // its stop order, so hydroid needs no barrier there. Only under recovery (without it a death
+    // ends the job anyway), and not over the user's own setting.
+    if (open_mpi_recovery_enabled()) ::setenv("OMPI_MCA_async_mpi_finalize", "1", 0);
     int provided = MPI_THREAD_SINGLE;
     check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
     if (provided < MPI_THREAD_FUNNELED) {
@@ -218,10 +229,7 @@ int environment_size(const char* name) {
 
 }  // namespace
 
-bool exit_code_hidden_by_launcher() {
-  const char* recovery = std::getenv("OMPI_MCA_orte_enable_recovery");
-  return recovery != nullptr && (std::string(recovery) == "1" || std::string(recovery) == "true");
-}
+bool exit_code_hidden_by_launcher() { return open_mpi_recovery_enabled(); }
 
 bool launched_with_several_ranks() {
   for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})

@@ -66,7 +66,6 @@ class ItemDispatch {
   bool lost(int rank) const;
   const std::vector<ItemOutcome>& outcomes() const { return outcomes_; }
   std::size_t unfinished() const { return outcomes_.size() - finished_count_; }
-  double timeout() const { return timeout_; }
 
  private:
   enum class State { kWaiting, kStarting, kRunning, kStopped, kLost };
