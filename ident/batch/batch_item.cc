@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 /// `recording` as a configuration file in `config_path`'s folder would name it.
 std::string relative_to_configuration(const std::string& recording, const std::string& config_path) {
-  const fs::path from = fs::absolute(fs::path(config_path).parent_path()).lexically_normal();
+  // absolute() before parent_path(): "template.fit.json" has the folder "", which absolute() refuses.
+  const fs::path from = fs::absolute(config_path).parent_path().lexically_normal();
   const fs::path to = fs::absolute(recording).lexically_normal();
   const fs::path relative = to.lexically_relative(from);
   return relative.empty() ? to.string() : relative.generic_string();
@@ -128,13 +129,14 @@ const char* to_string(ItemStatus status) {
   return "failed";
 }
 
-ItemOutcome run_item(const BatchManifest& manifest, const fit::FitConfig& base, const BatchItem& item) {
+ItemOutcome run_item(const BatchManifest& manifest, const fit::FitConfig& base, const BatchItem& item,
+                     bool rerun) {
   ItemOutcome outcome;
   const auto start = std::chrono::steady_clock::now();
   try {
     const fit::FitConfig config = item_configuration(manifest, base, item);
     const std::vector<std::string> outputs = item_outputs(manifest, item);
-    if (up_to_date(outputs.back(), item_inputs(config))) {
+    if (!rerun && up_to_date(outputs.back(), item_inputs(config))) {
       outcome.status = ItemStatus::kSkipped;
       return outcome;
     }

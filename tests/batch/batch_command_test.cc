@@ -93,7 +93,7 @@ TEST_F(BatchCommand, GoodItemsWrittenBadItemRecordedWithItsFileAndExitClass) {
   const std::string csv = read(dir_ / "out" / "summary.csv");
   EXPECT_THAT(csv, HasSubstr("item,rig,date,test,status,exit_class,output,cylinder.leakage_coefficient,"
                              "cylinder.leakage_coefficient.standard_error,friction.viscous_coefficient,"
-                             "friction.viscous_coefficient.standard_error,error\n"));
+                             "friction.viscous_coefficient.standard_error,error,note\n"));
   EXPECT_THAT(csv, HasSubstr("\nrig2_2026-12-01,rig2,2026-12-01,,failed,2,,,,,,"));
   EXPECT_THAT(csv, HasSubstr("rig2_day1.csv:5:2: expected a number in column 'u'"));
   EXPECT_TRUE(fs::exists(dir_ / "out" / "summary" / "index.html"));
@@ -183,6 +183,23 @@ TEST_F(BatchCommand, TwoJobsWriteTheSameFilesAsOne) {
   for (const char* name : {"rig1_2026-12-01.params.json", "rig1_2026-12-02.params.json"}) {
     EXPECT_EQ(without_timings(dir_ / "out" / name).dump(2), without_timings(dir_ / "out_jobs2" / name).dump(2)) << name;
   }
+}
+
+TEST_F(BatchCommand, ManifestBesideTheTemplateRunsFromItsOwnFolder) {
+  // `cd config && hydroid batch here.json`: the template's path has no folder part
+  // ("template.fit.json"), and the item's recording is still found and fitted as from elsewhere.
+  write(dir_ / "config" / "here.json",
+        R"({"configuration": "template.fit.json", "output": "out_here",
+            "items": [{"rig": "rig1", "date": "2026-12-01", "experiments": ["data/rig1_day1.csv"]}]})");
+  const fs::path before = fs::current_path();
+  fs::current_path(dir_ / "config");
+  const auto run = run_hydroid("batch here.json --quiet --gnuplot ''");
+  fs::current_path(before);
+  EXPECT_EQ(run.code, 0) << run.output;
+  const std::string name = "rig1_2026-12-01.params.json";
+  ASSERT_TRUE(fs::exists(dir_ / "config" / "out_here" / name)) << run.output;
+  EXPECT_EQ(nlohmann::json::parse(read(dir_ / "config" / "out_here" / name))["parameters"].dump(2),
+            nlohmann::json::parse(read(dir_ / "out" / name))["parameters"].dump(2));
 }
 
 TEST(BatchManifest, ErrorsNameTheManifestLineAndKey) {
