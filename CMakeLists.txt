@@ -55,6 +55,17 @@ endif()
 set(HYDROID_PRECOMPILED_HEADER_LIST
     <ceres/ceres.h> <Eigen/Core> <Eigen/Dense> <nlohmann/json.hpp>
     <algorithm> <cmath> <functional> <map> <memory> <optional> <stdexcept> <string> <vector>)
+# hydroid_precompiled_headers_host(NAME [HEADERS...]): an object library compiled from an empty
+# file that precompiles the list (and HEADERS); targets reuse it (REUSE_FROM) and the caller gives it
+# their compile settings. The headers live in a target of their own because the Makefile
+# generator rewrites a target's flags when its sources change, which would rebuild its precompiled
+# headers, and with them every object, whenever a file is added.
+function(hydroid_precompiled_headers_host name)
+  file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/precompiled_headers_host.cc
+       CONTENT "// Compiled only to host precompiled headers (hydroid_precompiled_headers_host).\n")
+  add_library(${name} OBJECT ${CMAKE_BINARY_DIR}/precompiled_headers_host.cc)
+  target_precompile_headers(${name} PRIVATE ${HYDROID_PRECOMPILED_HEADER_LIST} ${ARGN})
+endfunction()
 
 # Warnings apply to hydroid's own sources only, not to consumers of the exported targets.
 add_compile_options(-Wall -Wextra -Wpedantic)

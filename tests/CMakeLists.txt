@@ -24,17 +24,13 @@ endfunction()
 # Two hosts precompile GoogleTest, Ceres, Eigen and nlohmann-json once for all tests (one per
 # kind of settings); every test reuses its kind's.
 if(HYDROID_PRECOMPILED_HEADERS)
-  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/precompiled_headers_host.cc
-       "// Compiled only to host the tests' precompiled headers (tests/CMakeLists.txt).\n")
   foreach(kind library header_only)
-    add_library(hydroid_test_headers_${kind} OBJECT ${CMAKE_CURRENT_BINARY_DIR}/precompiled_headers_host.cc)
+    hydroid_precompiled_headers_host(hydroid_test_headers_${kind} <gtest/gtest.h> <gmock/gmock.h>)
     if(kind STREQUAL "header_only")
       hydroid_test_settings(hydroid_test_headers_${kind} TRUE)
     else()
       hydroid_test_settings(hydroid_test_headers_${kind} FALSE)
     endif()
-    target_precompile_headers(hydroid_test_headers_${kind} PRIVATE
-                              <gtest/gtest.h> <gmock/gmock.h> ${HYDROID_PRECOMPILED_HEADER_LIST})
   endforeach()
 endif()
 
