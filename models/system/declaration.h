@@ -20,8 +20,10 @@
 
 #include <bitset>
 #include <cstddef>
+#include <deque>
 #include <initializer_list>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -34,6 +36,23 @@ namespace hydroid {
 // ---------------------------------------------------------------------------------------------
 // Declarations
 // ---------------------------------------------------------------------------------------------
+
+/// A name that lives as long as the program, for parameter rows whose names are composed when a
+/// system's (static) declaration is built: ParameterInfo holds a const char*.
+inline const char* persistent_name(const std::string& name) {
+  static std::mutex guard;  // two systems' declarations may be built on two threads at once
+  static std::deque<std::string> store;
+  const std::lock_guard<std::mutex> lock(guard);
+  store.push_back(name);
+  return store.back().c_str();
+}
+
+/// A component table's row under the name the system gives it ("valve." + the row's field name).
+inline ParameterInfo renamed(const ParameterInfo& row, const std::string& name) {
+  ParameterInfo out = row;
+  out.name = persistent_name(name);
+  return out;
+}
 
 /// One continuous state of a system.
 struct StateInfo {

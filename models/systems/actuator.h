@@ -63,7 +63,6 @@
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
-#include <deque>
 #include <string>
 #include <vector>
 
@@ -177,25 +176,8 @@ class ActuatorSystem {
 // Implementation
 // ----------------------------------------------------------------------------------------------
 
-namespace actuator_detail {
-
-inline const char* persist(const std::string& s) {
-  static std::deque<std::string> store;  // filled once, while the static declaration is built
-  store.push_back(s);
-  return store.back().c_str();
-}
-
-inline ParameterInfo renamed(const ParameterInfo& row, const std::string& name) {
-  ParameterInfo out = row;
-  out.name = persist(name);
-  return out;
-}
-
-}  // namespace actuator_detail
-
 inline const SystemDeclaration& ActuatorSystem::declaration() {
   static const SystemDeclaration d = [] {
-    using actuator_detail::renamed;
     SystemDeclaration d;
     d.name = "actuator";
     d.description = "one shaking-table actuator (Plummer 2008): servovalve with slew limit and overlap, "

@@ -84,7 +84,6 @@
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
-#include <deque>
 #include <string>
 #include <vector>
 
@@ -208,18 +207,6 @@ struct ParameterIndex {
   std::size_t gain, initial_angle;
 };
 
-inline const char* persist(const std::string& s) {
-  static std::deque<std::string> store;  // filled once, while the static declaration is built
-  store.push_back(s);
-  return store.back().c_str();
-}
-
-inline ParameterInfo renamed(const ParameterInfo& row, const std::string& name) {
-  ParameterInfo out = row;
-  out.name = persist(name);
-  return out;
-}
-
 template <std::size_t N>
 void add_component(std::vector<ParameterInfo>* rows, const std::string& prefix, const std::array<ParameterInfo, N>& table,
                    std::size_t count) {
@@ -233,7 +220,6 @@ inline const ParameterIndex& parameter_index();
 inline const SystemDeclaration& BoomSystem::declaration() {
   static const SystemDeclaration d = [] {
     using boom_detail::add_component;
-    using boom_detail::renamed;
     SystemDeclaration d;
     d.name = "boom";
     d.description = "excavator arm: supply, 4/3 proportional valve, hoses, differential cylinder with friction, "

@@ -36,7 +36,6 @@
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
-#include <deque>
 #include <string>
 #include <vector>
 
@@ -95,7 +94,6 @@ class TableSystem {
 
 inline const SystemDeclaration& TableSystem::declaration() {
   static const SystemDeclaration d = [] {
-    using actuator_detail::persist;
     const SystemDeclaration& a = ActuatorSystem::declaration();
     SystemDeclaration d;
     d.name = "table";
@@ -137,7 +135,7 @@ inline const SystemDeclaration& TableSystem::declaration() {
 
     d.parameters = a.parameters;
     ParameterInfo mass = kTableParameters[0];
-    mass.name = persist("table.mass");
+    mass.name = persistent_name("table.mass");
     d.parameters[ActuatorSystem::kMt] = mass;
     d.parameters[ActuatorSystem::kV0].default_value = d.parameters[ActuatorSystem::kV0].scale = 0.1;
     d.parameters[ActuatorSystem::kV0].source = "paper eq. (21); value assumed (100 l)";
@@ -148,7 +146,7 @@ inline const SystemDeclaration& TableSystem::declaration() {
     const int rows[5] = {1, 2, 3, 5, 6};
     for (int k = 0; k < 5; ++k) {
       ParameterInfo r = kTableParameters[rows[k]];
-      r.name = persist(names[k]);
+      r.name = persistent_name(names[k]);
       d.parameters.push_back(r);
     }
     d.parameters.push_back({"table.gravity", "g", "m/s^2", 9.81, 0.0, 10.0, 9.81, "standard gravity",

@@ -102,11 +102,6 @@ inline const SystemDeclaration& ValveBenchSystem::declaration() {
     d.outputs = {{"x", "1", "valve spool position"},
                  {"qA", "m^3/s", "flow out of valve port A"},
                  {"qB", "m^3/s", "flow out of valve port B"}};
-    auto renamed = [](const ParameterInfo& row, const char* name) {
-      ParameterInfo out = row;
-      out.name = name;
-      return out;
-    };
     auto& P = d.parameters;
     P.push_back(renamed(kReportValveDynamicsParameters[0], "valve.natural_frequency"));
     P.push_back(renamed(kReportValveDynamicsParameters[1], "valve.damping_ratio"));
