@@ -25,6 +25,7 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -623,14 +624,34 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
     }
     return nullptr;
   };
-  std::vector<std::unique_ptr<std::vector<double>>> segment_states;  // blocks s_j (state scales)
+  // Every parameter block (theta, then the segment states s_j in record and segment order) in one
+  // buffer, so that their addresses ascend in that order: ceres::Covariance orders the Jacobian's
+  // columns by block address (covariance_impl.cc sorts the blocks by pointer), and blocks from the
+  // heap gave standard errors whose last digits depended on where malloc put them (under mpirun,
+  // where MPI_Init changes the heap, the same fit's standard errors differed in the 16th digit).
+  // Reserved for the most segments a record can have (3 samples each), so it never moves.
+  const bool multiple = report.method == Method::kMultipleShooting;
+  std::vector<double> blocks_storage;
+  {
+    std::size_t capacity = z.size();
+    if (multiple)
+      for (const PreparedExperiment& e : estimation) capacity += (e.time.size() / 3 + 2) * n_states;
+    blocks_storage.reserve(capacity);
+  }
+  blocks_storage.assign(z.begin(), z.end());
+  double* const theta_block = blocks_storage.data();
+  auto new_block = [&](std::size_t size) {
+    if (blocks_storage.size() + size > blocks_storage.capacity())
+      throw std::logic_error("system fit: more segment states than reserved");
+    blocks_storage.resize(blocks_storage.size() + size);
+    return blocks_storage.data() + blocks_storage.size() - size;
+  };
   std::vector<ShootingCost<S>*> costs;
   struct SegmentBlocks {
-    std::vector<double>* start = nullptr;
-    std::vector<double>* next = nullptr;
+    double* start = nullptr;
+    double* next = nullptr;
   };
   std::vector<SegmentBlocks> segment_blocks;
-  const bool multiple = report.method == Method::kMultipleShooting;
   if (multiple) {
     report.segment_duration = options.segment_duration > 0.0
                                   ? options.segment_duration
@@ -646,49 +667,47 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
       bounds.push_back(samples - 1);
       // Segment start states: the start simulation, measured states overwriting.
       const Trajectory<double>& run = start_runs[k];
-      std::vector<std::unique_ptr<std::vector<double>>> starts(bounds.size() - 1);
+      std::vector<double*> starts(bounds.size() - 1, nullptr);
       for (std::size_t j = 1; j + 1 < bounds.size(); ++j) {
         const std::size_t sample = bounds[j];
         const std::size_t row = std::min(sample, run.samples() - 1);
-        auto s = std::make_unique<std::vector<double>>(n_states);
+        double* s = new_block(n_states);
         for (std::size_t i = 0; i < n_states; ++i) {
           double x = run.state(row, i);
           if (options.measured_initial_states)
             for (const auto& ch : e.channels)
               if (ch.name == d.states[i].name && ch.offset_parameter < 0) x = ch.measured[sample];
-          (*s)[i] = x / d.states[i].scale;
+          s[i] = x / d.states[i].scale;
         }
-        starts[j] = std::move(s);
+        starts[j] = s;
       }
       for (std::size_t j = 0; j + 1 < bounds.size(); ++j) {
         const bool has_start = j > 0, has_next = j + 2 < bounds.size();
         auto* cost = new ShootingCost<S>(model->system(e), e, bounds[j], bounds[j + 1], has_start, has_next, base, map,
                                          settings, &counters);
-        std::vector<double*> blocks{z.data()};
-        if (has_start) blocks.push_back(starts[j]->data());
-        if (has_next) blocks.push_back(starts[j + 1]->data());
+        std::vector<double*> blocks{theta_block};
+        if (has_start) blocks.push_back(starts[j]);
+        if (has_next) blocks.push_back(starts[j + 1]);
         loss = make_loss();
         problem.AddResidualBlock(cost, loss, blocks);
         costs.push_back(cost);
-        segment_blocks.push_back({has_start ? starts[j].get() : nullptr, has_next ? starts[j + 1].get() : nullptr});
+        segment_blocks.push_back({has_start ? starts[j] : nullptr, has_next ? starts[j + 1] : nullptr});
       }
-      for (auto& s : starts)
-        if (s) segment_states.push_back(std::move(s));
       report.segments += static_cast<int>(bounds.size() - 1);
     }
   } else {
     for (const auto& e : estimation) {
       auto* cost = new ShootingCost<S>(model->system(e), e, 0, e.time.size() - 1, false, false, base, map, settings,
                                        &counters);
-      problem.AddResidualBlock(cost, make_loss(), z.data());
+      problem.AddResidualBlock(cost, make_loss(), theta_block);
       costs.push_back(cost);
       segment_blocks.push_back({});
     }
   }
   for (std::size_t b = 0; b < free.size(); ++b) {
     const fit::ParameterState& p = job.parameters[free[b]];
-    problem.SetParameterLowerBound(z.data(), static_cast<int>(b), p.lower / p.scale);
-    problem.SetParameterUpperBound(z.data(), static_cast<int>(b), p.upper / p.scale);
+    problem.SetParameterLowerBound(theta_block, static_cast<int>(b), p.lower / p.scale);
+    problem.SetParameterUpperBound(theta_block, static_cast<int>(b), p.upper / p.scale);
   }
 
   ceres::Solver::Options so;
@@ -720,8 +739,7 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
     for (std::size_t c = 0; c < costs.size(); ++c) {
       std::vector<double> res(static_cast<std::size_t>(costs[c]->num_residuals()));
       const SegmentBlocks& sb = segment_blocks[c];
-      costs[c]->residuals_at(z.data(), sb.start ? sb.start->data() : nullptr, sb.next ? sb.next->data() : nullptr,
-                             res.data());
+      costs[c]->residuals_at(theta_block, sb.start, sb.next, res.data());
       for (double v : res) total += 0.5 * v * v;
     }
     return total;
@@ -732,7 +750,7 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   r.global_method = "none";
   r.cost = plain_cost();
   r.estimate = start;
-  for (std::size_t b = 0; b < free.size(); ++b) r.estimate[free[b]] = z[b] * map.scale[b];
+  for (std::size_t b = 0; b < free.size(); ++b) r.estimate[free[b]] = theta_block[b] * map.scale[b];
   if (!std::isfinite(r.cost) || r.summary.termination_type == ceres::FAILURE) {
     r.success = false;
     r.message = "the solver failed: " + r.summary.message + fmt::format(" (cost {})", r.cost);
@@ -752,7 +770,7 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
       const SegmentBlocks& sb = segment_blocks[c];
       if (sb.next == nullptr) continue;
       std::vector<double> res(static_cast<std::size_t>(costs[c]->num_residuals()));
-      costs[c]->residuals_at(z.data(), sb.start ? sb.start->data() : nullptr, sb.next->data(), res.data());
+      costs[c]->residuals_at(theta_block, sb.start, sb.next, res.data());
       for (std::size_t i = res.size() - n_states; i < res.size(); ++i)
         defect = std::max(defect, std::abs(res[i]) * options.continuity_tolerance);
     }
@@ -776,13 +794,13 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
     uncertain.push_back({p.info.name, r.estimate[free[b]], p.lower, p.upper, map.scale[b]});
   }
   const int nf = static_cast<int>(free.size());
-  std::optional<Eigen::MatrixXd> cov_z = fit::solver_covariance(&problem, z.data(), nf, multiple && sparse);
-  if (!cov_z && multiple && sparse && unknowns <= 3000) cov_z = fit::solver_covariance(&problem, z.data(), nf, false);
+  std::optional<Eigen::MatrixXd> cov_z = fit::solver_covariance(&problem, theta_block, nf, multiple && sparse);
+  if (!cov_z && multiple && sparse && unknowns <= 3000) cov_z = fit::solver_covariance(&problem, theta_block, nf, false);
   const std::string why_no_covariance =
       cov_z ? std::string()
             : "the covariance is rank deficient at the estimate" +
                   [&] {
-                    const std::string d = quality::rank_deficiency(problem, {z.data()}, r.free_names);
+                    const std::string d = quality::rank_deficiency(problem, {theta_block}, r.free_names);
                     return d.empty() ? std::string(" (no single direction stands out; parameters nearly collinear)")
                                      : ": " + d;
                   }();
