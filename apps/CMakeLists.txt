@@ -4,7 +4,7 @@ file(GLOB HYDROID_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_executable(hydroid main.cc command_registry.cc ${HYDROID_COMMAND_SOURCES})
 target_link_libraries(hydroid PRIVATE hydroid_ident CLI11::CLI11 fmt::fmt)
 if(HYDROID_WITH_MPI)
-  target_sources(hydroid PRIVATE batch_over_mpi.cc)
+  target_sources(hydroid PRIVATE batch_over_mpi.cc mpi_session.cc mpi_task_runner.cc)
   target_link_libraries(hydroid PRIVATE MPI::MPI_CXX)
   target_compile_definitions(hydroid PRIVATE HYDROID_WITH_MPI=1)
 endif()

@@ -13,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "apps/mpi_session.h"
 #include "ident/batch/item_dispatch.h"
 #include "ident/core/number_text.h"
 #include "ident/core/run_failure.h"
@@ -200,51 +201,27 @@ bool open_mpi_recovery_enabled() {
   return recovery != nullptr && (std::string(recovery) == "1" || std::string(recovery) == "true");
 }
 
-/// MPI_Init_thread .. MPI_Finalize around the run (also when it throws).
-/// Errors returned rather than fatal, so that a send to a dead rank does not end the job.
-struct MpiSession {
-  MpiSession() {
-    // After a rank died, MPI_Finalize's barrier (a PMIx fence over every rank) now and then waits
-    // for it forever: 2 of 8 runs with rank 1 killed (Open MPI 4.1.4, --enable-recovery), 0 of 25
-    // without the barrier. Rank 0 finalizes once it has every result and has sent each live worker
-    // its stop order, so hydroid needs no barrier there. Only under recovery (without it a death
-    // ends the job anyway), and not over the user's own setting.
-    if (open_mpi_recovery_enabled()) ::setenv("OMPI_MCA_async_mpi_finalize", "1", 0);
-    int provided = MPI_THREAD_SINGLE;
-    check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
-    if (provided < MPI_THREAD_FUNNELED) {
-      MPI_Finalize();
-      throw RunFailure("this MPI provides thread level " + std::to_string(provided) +
-                       ", below MPI_THREAD_FUNNELED: hydroid batch runs each item on a thread beside the MPI calls");
-    }
-    check(MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN), "MPI_Comm_set_errhandler");
-  }
-  ~MpiSession() { MPI_Finalize(); }
-};
-
-int environment_size(const char* name) {
-  const char* value = std::getenv(name);
-  return value == nullptr ? 0 : std::atoi(value);
+/// Before MPI_Init: after a rank died, MPI_Finalize's barrier (a PMIx fence over every rank) now
+/// and then waits for it forever: 2 of 8 runs with rank 1 killed (Open MPI 4.1.4,
+/// --enable-recovery), 0 of 25 without the barrier. Rank 0 finalizes once it has every result and
+/// has sent each live worker its stop order, so hydroid needs no barrier there. Only under recovery
+/// (without it a death ends the job anyway), and not over the user's own setting.
+void skip_finalize_barrier_under_recovery() {
+  if (open_mpi_recovery_enabled()) ::setenv("OMPI_MCA_async_mpi_finalize", "1", 0);
 }
 
 }  // namespace
 
 bool exit_code_hidden_by_launcher() { return open_mpi_recovery_enabled(); }
 
-bool launched_with_several_ranks() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
-    if (environment_size(name) > 1) return true;
-  return false;
-}
-
 std::optional<std::vector<batch::ItemOutcome>> run_items_over_mpi(const batch::BatchManifest& manifest,
                                                                   const fit::FitConfig& base,
                                                                   const batch::BatchRunOptions& options,
                                                                   double rank_timeout) {
-  MpiSession session;
-  int rank = 0, ranks = 1;
-  check(MPI_Comm_rank(MPI_COMM_WORLD, &rank), "MPI_Comm_rank");
-  check(MPI_Comm_size(MPI_COMM_WORLD, &ranks), "MPI_Comm_size");
+  skip_finalize_barrier_under_recovery();
+  // Errors returned rather than fatal, so that a send to a dead rank does not end the job.
+  MpiSession session(true);
+  const int rank = session.rank(), ranks = session.size();
   if (ranks < 2) return batch::run_items(manifest, base, options);
   try {
     if (rank == 0) return coordinate(manifest, ranks, options, rank_timeout);

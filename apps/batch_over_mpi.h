@@ -20,14 +20,10 @@
 #include <optional>
 #include <vector>
 
+#include "apps/mpi_session.h"
 #include "ident/batch/batch_run.h"
 
 namespace hydroid {
-
-/// Whether this process was started by an MPI launcher (mpirun, mpiexec, srun) with more than one
-/// rank: the launcher's environment says so (OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_SIZE > 1).
-/// Always false in a build without MPI.
-bool launched_with_several_ranks();
 
 /// Whether the launcher reports exit code 0 whatever the ranks return: Open MPI 4.1's mpirun with
 /// --enable-recovery (its environment has OMPI_MCA_orte_enable_recovery=1; measured: rank 0's

@@ -5,14 +5,22 @@
 // supports and the model lacks (two at a time), measures the gain on validation data (NRMSE, fit %,
 // BIC, likelihood-ratio and F tests), accepts the best significant one and repeats. Prints a short
 // summary; writes the extended model's parameter file, optionally the JSON report and an HTML report.
+// Under `mpirun -n N` (a build with HYDROID_WITH_MPI) every rank runs the diagnosis and the
+// candidate refits of each round are spread over the ranks (apps/mpi_task_runner.h; --threads then
+// counts per rank); rank 0 alone prints and writes, the same files as one process would.
 // Exit 0 whatever the verdict ("no significant discrepancy" is a result), 2 on bad input, 3 if the
 // baseline fit fails.
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "apps/command_registry.h"
+#ifdef HYDROID_WITH_MPI
+#include "apps/mpi_session.h"
+#include "apps/mpi_task_runner.h"
+#endif
 #include "ident/core/input_error.h"
 #include "ident/diagnosis/diagnose.h"
 #include "ident/fit/fit_config.h"
@@ -53,8 +61,20 @@ int run_diagnose(const DiagnoseArgs& args) {
   options.threads = args.threads;
   options.max_accepted = args.max_accepted;
   options.candidates = diagnosis::effects_from_names(args.candidates, "--candidates");
-  if (!args.quiet) options.progress = &std::cerr;
+  bool writes = true;  // rank 0 alone prints and writes under mpirun
+#ifdef HYDROID_WITH_MPI
+  std::optional<MpiSession> mpi;
+  std::optional<MpiTaskRunner> runner;
+  if (launched_with_several_ranks()) {
+    mpi.emplace();
+    runner.emplace();
+    options.task_runner = &*runner;
+    writes = mpi->rank() == 0;
+  }
+#endif
+  if (!args.quiet && writes) options.progress = &std::cerr;
   const diagnosis::DiagnosisResult result = diagnosis::diagnose_configuration(config, options);
+  if (!writes) return 0;
 
   std::cout << diagnosis::format_summary(result);
   if (result.final_model.parameter_set) write_parameter_set(*result.final_model.parameter_set, output, args.force);

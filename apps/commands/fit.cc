@@ -6,14 +6,21 @@
 // file. A fit that fails exits 3 with the reason. The configuration's "model" names the fit kind
 // (ident/fit/fit_kind.h; ident/fit_kinds/ registers them): a component, "system" (the whole-system
 // fit by simulation error) or "frequency" (one stage of the paper's appendix fitted to an FRF).
+// Under `mpirun -n N` (a build with HYDROID_WITH_MPI) every rank runs the fit and a multistart's
+// starts are spread over the ranks (apps/mpi_task_runner.h); rank 0 alone prints and writes.
 
 #include <unistd.h>
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "apps/command_registry.h"
+#ifdef HYDROID_WITH_MPI
+#include "apps/mpi_session.h"
+#include "apps/mpi_task_runner.h"
+#endif
 #include "ident/fit/fit_config.h"
 #include "ident/fit/fit_kind.h"
 #include "ident/io/output_file.h"
@@ -51,8 +58,20 @@ int run_fit_command(const FitArgs& args) {
   if (!args.report.empty()) check_may_create_directory(args.report, args.force);
 
   fit::FitRunOptions options;
-  if (!args.quiet && isatty(STDOUT_FILENO)) options.progress = &std::cout;
+  bool writes = true;  // rank 0 alone prints and writes under mpirun
+#ifdef HYDROID_WITH_MPI
+  std::optional<MpiSession> mpi;
+  std::optional<MpiTaskRunner> runner;
+  if (launched_with_several_ranks()) {
+    mpi.emplace();
+    runner.emplace();
+    options.task_runner = &*runner;
+    writes = mpi->rank() == 0;
+  }
+#endif
+  if (!args.quiet && writes && isatty(STDOUT_FILENO)) options.progress = &std::cout;
   const fit::FitRun run = kind.run(config, options);
+  if (!writes) return 0;
 
   write_parameter_set(run.parameters, output, args.force);
   if (args.quiet) {

@@ -14,8 +14,9 @@
 #include <sstream>
 
 #include "ident/core/input_error.h"
-#include "ident/core/parallel_for.h"
 #include "ident/core/run_failure.h"
+#include "ident/core/task_runner.h"
+#include "ident/diagnosis/candidate_codec.h"
 #include "ident/quality/fit_quality.h"
 #include "ident/system_fit/system_fit.h"
 
@@ -737,6 +738,7 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitEntry& fits, const sy
     }
     std::vector<CandidateResult> cands(todo.size());
     std::vector<std::vector<DiagnosticData>> cand_diag(todo.size());
+    std::vector<std::string> progress_lines(todo.size());
     std::mutex log_mutex;
     // One refit of a candidate from `effect_starts`: its model, parameters and statistics in *c, its
     // diagnostics' data in *c_diag, the setup it used in *used.
@@ -827,17 +829,33 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitEntry& fits, const sy
           c.reason = "compensating: " + why + " (otherwise significant: " + c.reason + ")";
         }
       }
+      progress_lines[i] = fmt::format(
+          "  round {}: {} ({:.1f} s; {}last fit {}): dBIC {:+.1f}, validation MS {:.3g} -> {:.3g}{}{}", round + 1,
+          effect_name(c.effect), seconds_since(tc), c.fit_stage.empty() ? std::string() : c.fit_stage + "; ",
+          c.model.fit_cost, c.delta_bic, current.validation_mean_square, c.model.validation_mean_square,
+          c.significant ? " significant" : "",
+          c.restarts.empty() ? std::string()
+                             : fmt::format(" ({} restarts; first refit dBIC {:+.3g})", c.restarts.size(),
+                                           c.first_delta_bic));
       std::lock_guard<std::mutex> lock(log_mutex);
-      log(fmt::format("  round {}: {} ({:.1f} s; {}last fit {}): dBIC {:+.1f}, validation MS {:.3g} -> {:.3g}{}{}",
-                      round + 1, effect_name(c.effect), seconds_since(tc),
-                      c.fit_stage.empty() ? std::string() : c.fit_stage + "; ", c.model.fit_cost, c.delta_bic,
-                      current.validation_mean_square,
-                      c.model.validation_mean_square, c.significant ? " significant" : "",
-                      c.restarts.empty() ? std::string()
-                                         : fmt::format(" ({} restarts; first refit dBIC {:+.3g})", c.restarts.size(),
-                                                       c.first_delta_bic)));
+      log(progress_lines[i]);
     };
-    parallel_for(todo.size(), options.threads, refit_candidate);
+    // The refits, here or in other processes (options.task_runner); a refit run elsewhere comes
+    // back whole (its result, its residual data, its progress line), so the ranking below sees the
+    // same candidates whichever process ran them.
+    SharedTasks refits;
+    refits.count = todo.size();
+    refits.threads = options.threads;
+    refits.run = refit_candidate;
+    refits.encode = [&](std::size_t i) { return encode_candidate({cands[i], cand_diag[i], progress_lines[i]}); };
+    refits.decode = [&](std::size_t i, const std::string& bytes) {
+      CandidateOutcome outcome = decode_candidate(bytes);
+      cands[i] = std::move(outcome.result);
+      cand_diag[i] = std::move(outcome.diagnostics);
+      progress_lines[i] = std::move(outcome.progress_line);
+      log(progress_lines[i]);
+    };
+    run_tasks(options.task_runner, refits);
 
     std::vector<std::size_t> order(cands.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;

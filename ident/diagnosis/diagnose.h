@@ -45,6 +45,7 @@
 #include <string>
 #include <vector>
 
+#include "ident/core/task_runner.h"
 #include "ident/diagnosis/candidate_settings.h"
 #include "ident/diagnosis/diagnostics.h"
 #include "ident/params/parameter_set.h"
@@ -110,6 +111,11 @@ struct DiagnoseOptions {
   CandidateSettings candidate_settings;
   /// Progress lines ("round 1: coulomb_friction done (12 s)"); null = silent.
   std::ostream* progress = nullptr;
+  /// Where a round's candidate refits run: null = on `threads` threads of this process; apps/
+  /// gives one that spreads them over MPI ranks (ident/core/task_runner.h), each rank running the
+  /// whole diagnosis and receiving the refits of the others, so every rank ranks the same
+  /// candidates. The baseline, the diagnostics, the ranking and the backward check run on each.
+  const TaskRunner* task_runner = nullptr;
 
   std::string Validate() const;
 };

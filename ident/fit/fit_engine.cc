@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <nlopt.hpp>
 #include <numeric>
@@ -11,6 +12,7 @@
 #include <set>
 
 #include "ident/core/nearest_name.h"
+#include "ident/core/task_runner.h"
 #include "ident/core/utc_time.h"
 #include "ident/fit/uncertainty.h"
 #include "ident/io/sha256.h"
@@ -143,8 +145,30 @@ double sample_in(const ParameterState& p, double u) {
   return p.lower + u * (p.upper - p.lower);
 }
 
+/// One multistart start's outcome: where its short solve ended and at what cost.
+struct StartOutcome {
+  StartReport report;
+  int evaluations = 0;  ///< residual evaluations of its solve
+};
+
+std::string encode_start(const StartOutcome& o) {
+  const nlohmann::json j = {{"start", o.report.start},
+                            {"optimum", o.report.optimum},
+                            {"cost", o.report.cost},
+                            {"evaluations", o.evaluations}};
+  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(j);  // binary64: every double exact
+  return std::string(bytes.begin(), bytes.end());
+}
+
+StartOutcome decode_start(const std::string& bytes) {
+  const nlohmann::json j = nlohmann::json::from_cbor(bytes);
+  return {{j.at("start").get<std::vector<double>>(), j.at("optimum").get<std::vector<double>>(),
+           j.at("cost").get<double>()},
+          j.at("evaluations").get<int>()};
+}
+
 void global_multistart(const FitJob& job, const std::vector<bool>& held, std::vector<double>& theta, FitResult& r,
-                       std::ostream* progress) {
+                       const RunOptions& options) {
   const int k = job.global.starts;
   std::mt19937 rng(job.global.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -162,20 +186,37 @@ void global_multistart(const FitJob& job, const std::vector<bool>& held, std::ve
     starts.push_back(start);
   }
   r.global_method = "multistart";
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& start : starts) {
-    Built b = build(job, start, held, true);
+  // The starts' short solves, here or in other processes (options.task_runner), then the best of
+  // them in start order: the same pick whichever process solved which start.
+  std::vector<StartOutcome> outcomes(starts.size());
+  auto report = [&](std::size_t i) {
+    if (options.progress)
+      *options.progress << fmt::format("  start {:>3}/{}  cost {:>13.6e}\n", i + 1, starts.size(), outcomes[i].report.cost)
+                        << std::flush;
+  };
+  SharedTasks solves;
+  solves.count = starts.size();
+  solves.threads = 1;
+  solves.run = [&](std::size_t i) {
+    Built b = build(job, starts[i], held, true);
     const ceres::Solver::Summary s = solve(job, b, job.global.start_iterations, nullptr);
-    (void)s;
     Built plain = build(job, theta_of(job, b), held, false);
-    const double cost = cost_of(plain);
-    r.global_evaluations += s.num_residual_evaluations;
-    r.starts.push_back({start, theta_of(job, b), cost});
-    if (progress)
-      *progress << fmt::format("  start {:>3}/{}  cost {:>13.6e}\n", r.starts.size(), starts.size(), cost) << std::flush;
-    if (std::isfinite(cost) && cost < best) {
-      best = cost;
-      theta = theta_of(job, b);
+    outcomes[i] = {{starts[i], theta_of(job, b), cost_of(plain)}, s.num_residual_evaluations};
+    report(i);
+  };
+  solves.encode = [&](std::size_t i) { return encode_start(outcomes[i]); };
+  solves.decode = [&](std::size_t i, const std::string& bytes) {
+    outcomes[i] = decode_start(bytes);
+    report(i);
+  };
+  run_tasks(options.task_runner, solves);
+  double best = std::numeric_limits<double>::infinity();
+  for (const StartOutcome& o : outcomes) {
+    r.global_evaluations += o.evaluations;
+    r.starts.push_back(o.report);
+    if (std::isfinite(o.report.cost) && o.report.cost < best) {
+      best = o.report.cost;
+      theta = o.report.optimum;
     }
   }
 }
@@ -519,7 +560,7 @@ FitResult run_fit(const FitJob& job, const RunOptions& options) {
   r.global_method = "none";
 
   // 1. Global stage.
-  if (job.global.method == GlobalMethod::kMultistart) global_multistart(job, held, theta, r, options.progress);
+  if (job.global.method == GlobalMethod::kMultistart) global_multistart(job, held, theta, r, options);
   if (job.global.method == GlobalMethod::kNlopt) global_nlopt(job, held, theta, r);
 
   // 2. Local solve (3. inside the profile when a parameter is profiled).

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "ident/core/task_runner.h"
 #include "ident/data/experiment.h"
 #include "ident/fit/fit_config.h"
 #include "ident/fit/fit_model.h"
@@ -122,6 +123,10 @@ struct FitResult {
 
 struct RunOptions {
   std::ostream* progress = nullptr;  ///< per-iteration lines (iteration, cost, step, elapsed); null = silent
+  /// Where the multistart's starts are solved: null = one after the other here; apps/ gives one
+  /// that spreads them over MPI ranks (ident/core/task_runner.h). The best start is picked in
+  /// start order either way, so the estimate is the same.
+  const TaskRunner* task_runner = nullptr;
 };
 
 FitResult run_fit(const FitJob& job, const RunOptions& options = {});

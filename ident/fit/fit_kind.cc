@@ -56,6 +56,7 @@ FitKind engine_fit_kind(std::string description, ModelFactory make_model) {
     EngineFitOutcome outcome{prepare_fit(config), {}};
     RunOptions run_options;
     run_options.progress = options.progress;
+    run_options.task_runner = options.task_runner;
     outcome.result = run_fit(outcome.job, run_options);
     if (!outcome.result.success) throw RunFailure("fit of " + config.path + " failed: " + outcome.result.message);
     FitRun run;

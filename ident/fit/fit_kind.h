@@ -26,6 +26,8 @@ namespace hydroid::fit {
 
 struct FitRunOptions {
   std::ostream* progress = nullptr;  ///< iteration lines while solving (null = none)
+  /// Where an engine fit's multistart starts are solved (RunOptions::task_runner; null = here).
+  const TaskRunner* task_runner = nullptr;
 };
 
 /// A finished fit of any kind: what is written, printed and reported.

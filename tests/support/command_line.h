@@ -14,11 +14,24 @@ struct CommandRun {
   std::string output;  ///< stdout + stderr
 };
 
+/// A shell command line's exit code and output (stdout and stderr together).
+inline CommandRun run_command(const std::string& command_line);
+
 /// `hydroid ARGS` (ARGS as typed on a shell command line), with `environment` ("NAME=value ...")
 /// set for that run only.
 inline CommandRun run_hydroid(const std::string& args, const std::string& environment = "") {
-  const std::string command =
-      (environment.empty() ? "" : environment + " ") + std::string(HYDROID_BINARY) + " " + args + " 2>&1";
+  return run_command((environment.empty() ? "" : environment + " ") + std::string(HYDROID_BINARY) + " " + args);
+}
+
+/// `hydroid ARGS` on `ranks` MPI ranks through the launcher `mpiexec` (oversubscribed: more ranks
+/// than cores; allowed as root, as in CI containers).
+inline CommandRun run_hydroid_on_ranks(const std::string& mpiexec, int ranks, const std::string& args) {
+  return run_command(mpiexec + " --oversubscribe --allow-run-as-root -n " + std::to_string(ranks) + " " +
+                     std::string(HYDROID_BINARY) + " " + args);
+}
+
+inline CommandRun run_command(const std::string& command_line) {
+  const std::string command = command_line + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   CommandRun run;
   if (pipe == nullptr) return run;
