@@ -13,14 +13,10 @@
 
 #include <filesystem>
 #include <iostream>
-#include <optional>
 #include <string>
 
+#include "apps/command_ranks.h"
 #include "apps/command_registry.h"
-#ifdef HYDROID_WITH_MPI
-#include "apps/mpi_session.h"
-#include "apps/mpi_task_runner.h"
-#endif
 #include "ident/core/input_error.h"
 #include "ident/diagnosis/diagnose.h"
 #include "ident/fit/fit_config.h"
@@ -61,20 +57,11 @@ int run_diagnose(const DiagnoseArgs& args) {
   options.threads = args.threads;
   options.max_accepted = args.max_accepted;
   options.candidates = diagnosis::effects_from_names(args.candidates, "--candidates");
-  bool writes = true;  // rank 0 alone prints and writes under mpirun
-#ifdef HYDROID_WITH_MPI
-  std::optional<MpiSession> mpi;
-  std::optional<MpiTaskRunner> runner;
-  if (launched_with_several_ranks()) {
-    mpi.emplace();
-    runner.emplace();
-    options.task_runner = &*runner;
-    writes = mpi->rank() == 0;
-  }
-#endif
-  if (!args.quiet && writes) options.progress = &std::cerr;
+  const CommandRanks ranks;  // under mpirun: rank 0 alone prints and writes
+  options.task_runner = ranks.task_runner();
+  if (!args.quiet && ranks.writes()) options.progress = &std::cerr;
   const diagnosis::DiagnosisResult result = diagnosis::diagnose_configuration(config, options);
-  if (!writes) return 0;
+  if (!ranks.writes()) return 0;
 
   std::cout << diagnosis::format_summary(result);
   if (result.final_model.parameter_set) write_parameter_set(*result.final_model.parameter_set, output, args.force);

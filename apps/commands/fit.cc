@@ -13,14 +13,10 @@
 
 #include <filesystem>
 #include <iostream>
-#include <optional>
 #include <string>
 
+#include "apps/command_ranks.h"
 #include "apps/command_registry.h"
-#ifdef HYDROID_WITH_MPI
-#include "apps/mpi_session.h"
-#include "apps/mpi_task_runner.h"
-#endif
 #include "ident/fit/fit_config.h"
 #include "ident/fit/fit_kind.h"
 #include "ident/io/output_file.h"
@@ -58,20 +54,11 @@ int run_fit_command(const FitArgs& args) {
   if (!args.report.empty()) check_may_create_directory(args.report, args.force);
 
   fit::FitRunOptions options;
-  bool writes = true;  // rank 0 alone prints and writes under mpirun
-#ifdef HYDROID_WITH_MPI
-  std::optional<MpiSession> mpi;
-  std::optional<MpiTaskRunner> runner;
-  if (launched_with_several_ranks()) {
-    mpi.emplace();
-    runner.emplace();
-    options.task_runner = &*runner;
-    writes = mpi->rank() == 0;
-  }
-#endif
-  if (!args.quiet && writes && isatty(STDOUT_FILENO)) options.progress = &std::cout;
+  const CommandRanks ranks;  // under mpirun: rank 0 alone prints and writes
+  options.task_runner = ranks.task_runner();
+  if (!args.quiet && ranks.writes() && isatty(STDOUT_FILENO)) options.progress = &std::cout;
   const fit::FitRun run = kind.run(config, options);
-  if (!writes) return 0;
+  if (!ranks.writes()) return 0;
 
   write_parameter_set(run.parameters, output, args.force);
   if (args.quiet) {
