@@ -6,6 +6,8 @@
 // file. A fit that fails exits 3 with the reason. The configuration's "model" names the fit kind
 // (ident/fit/fit_kind.h; ident/fit_kinds/ registers them): a component, "system" (the whole-system
 // fit by simulation error) or "frequency" (one stage of the paper's appendix fitted to an FRF).
+// Under `mpirun -n N` (a build with HYDROID_WITH_MPI) every rank runs the fit and a multistart's
+// starts are spread over the ranks (apps/mpi_task_runner.h); rank 0 alone prints and writes.
 
 #include <unistd.h>
 
@@ -13,6 +15,7 @@
 #include <iostream>
 #include <string>
 
+#include "apps/command_ranks.h"
 #include "apps/command_registry.h"
 #include "ident/fit/fit_config.h"
 #include "ident/fit/fit_kind.h"
@@ -51,8 +54,11 @@ int run_fit_command(const FitArgs& args) {
   if (!args.report.empty()) check_may_create_directory(args.report, args.force);
 
   fit::FitRunOptions options;
-  if (!args.quiet && isatty(STDOUT_FILENO)) options.progress = &std::cout;
+  const CommandRanks ranks;  // under mpirun: rank 0 alone prints and writes
+  options.task_runner = ranks.task_runner();
+  if (!args.quiet && ranks.writes() && isatty(STDOUT_FILENO)) options.progress = &std::cout;
   const fit::FitRun run = kind.run(config, options);
+  if (!ranks.writes()) return 0;
 
   write_parameter_set(run.parameters, output, args.force);
   if (args.quiet) {
