@@ -109,7 +109,6 @@ std::string describe(const std::string& mat_path, const matvar_t* var) {
 // can hold bounds both: a stored field takes at least a data element's 8-byte tag, and data expands
 // at most 1032-fold (deflate's limit; v5 compressed variables, v7.3's HDF5 filter).
 constexpr std::uintmax_t kMinBytesPerStructField = 8;
-constexpr double kMaxDeflateExpansion = 1032.0;
 
 /// Throws InputError when `var` (named `mat_path`; a variable's info or the variable, its struct
 /// fields checked too) declares more than a file of `file_size` bytes can hold.

@@ -29,8 +29,6 @@ constexpr std::uint32_t kObjectClass = 3;
 constexpr std::size_t kHeaderBytes = 128;
 constexpr std::size_t kTagBytes = 8;  // the least any stored element (a field, a cell) takes
 constexpr int kMaxNesting = 32;
-// Deflate's largest expansion (RFC 1951: a 258-byte match per 2 bits, ~1032:1).
-constexpr double kMaxDeflateExpansion = 1032.0;
 
 /// One tag: what it says and where its data and the next element start (8-byte aligned).
 struct Tag {

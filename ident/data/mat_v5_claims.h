@@ -8,6 +8,10 @@
 
 namespace hydroid::data_detail {
 
+/// Deflate's largest expansion (RFC 1951: a 258-byte match per 2 bits, ~1032:1): the most data a
+/// compressed variable (v5) or an HDF5-filtered dataset (v7.3) can hold per stored byte.
+inline constexpr double kMaxDeflateExpansion = 1032.0;
+
 /// Throws InputError naming `path` when an element of the level-5 MAT file `contents` claims more
 /// than it can hold: a variable larger than what is left of the file (or, compressed, more than
 /// deflate's largest expansion of its compressed bytes), a struct's field-name block or field count,
