@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <numeric>
 #include <sstream>
 
 #include "ident/core/input_error.h"
@@ -330,12 +331,6 @@ system_fit::SystemFitSetup extended_setup(const SystemDeclaration& d, const syst
   return s;
 }
 
-/// Effects that move a resonance (a line's or a mount's stiffness against a mass). The simulation-
-/// error cost of such a stiffness has a minimum at every alignment of the model's oscillation with
-/// the data's, so one local solve from the nominal start can stop in the wrong one (the boom's hose
-/// compliance did: one hose at its bound, a nominal flow 26 % off).
-bool shifts_a_resonance(Effect e) { return e == Effect::hose_compliance || e == Effect::mount_compliance; }
-
 /// At most this many segments per record in the segmented fit of a resonance-shifting candidate
 /// (each segment adds a state block: a 10 s actuator record at one 30 Hz period per segment would
 /// be a 300-block problem). The boom's 3 s at 9.4 Hz then has 0.2 s segments, ~2 periods, which
@@ -351,6 +346,12 @@ constexpr int kResonanceSegmentedIterations = 12;
 /// ~3 units per white-noise spread above the white-noise expectation).
 constexpr double kResonanceScore = 9.0;
 
+/// Effects that move a resonance (a line's or a mount's stiffness against a mass) declare its
+/// frequency parameters (EffectInfo::frequency_parameters). The simulation-error cost of such a
+/// stiffness has a minimum at every alignment of the model's oscillation with the data's, so one
+/// local solve from the nominal start can stop in the wrong one (the boom's hose compliance did: one
+/// hose at its bound, a nominal flow 26 % off).
+///
 /// Fits `setup`; for a resonance-shifting `effect` with a resonance seen in the residuals at
 /// `resonance_frequency` [Hz] (0: none seen), also by multiple shooting on segments of one period of
 /// it, where the cost has one minimum per segment instead of one per cycle alignment, polished by a
@@ -359,19 +360,31 @@ constexpr double kResonanceScore = 9.0;
 system_fit::SystemFitOutcome fit_candidate(const system_fit::SystemFitEntry& fits, const SystemDeclaration& d, Effect effect, double resonance_frequency,
                                            system_fit::SystemFitSetup* setup, std::string* stage = nullptr) {
   system_fit::SystemFitOutcome best = fits.fit(*setup);
-  if (!shifts_a_resonance(effect) || !(resonance_frequency > 0.0)) return best;
-  // Only when the direct refit shows the wrong basin: an effect parameter ended on a bound (the
-  // boom hose case: hose_B at 2e9). A refit inside its bounds stands (and costs no segmented fit:
-  // on a 10 s actuator record that is ~70 s).
+  if (d.effect_info(effect)->frequency_parameters.empty() || !(resonance_frequency > 0.0)) return best;
+  // Only when the direct refit shows the wrong basin: a parameter that sets the resonance's
+  // frequency ended on a bound (the boom hose case: hose_B at 2e9). A damping on its bound only
+  // says how much of the mode the data show; the segmented fit then ended where the direct refit
+  // had (the actuator's mount on a record with a hidden delay: both dampings on a bound, then 25 s
+  // segmented and 20 s polish for the same estimate). A refit inside its bounds stands (and costs no segmented
+  // fit: on a 10 s actuator record that is ~70 s).
   bool on_bound = !best.result.success;
-  const std::vector<std::string>& names = d.effect_info(effect)->parameters;
+  std::string bound_names;
+  const std::vector<std::string>& names = d.effect_info(effect)->frequency_parameters;
   for (const auto& spec : setup->parameters) {
     const auto i = d.find_parameter(spec.name);
     if (!i || !spec.lower || !spec.upper || std::find(names.begin(), names.end(), spec.name) == names.end()) continue;
     const double v = best.result.estimate[*i];
-    if (inside_bounds(v, *spec.lower, *spec.upper) != v) on_bound = true;
+    if (inside_bounds(v, *spec.lower, *spec.upper) != v) {
+      on_bound = true;
+      bound_names += (bound_names.empty() ? "" : ", ") + spec.name;
+    }
   }
   if (!on_bound) return best;
+  if (stage)
+    *stage += bound_names.empty()
+                  ? fmt::format("direct refit failed ({} it, {:.1f} s)", best.report.iterations, best.report.wall_seconds)
+                  : fmt::format("direct refit ({} it, {:.1f} s) ended with {} on a bound", best.report.iterations,
+                                best.report.wall_seconds, bound_names);
   try {
     system_fit::SystemFitSetup segmented = *setup;
     segmented.options.method = system_fit::Method::kMultipleShooting;
@@ -379,7 +392,7 @@ system_fit::SystemFitOutcome fit_candidate(const system_fit::SystemFitEntry& fit
     segmented.options.segment_duration = std::max(1.0 / resonance_frequency, longest_record(*setup) / kMaxResonanceSegments);
     const system_fit::SystemFitOutcome rough = fits.fit(segmented);
     if (stage)
-      *stage += fmt::format("segmented second fit ({} segments, {} it, {:.1f} s); ", rough.report.segments,
+      *stage += fmt::format("; segmented second fit ({} segments, {} it, {:.1f} s)", rough.report.segments,
                             rough.report.iterations, rough.report.wall_seconds);
     if (!rough.result.success) return best;
     system_fit::SystemFitSetup polish = *setup;
@@ -433,7 +446,7 @@ system_fit::SystemFitOutcome fit_coarse_to_fine(const system_fit::SystemFitEntry
                                                 const DiagnoseOptions& o, const CoarseReference& reference,
                                                 system_fit::SystemFitSetup* setup, std::string* stage) {
   stage->clear();
-  if (!(reference.duration > 0.0)) return fit_candidate(fits, d, effect, resonance_frequency, setup);
+  if (!(reference.duration > 0.0)) return fit_candidate(fits, d, effect, resonance_frequency, setup, stage);
   system_fit::SystemFitSetup part = leading_part(*setup, reference.duration);
   const system_fit::SystemFitOutcome rough = fit_candidate(fits, d, effect, resonance_frequency, &part, stage);
   system_fit::SystemFitSetup polish = *setup;
@@ -443,8 +456,8 @@ system_fit::SystemFitOutcome fit_coarse_to_fine(const system_fit::SystemFitEntry
     const double coarse_bic = 2.0 * rough.result.cost - reference.chi2 +
                               (rough.result.free_count - reference.parameters) *
                                   std::log(std::max(1, reference.residuals));
-    *stage += fmt::format("coarse stage on the leading {:.3g} s: dBIC {:+.1f}, {} it", reference.duration, coarse_bic,
-                         rough.report.iterations);
+    *stage += fmt::format("{}coarse stage on the leading {:.3g} s: dBIC {:+.1f}, {} it", stage->empty() ? "" : "; ",
+                          reference.duration, coarse_bic, rough.report.iterations);
     // Lost likelihood against the model it extends (which it contains) on the leading part: its
     // search ended in a worse basin, and the longer record is a harder surface for the same start.
     // Evaluated on the whole records at that estimate, not crawled on (the actuator's mount
@@ -804,6 +817,28 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitEntry& fits, const sy
         for (int k = 0; k < options.multistart_points; ++k)
           plan.emplace_back(fmt::format("multistart {}/{}", k + 1, options.multistart_points),
                             multistart_point(cs, own, (k + 0.5) / options.multistart_points));
+        // Tried in the order of their cost at the start (an evaluation without iterations, ~1 %
+        // of a refit), lowest first, so that the start nearest a minimum is refitted before the
+        // others (the actuator's mount on records without compliance: the stiffest of the three
+        // multistart points converged, the other two ended at dBIC +5e3 for 15 s each).
+        std::vector<double> start_cost(plan.size(), std::numeric_limits<double>::infinity());
+        for (std::size_t k = 0; k < plan.size(); ++k) {
+          try {
+            system_fit::SystemFitSetup at_start =
+                extended_setup(d, current_setup, current, c.effect, plan[k].second, options.candidate_settings);
+            at_start.solver.max_iterations = 0;
+            if (const auto out = fits.fit(at_start); out.result.success) start_cost[k] = out.result.cost;
+          } catch (const std::exception&) {
+            // An unevaluable start goes last.
+          }
+        }
+        std::vector<std::size_t> order(plan.size());
+        std::iota(order.begin(), order.end(), std::size_t{0});
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::size_t a, std::size_t b) { return start_cost[a] < start_cost[b]; });
+        std::vector<std::pair<std::string, std::map<std::string, double>>> ordered;
+        for (std::size_t k : order) ordered.push_back(std::move(plan[k]));
+        plan = std::move(ordered);
         for (const auto& [from, restart_starts] : plan) {
           CandidateResult t;
           t.effect = c.effect;

@@ -102,6 +102,10 @@ struct EffectInfo {
   Effect effect;
   std::vector<std::string> parameters;  ///< names from SystemDeclaration::parameters
   std::string description;              ///< how this system models it, one line (cite the equation)
+  /// Those of `parameters` that set the frequency of a resonance the effect adds (a stiffness, a
+  /// mass, a modulus; not a damping). A fit of such a parameter can stop in the wrong alignment of
+  /// the model's oscillation with the data's, which shows as one of these ending on a bound.
+  std::vector<std::string> frequency_parameters = {};
 };
 
 /// An operating mode, e.g. "open_loop" (valve command u is an input) or "closed_loop" (the

@@ -274,7 +274,7 @@ inline const SystemDeclaration& BoomSystem::declaration() {
          "(Fs - Fc) exp(-(v/vs)^2) smooth_sign(v)"},
         {Effect::viscous_friction, {"friction.viscous_coefficient"}, "b v"},
         {Effect::hose_compliance, {"hose_A.bulk_modulus", "hose_B.bulk_modulus"},
-         "effective hose bulk modulus (off: rigid pipes, oil modulus)"},
+         "effective hose bulk modulus (off: rigid pipes, oil modulus)", {"hose_A.bulk_modulus", "hose_B.bulk_modulus"}},
         {Effect::pressure_losses, {"hose_A.flow_coefficient", "hose_B.flow_coefficient"},
          "hose orifices in series with the valve paths of their port (off: lossless lines)"},
         {Effect::internal_leakage, {"cylinder.internal_leakage"}, "C_L (pA - pB) across the piston"},
