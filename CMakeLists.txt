@@ -53,7 +53,10 @@ endif()
 # build: hydroid_ident, the hydroid executable and the tests each precompile them once
 # (with ccache, set CCACHE_SLOPPINESS=pch_defines,time_macros so that such compilations are cached).
 set(HYDROID_PRECOMPILED_HEADER_LIST
-    <ceres/ceres.h> <Eigen/Core> <Eigen/Dense> <nlohmann/json.hpp>
+    <ceres/ceres.h> <Eigen/Core> <Eigen/Dense> <nlohmann/json.hpp> <fmt/format.h>
+    # Boost odeint (the Rosenbrock reference, ident/simulation/rosenbrock.h) costs ~5 s of parsing
+    # in each of the ~40 files that reach it.
+    <boost/numeric/odeint.hpp> <boost/numeric/ublas/matrix.hpp> <boost/numeric/ublas/vector.hpp>
     <algorithm> <cmath> <functional> <map> <memory> <optional> <stdexcept> <string> <vector>)
 # hydroid_precompiled_headers_host(NAME [HEADERS...]): an object library compiled from an empty
 # file that precompiles the list (and HEADERS); targets reuse it (REUSE_FROM) and the caller gives it

@@ -5,7 +5,7 @@ add_executable(hydroid main.cc command_registry.cc command_ranks.cc ${HYDROID_CO
 target_link_libraries(hydroid PRIVATE hydroid_ident CLI11::CLI11 fmt::fmt)
 if(HYDROID_PRECOMPILED_HEADERS)
   hydroid_precompiled_headers_host(hydroid_app_headers)
-  target_link_libraries(hydroid_app_headers PRIVATE Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json)
+  target_link_libraries(hydroid_app_headers PRIVATE Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt)
   target_precompile_headers(hydroid REUSE_FROM hydroid_app_headers)
 endif()
 if(HYDROID_WITH_MPI)

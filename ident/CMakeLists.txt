@@ -46,10 +46,11 @@ target_link_libraries(hydroid_ident
   PRIVATE NLopt::nlopt PkgConfig::MATIO ZLIB::ZLIB fmt::fmt OpenSSL::Crypto Liquid::liquid)
 target_compile_definitions(hydroid_ident PUBLIC HYDROID_VERSION="${PROJECT_VERSION}")
 if(HYDROID_PRECOMPILED_HEADERS)
-  # Ceres' definitions (glog's) and -fPIC must match the library's for the headers to be used.
+  # Ceres' definitions (glog's), fmt's (FMT_SHARED) and -fPIC must match the library's for the
+  # headers to be used (a mismatch only warns, and every file then parses them again).
   hydroid_precompiled_headers_host(hydroid_ident_headers)
   set_target_properties(hydroid_ident_headers PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_link_libraries(hydroid_ident_headers PRIVATE Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json)
+  target_link_libraries(hydroid_ident_headers PRIVATE Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt)
   target_precompile_headers(hydroid_ident REUSE_FROM hydroid_ident_headers)
 endif()
 install(TARGETS hydroid_ident EXPORT hydroidTargets

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "models/system/rk4.h"
+#include "ident/systems/builtin_system_templates.h"
 #include "models/systems/boom.h"
 
 namespace hydroid {

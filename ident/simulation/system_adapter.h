@@ -8,6 +8,7 @@
 
 #include "ident/core/input_error.h"
 #include "ident/simulation/rosenbrock.h"
+#include "ident/simulation/simulation_templates.h"
 #include "ident/simulation/step_choice.h"
 #include "ident/simulation/system_registry.h"
 #include "models/system/rk4.h"
@@ -129,7 +130,11 @@ SimulationReport SystemAdapter<S>::simulate(const double* params, const InputTab
 /// Registers system type `Type` under its declaration's name; `id` is a C++ identifier naming the
 /// anchor symbol that the generated builtin_systems.cc references: the registration file's name
 /// (see system_registry.h).
+/// The registration file also compiles Type's simulation templates (simulation_templates.h).
 #define HYDROID_REGISTER_SYSTEM(id, Type, summary)                         \
+  namespace hydroid {                                                      \
+  HYDROID_SIMULATION_TEMPLATES(template, Type)                             \
+  }                                                                        \
   namespace hydroid::system_anchors {                                      \
   extern const bool id;                                                    \
   const bool id = ::hydroid::register_system_type<Type>(summary);          \

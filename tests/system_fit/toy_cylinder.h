@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "ident/simulation/simulation_templates.h"
+#include "ident/system_fit/fit_templates.h"
 #include "models/numerics/smooth.h"
 #include "models/system/declaration.h"
 #include "models/system/input_source.h"
@@ -142,3 +144,10 @@ inline std::vector<double> toy_truth() {
 bool register_toy_cylinder_fit();
 
 }  // namespace hydroid::testing
+
+// Compiled once, in toy_cylinder_fit.cc (a test using ShootingCost<ToyCylinder> or simulate_rk4 on
+// the toy links those).
+namespace hydroid {
+HYDROID_SIMULATION_TEMPLATES(extern template, testing::ToyCylinder)
+HYDROID_FIT_TEMPLATES(extern template, testing::ToyCylinder)
+}  // namespace hydroid

@@ -1,4 +1,5 @@
-// The toy cylinder's fit entry, instantiated here once (see toy_cylinder.h).
+// The toy cylinder's fit entry and its simulation and fit templates, instantiated here once (see
+// toy_cylinder.h).
 #include "ident/system_fit/system_fitter.h"
 #include "tests/system_fit/toy_cylinder.h"
 
@@ -10,3 +11,8 @@ bool register_toy_cylinder_fit() {
 }
 
 }  // namespace hydroid::testing
+
+namespace hydroid {
+HYDROID_SIMULATION_TEMPLATES(template, testing::ToyCylinder)
+HYDROID_FIT_TEMPLATES(template, testing::ToyCylinder)
+}  // namespace hydroid

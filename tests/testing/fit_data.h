@@ -14,6 +14,7 @@
 
 #include "ident/data/experiment.h"
 #include "ident/simulation/rosenbrock.h"
+#include "ident/systems/builtin_system_templates.h"
 #include "models/system/declaration.h"
 
 namespace hydroid::testing {

@@ -18,6 +18,7 @@
 #include "ident/generate/sensor.h"
 #include "ident/simulation/rosenbrock.h"
 #include "ident/system_fit/system_fit.h"
+#include "ident/systems/builtin_system_templates.h"
 #include "models/systems/actuator.h"
 #include "models/systems/boom.h"
 
