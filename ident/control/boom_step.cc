@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "models/system/rk4.h"
 #include "ident/systems/builtin_system_templates.h"
+#include "models/system/rk4.h"
 #include "models/systems/boom.h"
 
 namespace hydroid {

@@ -367,19 +367,15 @@ system_fit::SystemFitOutcome fit_candidate(const system_fit::SystemFitEntry& fit
   // had (the actuator's mount on a record with a hidden delay: both dampings on a bound, then 25 s
   // segmented and 20 s polish for the same estimate). A refit inside its bounds stands (and costs no segmented
   // fit: on a 10 s actuator record that is ~70 s).
-  bool on_bound = !best.result.success;
-  std::string bound_names;
+  std::string bound_names;  // the frequency parameters on a bound
   const std::vector<std::string>& names = d.effect_info(effect)->frequency_parameters;
   for (const auto& spec : setup->parameters) {
     const auto i = d.find_parameter(spec.name);
     if (!i || !spec.lower || !spec.upper || std::find(names.begin(), names.end(), spec.name) == names.end()) continue;
     const double v = best.result.estimate[*i];
-    if (inside_bounds(v, *spec.lower, *spec.upper) != v) {
-      on_bound = true;
-      bound_names += (bound_names.empty() ? "" : ", ") + spec.name;
-    }
+    if (inside_bounds(v, *spec.lower, *spec.upper) != v) bound_names += (bound_names.empty() ? "" : ", ") + spec.name;
   }
-  if (!on_bound) return best;
+  if (best.result.success && bound_names.empty()) return best;
   if (stage)
     *stage += bound_names.empty()
                   ? fmt::format("direct refit failed ({} it, {:.1f} s)", best.report.iterations, best.report.wall_seconds)
@@ -817,8 +813,8 @@ DiagnosisResult diagnose_system(const system_fit::SystemFitEntry& fits, const sy
         for (int k = 0; k < options.multistart_points; ++k)
           plan.emplace_back(fmt::format("multistart {}/{}", k + 1, options.multistart_points),
                             multistart_point(cs, own, (k + 0.5) / options.multistart_points));
-        // Tried in the order of their cost at the start (an evaluation without iterations, ~1 %
-        // of a refit), lowest first, so that the start nearest a minimum is refitted before the
+        // Tried in the order of their cost at the start (a fit of no iterations: the cost and one
+        // Jacobian at the start, not a solve), lowest first, so that the start nearest a minimum is refitted before the
         // others (the actuator's mount on records without compliance: the stiffest of the three
         // multistart points converged, the other two ended at dBIC +5e3 for 15 s each).
         std::vector<double> start_cost(plan.size(), std::numeric_limits<double>::infinity());

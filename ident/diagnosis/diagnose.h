@@ -202,7 +202,7 @@ struct CandidateResult {
   /// the effect stands in for other model error; not accepted. `reason` says which parameter.
   bool compensating = false;
   double first_delta_bic = 0.0;    ///< of the first refit (differs from delta_bic after restarts)
-  std::string fit_stage;           ///< the coarse stage of its (last) refit: dBIC there, polish capped or not
+  std::string fit_stage;           ///< its (last) refit's stages: a segmented second fit and why, the coarse stage's dBIC, polish capped or not
   std::vector<Restart> restarts;   ///< empty: the first refit converged
 };
 

@@ -40,6 +40,15 @@ TEST(DiagnoseActuator, TransportDelay) {
                                kDuration, kRate, 102);
   const DiagnosisResult r = run_case(c, 1);
   expect_found(c, r, 0.15);
+  // The mount's refit ends with its dampings on a bound, not a stiffness or the body mass: that is
+  // not the wrong resonance basin, so no segmented second fit (docs/diagnose.md).
+  bool mount_tried = false;
+  for (const CandidateResult& cand : r.rounds.front().candidates)
+    if (cand.effect == Effect::mount_compliance) {
+      mount_tried = true;
+      EXPECT_EQ(cand.fit_stage.find("segmented"), std::string::npos) << cand.fit_stage;
+    }
+  EXPECT_TRUE(mount_tried);
 }
 
 TEST(DiagnoseActuator, InternalLeakage) {
