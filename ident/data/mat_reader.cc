@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 
+#include "ident/data/mat_v4_claims.h"
 #include "ident/data/mat_v5_claims.h"
 #include "ident/data/raw_table.h"
 
@@ -188,8 +189,10 @@ void add_column(const std::string& path, const std::string& mat_path, const matv
 }  // namespace
 
 RawTable read_mat_table(const std::string& path, const std::string& mat_variable) {
-  // Level-5 headers checked before libmatio allocates what they declare (mat_v5_claims.h).
-  check_mat_v5_claims(path, read_input_file(path, "data file", InputFileKind::data));
+  // Headers checked before libmatio allocates what they declare (mat_v4_claims.h, mat_v5_claims.h).
+  const std::string contents = read_input_file(path, "data file", InputFileKind::data);
+  check_mat_v4_claims(path, contents);
+  check_mat_v5_claims(path, contents);
   MatFile file(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!file) {
     throw InputError({path, 0, 0}, "not a MATLAB .mat file that libmatio can read (v4, v5/v7, v7.3)");

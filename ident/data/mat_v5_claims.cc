@@ -141,6 +141,12 @@ class ClaimCheck {
       if (!name_length) return;
       const auto names = reader.tag(name_length_tag->next);
       if (!names) return;
+      // A small element holds at most 4 bytes; one declaring more would have the names read
+      // past its 8 bytes (and past the buffer: a 413-byte file's block declared 256).
+      if (names->small && names->bytes > 4) {
+        refuse("struct '" + label + "': its field-name block is a small data element declaring " +
+               std::to_string(names->bytes) + " bytes, more than the 4 it can hold: the file is corrupt");
+      }
       const std::uint64_t field_count = *name_length == 0 ? 0 : names->bytes / *name_length;
       if (names->next > end) {
         refuse("struct '" + label + "' declares a field-name block of " + std::to_string(names->bytes) +
@@ -156,7 +162,8 @@ class ClaimCheck {
       std::vector<std::string> field_names;
       for (std::uint64_t i = 0; i < field_count; ++i) {
         std::string field;
-        for (std::uint64_t c = names->data_at + i * *name_length; c < names->data_at + (i + 1) * *name_length; ++c) {
+        for (std::uint64_t c = names->data_at + i * *name_length;
+             c < names->data_at + (i + 1) * *name_length && c < reader.size(); ++c) {
           if (reader.data()[c] == 0) break;
           field += static_cast<char>(reader.data()[c]);
         }

@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 #include <matio.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -323,6 +326,62 @@ TEST(MatLoader, AStructWithoutDimensionsIsRefusedNotIndexed) {
   EXPECT_THAT(message_of(path), HasSubstr("struct_without_dimensions.mat: the variable at byte 128: its dimensions "
                                           "element is a small data element declaring 42 bytes, more than the 4 it "
                                           "can hold: the file is corrupt"));
+}
+
+TEST(MatLoader, AFieldNameBlockInASmallElementIsRefusedNotReadPastTheFile) {
+  // Found by fuzz/mat_reader_fuzz.cc (the file, 413 bytes, is kept as it was found): the struct's
+  // field-name block is a small data element (type and size in one word) declaring 256 bytes. The
+  // claim check read the names from its data word on, 2 bytes past the end of the file's buffer
+  // (AddressSanitizer: heap-buffer-overflow in mat_v5_claims.cc); a Release build read what lay
+  // beyond and went on to libmatio's "could not read its fields".
+  const std::string path =
+      std::string(HYDROID_SOURCE_DIR) + "/tests/data/mat_fuzz_cases/field_names_small_element.mat";
+  EXPECT_THAT(message_of(path), HasSubstr("field_names_small_element.mat: struct 'data1': its field-name block is a "
+                                          "small data element declaring 256 bytes, more than the 4 it can hold: "
+                                          "the file is corrupt"));
+}
+
+TEST(MatLoader, Version4VectorsLoadAndHeadersClaimingMoreThanTheFileAreRefusedBeforeLibmatioReadsThem) {
+  // v4 (no level-5 header; libmatio reads a variable header of five int32 and allocates the name it
+  // declares): files libmatio writes, little- and big-endian, still load.
+  const std::string path = (temp_dir() / "vectors_v4.mat").string();
+  const std::vector<Field> vectors{{"time", {0.0, 0.5, 1.0}}, {"pA", {1e5, 2e5, 3e5}}};
+  ASSERT_TRUE(write_mat(path, MAT_FT_MAT4, {}, vectors));
+  Experiment e = load_experiment(path);
+  EXPECT_EQ(e.time[2], 1.0);
+  EXPECT_EQ(e.find("pA")->values[1], 2e5);
+  // The same file big-endian (M = 1: every int32 and double byte-swapped).
+  std::string bytes = file_bytes(path);
+  auto swap_words = [&](std::size_t at, std::size_t count, std::size_t width) {
+    for (std::size_t k = 0; k < count; ++k) std::reverse(bytes.begin() + at + k * width, bytes.begin() + at + (k + 1) * width);
+  };
+  std::size_t at = 0;
+  for (const Field& f : vectors) {
+    const std::size_t name = f.name.size() + 1;
+    bytes[at] = static_cast<char>(1000 % 256);  // MOPT 1000: big-endian doubles, full matrix
+    bytes[at + 1] = static_cast<char>(1000 / 256);
+    swap_words(at, 5, 4);
+    swap_words(at + 20 + name, f.values.size(), 8);
+    at += 20 + name + 8 * f.values.size();
+  }
+  const std::string big = (temp_dir() / "vectors_v4_big_endian.mat").string();
+  rewrite(big, bytes);
+  e = load_experiment(big);
+  EXPECT_EQ(e.find("pA")->values[2], 3e5);
+
+  // Found by fuzz/mat_reader_fuzz.cc (317 bytes, kept as found): text where the header should be,
+  // read as v4 with a name of 1.7e9 bytes; libmatio allocated it (3.7 s, 1.6 GB) before refusing.
+  const std::string found = std::string(HYDROID_SOURCE_DIR) + "/tests/data/mat_fuzz_cases/v4_name_claim.mat";
+  EXPECT_THAT(message_of(found), HasSubstr("v4_name_claim.mat: the v4 variable at byte 0 declares a name of 1667580960 "
+                                           "bytes, more than the 297 left in the file: the file is corrupt"));
+  // A data claim: pA's 3 x 1 doubles declared 3 x 100000000.
+  bytes = file_bytes(path);
+  const std::size_t second = 20 + 5 + 24;  // "time": header, name with its NUL, 3 doubles
+  const std::int32_t columns = 100000000;
+  std::memcpy(&bytes[second + 8], &columns, 4);
+  rewrite(path, bytes);
+  EXPECT_THAT(message_of(path), HasSubstr("vectors_v4.mat: the v4 variable at byte 49 declares 3 x 100000000 elements "
+                                          "of 8 bytes, more than the 24 bytes left in the file: the file is corrupt"));
 }
 
 }  // namespace
