@@ -244,6 +244,31 @@ double inside_bounds(double v, double lo, double hi) {
   return std::min(std::max(v, lo + margin), hi - margin);
 }
 
+/// `v` ended on a bound of [lo, hi] in the sense the verdict reads (compensation()): within 1e-3 of
+/// the width of either bound, except a lower bound of 0, where an effect vanishes (an absent part
+/// of it, not a search that wants to go further).
+bool on_search_bound(double v, double lo, double hi) {
+  if (inside_bounds(v, lo, hi) == v) return false;
+  return !(v < 0.5 * (lo + hi) && lo == 0.0);
+}
+
+/// `effect`'s parameters that every one of `estimates` (declaration order) puts on a search bound
+/// of `setup` (on_search_bound), comma-separated; "" if none.
+std::string effect_parameters_on_bound(const SystemDeclaration& d, Effect effect, const system_fit::SystemFitSetup& setup,
+                                       const std::vector<const std::vector<double>*>& estimates) {
+  const std::vector<std::string>& own = d.effect_info(effect)->parameters;
+  std::string names;
+  for (const auto& spec : setup.parameters) {
+    const auto i = d.find_parameter(spec.name);
+    if (!i || !spec.lower || !spec.upper || std::find(own.begin(), own.end(), spec.name) == own.end()) continue;
+    const bool everywhere = std::all_of(estimates.begin(), estimates.end(), [&](const std::vector<double>* e) {
+      return *i < e->size() && on_search_bound((*e)[*i], *spec.lower, *spec.upper);
+    });
+    if (everywhere) names += (names.empty() ? "" : ", ") + spec.name;
+  }
+  return names;
+}
+
 /// `setup`'s free parameters (those with both bounds) started at `estimate` (declaration order),
 /// strictly inside their bounds: a refit goes on from where an earlier stage ended.
 void start_at(const SystemDeclaration& d, const std::vector<double>& estimate, system_fit::SystemFitSetup* setup) {
@@ -483,6 +508,22 @@ system_fit::SystemFitOutcome fit_coarse_to_fine(const system_fit::SystemFitEntry
         *setup = std::move(polish);
         return probe;
       }
+      // Still on a search bound after the coarse fit and the probe: the verdict reports it as
+      // compensating (compensation()) unless the polish leaves the bound, which 5 iterations on the
+      // whole records did not; crawling on to convergence there cost the closed-loop boom's null
+      // leakage and Stribeck candidates 19 and 14 s of a 64 s diagnosis, both ending on the bound.
+      // Its dBIC is then that of the stopped polish, an upper bound.
+      if (o.stop_polish_on_bound) {
+        const std::string pinned =
+            effect_parameters_on_bound(d, effect, polish, {&rough.result.estimate, &probe.result.estimate});
+        if (!pinned.empty()) {
+          *stage += fmt::format("; polish stopped after {} it: dBIC {:+.1f}, {} on a search bound after the coarse "
+                                "stage and the probe",
+                                polish.solver.max_iterations, full_bic, pinned);
+          *setup = std::move(polish);
+          return probe;
+        }
+      }
       *stage += fmt::format("; dBIC {:+.1f} after {} polish it: polished to convergence", full_bic,
                             polish.solver.max_iterations);
       polish.solver.max_iterations = full_iterations;
@@ -530,9 +571,7 @@ std::string compensation(const SystemDeclaration& d, const CandidateResult& c, c
     for (const auto& spec : used.parameters) {
       if (spec.name != p.name || !spec.lower || !spec.upper) continue;
       const double lo = *spec.lower, hi = *spec.upper;
-      if (inside_bounds(p.value, lo, hi) == p.value) continue;
-      const bool at_lower = p.value < 0.5 * (lo + hi);
-      if (at_lower && lo == 0.0) continue;
+      if (!on_search_bound(p.value, lo, hi)) continue;
       return fmt::format("{} = {:.4g} {} ended on its search bound [{:.4g}, {:.4g}] (configure it in \"diagnose\": "
                          "{{\"candidates\": ...}} if the rig may lie beyond)",
                          p.name, p.value, p.unit, lo, hi);

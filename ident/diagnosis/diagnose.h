@@ -91,6 +91,11 @@ struct DiagnoseOptions {
   /// (it contains that model, so its search ended in a worse basin) is evaluated on the whole
   /// records at its coarse estimate instead of polished; false: polished like any other.
   bool skip_polish_after_coarse_loss = true;
+  /// A candidate with an effect parameter on its search bound (not a lower bound of 0) after its
+  /// coarse fit and still after the probe stops there: the verdict reports it as compensating
+  /// whatever a polish to convergence adds; its dBIC is that of the stopped polish, an upper bound.
+  /// false: polished to convergence like any other significant candidate.
+  bool stop_polish_on_bound = true;
   /// The polish's RK4 step rule looks at a box of +-this around its start (SystemFitOptions::
   /// step_box) instead of the search range's corners, which made friction and compliance
   /// candidates integrate at 4-6 steps per sample; 0 = the search range.

@@ -21,11 +21,13 @@ using ::testing::Not;
 
 const std::vector<Effect> kCandidates{Effect::coulomb_friction, Effect::viscous_friction, Effect::internal_leakage};
 
-DiagnosisResult run(const testing::Case& c, bool coarse) {
+DiagnosisResult run(const testing::Case& c, bool coarse, const std::vector<Effect>& candidates = kCandidates,
+                    bool stop_polish_on_bound = true) {
   DiagnoseOptions o;
   o.threads = 2;
   o.max_accepted = 1;
-  o.candidates = kCandidates;
+  o.candidates = candidates;
+  o.stop_polish_on_bound = stop_polish_on_bound;
   o.progress = &std::cout;
   if (coarse) {
     o.coarse_minimum = 0.5;  // coarse stage max(0.5, 0.25 x 3 s) = 0.75 s, and 3 s >= 2 x 0.75 s
@@ -73,6 +75,32 @@ TEST(DiagnoseCoarseToFine, ControlStaysSilent) {
   // The Coulomb candidate without Coulomb friction: its probe on the whole record is not
   // significant, so it is not polished on.
   EXPECT_THAT(candidate(r, Effect::coulomb_friction).fit_stage, HasSubstr("not significant"));
+}
+
+// A candidate still on a search bound after its coarse fit and the 5-iteration probe is not
+// polished on (DiagnoseOptions::stop_polish_on_bound): the Stribeck candidate on data with Coulomb
+// friction puts its Stribeck velocity on the upper bound. Polished to convergence instead, it ends
+// on the same bound and is reported compensating all the same, so the rule changes no verdict.
+TEST(DiagnoseCoarseToFine, ACandidateStillOnItsBoundAfterTheProbeIsNotPolishedOn) {
+  const auto c = boom_case("boom coulomb", {Effect::coulomb_friction},
+                           {{"friction.coulomb_force", draw(111, 4000.0, 8000.0)}}, 3.0, 250.0, 111);
+  const std::vector<Effect> candidates{Effect::coulomb_friction, Effect::stribeck_friction};
+  const DiagnosisResult stopped = run(c, true, candidates, true);
+  const DiagnosisResult polished = run(c, true, candidates, false);
+  testing::expect_found(c, stopped, 0.15);
+  ASSERT_EQ(stopped.accepted, polished.accepted);
+
+  const CandidateResult& s = candidate(stopped, Effect::stribeck_friction);
+  const CandidateResult& p = candidate(polished, Effect::stribeck_friction);
+  EXPECT_THAT(s.fit_stage, HasSubstr("polish stopped after 5 it"));
+  EXPECT_THAT(s.fit_stage, HasSubstr("friction.stribeck_velocity on a search bound after the coarse stage and the probe"));
+  EXPECT_THAT(p.fit_stage, HasSubstr("polished to convergence"));
+  EXPECT_TRUE(s.compensating) << s.reason;
+  EXPECT_TRUE(p.compensating) << p.reason;
+  EXPECT_THAT(s.reason, HasSubstr("friction.stribeck_velocity"));
+  EXPECT_THAT(p.reason, HasSubstr("friction.stribeck_velocity"));
+  // The stopped polish's dBIC is an upper bound of the converged one.
+  EXPECT_GE(s.delta_bic, p.delta_bic);
 }
 
 }  // namespace

@@ -5,8 +5,8 @@
 // Assertions as today's matrix (case_checks.h), parameters within 15 %: the tolerance of today's
 // matrix (discretisation of the fit's RK4 on sampled inputs against a finer reference, above the
 // standard errors of 1-3 %), not widened for the model-form mismatch.
-// Time: the actuator rows try every candidate but mount_compliance, whose refit alone takes 60-90 s
-// on 2 cores (the long matrix runs the whole library).
+// Time: the actuator rows try every candidate but mount_compliance, whose refit alone took 5-59 s
+// per row of the long matrix on 2 cores (2026-12-17; the long matrix runs the whole library).
 
 #include <gtest/gtest.h>
 
