@@ -219,19 +219,20 @@ class ChamberPressureModel final : public FitModel {
     if (settings_.layout.flows == Flows::kValve) r.push_back({"x+pS"});
     return r;
   }
-  void add_residuals(const Experiment& e, const std::string& signal, double w, const ScaledParameters& scaling,
+  void add_residuals(const Experiment& e, const SignalSpec& signal, const ScaledParameters& scaling,
                      const ResidualSink& sink) const override {
-    const int output = signal == "pA" ? 0 : 1;
+    const double w = signal.residual_factor();
+    const int output = signal.name == "pA" ? 0 : 1;
     sink.add(with_size(settings_.layout, [&](auto n) {
       return ChamberPressureResidual<decltype(n)::value>::Create(e, output, settings_, w, &scaling);
     }));
   }
-  SignalComparison compare(const Experiment& e, const std::string& signal,
+  SignalComparison compare(const Experiment& e, const SignalSpec& signal,
                            const std::vector<double>& theta) const override {
     const ScaledParameters unit{std::vector<double>(theta.size(), 1.0)};
-    const int output = signal == "pA" ? 0 : 1;
+    const int output = signal.name == "pA" ? 0 : 1;
     SignalComparison c;
-    c.measured = e.require(signal, "the chamber-pressure fit");
+    c.measured = e.require(signal.name, "the chamber-pressure fit");
     const bool ok = with_size(settings_.layout, [&](auto n) {
       const ChamberPressureResidual<decltype(n)::value> r(e, output, settings_, 1.0, &unit);
       return r.simulate(theta.data(), &c.predicted);

@@ -44,6 +44,7 @@
 
 #include "ident/data/experiment.h"
 #include "ident/core/json_document.h"
+#include "ident/fit/signal_spec.h"
 #include "ident/params/parameter_set.h"
 
 namespace hydroid::fit {
@@ -64,17 +65,6 @@ struct ParameterSpec {
   std::optional<double> upper;
   std::optional<double> scale;
   std::string pointer;
-};
-
-struct SignalSpec {
-  std::string name;
-  double sigma = 1.0;   ///< sensor noise [SI unit of the signal], > 0
-  double weight = 1.0;  ///< extra weight, > 0
-  /// [Hz] corner of the sensor's first-order anti-alias filter ("anti_alias_cutoff"); the
-  /// system's prediction passes through the same filter; 0 = none (whole-system fits only).
-  double anti_alias_cutoff = 0.0;
-  std::string pointer;
-  bool sigma_given = true;  ///< false (configuration without "sigma"): the data sidecar's "noise" when stated, else 1
 };
 
 enum class LossKind { kSquared, kHuber, kCauchy };

@@ -14,6 +14,7 @@
 #include "ident/core/nearest_name.h"
 #include "ident/core/task_runner.h"
 #include "ident/core/utc_time.h"
+#include "ident/fit/problem_setup.h"
 #include "ident/fit/uncertainty.h"
 #include "ident/io/sha256.h"
 #include "ident/params/legacy_names.h"
@@ -31,18 +32,6 @@ struct Built {
   int residuals = 0;
 };
 
-ceres::LossFunction* make_loss(const LossSpec& loss) {
-  switch (loss.kind) {
-    case LossKind::kHuber:
-      return new ceres::HuberLoss(loss.scale);
-    case LossKind::kCauchy:
-      return new ceres::CauchyLoss(loss.scale);
-    case LossKind::kSquared:
-      break;
-  }
-  return nullptr;
-}
-
 /// `held[i]`: entry i is not optimised (fixed or profiled). `with_loss` false: plain least squares.
 Built build(const FitJob& job, const std::vector<double>& theta, const std::vector<bool>& held, bool with_loss) {
   Built b;
@@ -56,7 +45,7 @@ Built build(const FitJob& job, const std::vector<double>& theta, const std::vect
   b.problem = std::make_unique<ceres::Problem>();
   ResidualSink sink{b.problem.get(), b.z->data(), with_loss ? make_loss(job.loss) : nullptr};
   for (const auto& e : job.estimation)
-    for (const auto& s : job.signals) job.model->add_residuals(e, s.name, s.weight / s.sigma, *b.scaling, sink);
+    for (const auto& s : job.signals) job.model->add_residuals(e, s, *b.scaling, sink);
   if (sink.loss != nullptr && b.problem->NumResidualBlocks() == 0) delete sink.loss;
   b.residuals = b.problem->NumResiduals();
   if (b.problem->NumResidualBlocks() == 0) return b;
@@ -73,11 +62,7 @@ Built build(const FitJob& job, const std::vector<double>& theta, const std::vect
     b.problem->SetParameterBlockConstant(z);
   } else {
     if (!constant.empty()) b.problem->SetManifold(z, new ceres::SubsetManifold(static_cast<int>(n), constant));
-    for (const int i : b.tangent) {
-      const ParameterState& p = job.parameters[static_cast<std::size_t>(i)];
-      b.problem->SetParameterLowerBound(z, i, p.lower / p.scale);
-      b.problem->SetParameterUpperBound(z, i, p.upper / p.scale);
-    }
+    for (const int i : b.tangent) set_scaled_bounds(b.problem.get(), z, i, job.parameters[static_cast<std::size_t>(i)]);
   }
   return b;
 }
@@ -112,14 +97,9 @@ class ProgressCallback final : public ceres::IterationCallback {
 };
 
 ceres::Solver::Summary solve(const FitJob& job, Built& b, int max_iterations, std::ostream* progress) {
-  ceres::Solver::Options o;
-  o.linear_solver_type = ceres::DENSE_QR;
-  o.max_num_iterations = max_iterations;
-  o.function_tolerance = job.solver.function_tolerance;
-  o.gradient_tolerance = job.solver.gradient_tolerance;
-  o.parameter_tolerance = job.solver.parameter_tolerance;
-  o.num_threads = 1;
-  o.logging_type = ceres::SILENT;
+  SolverSpec spec = job.solver;
+  spec.max_iterations = max_iterations;
+  ceres::Solver::Options o = solver_options(spec);
   ProgressCallback callback(progress ? *progress : std::cout);
   if (progress) {
     o.callbacks.push_back(&callback);
@@ -357,10 +337,10 @@ FitJob prepare_fit(const FitConfig& config, std::vector<Experiment> estimation, 
   const JsonDocument& loc = job.locator;
   std::unique_ptr<FitModel> model = make_fit_model(config.model, config.options, loc, "/model", "/options");
   for (const auto& s : config.signals)
-    if (s.anti_alias_cutoff > 0.0)  // the per-signal FitModel interface carries no sensor model
-      throw loc.error(s.pointer + "/anti_alias_cutoff",
-                      "sensor filters are modelled by the whole-system fit (system_fit::run_system_fit, as hydroid fit "
-                      "runs \"model\": \"system\"), not by the fit engine's model adapter");
+    if (s.anti_alias_cutoff > 0.0 && !model->models_sensor_filters())
+      throw loc.error(s.pointer + "/anti_alias_cutoff", "model '" + config.model +
+                                                            "' has no sensor dynamics; sensor filters are modelled by "
+                                                            "whole-system fits (\"model\": \"system\")");
   model->adapt_to_data(estimation, &job.notes);
   job.model = std::move(model);
   job.estimation = std::move(estimation);
@@ -530,7 +510,7 @@ std::vector<quality::SignalQuality> evaluate_quality(const FitJob& job, const st
   std::vector<quality::SignalQuality> rows;
   for (const auto& e : experiments)
     for (const auto& s : job.signals) {
-      const SignalComparison c = job.model->compare(e, s.name, theta);
+      const SignalComparison c = job.model->compare(e, s, theta);
       if (c.measured.size() < 2) continue;
       quality::QualityOptions qo;
       qo.noise_sigma = s.sigma_given ? s.sigma : 0.0;  // a default sigma of 1 (SI) says nothing about the sensor

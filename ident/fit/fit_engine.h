@@ -25,19 +25,11 @@
 #include "ident/data/experiment.h"
 #include "ident/fit/fit_config.h"
 #include "ident/fit/fit_model.h"
+#include "ident/fit/parameter_state.h"
 #include "ident/params/parameter_set.h"
 #include "ident/quality/fit_quality.h"
 
 namespace hydroid::fit {
-
-struct ParameterState {
-  FitParameter info;
-  double value = 0.0;  ///< SI; start value before the fit
-  bool free = false;
-  double lower = 0.0, upper = 0.0;  ///< SI bounds (free parameters)
-  double scale = 1.0;               ///< solver units: z = value / scale
-  std::string pointer;              ///< JSON pointer of its configuration entry ("" = from the table)
-};
 
 struct FitJob {
   std::string config_path;

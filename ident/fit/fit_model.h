@@ -17,6 +17,7 @@
 
 #include "ident/data/experiment.h"
 #include "ident/core/json_document.h"
+#include "ident/fit/signal_spec.h"
 #include "models/core/parameter_info.h"
 
 namespace hydroid::fit {
@@ -88,12 +89,16 @@ class FitModel {
   /// Experiment signals needed to predict `signal`: each entry lists alternatives (any one suffices,
   /// a "+"-joined entry means all of them, e.g. {"F", "pA+pB"}).
   virtual std::vector<std::vector<std::string>> required_inputs(const std::string& signal) const = 0;
-  /// Adds the residual blocks of `signal` in `experiment`; residuals are multiplied by `weight`/`sigma`.
-  virtual void add_residuals(const Experiment& experiment, const std::string& signal, double weight_over_sigma,
-                             const ScaledParameters& scaling, const ResidualSink& sink) const = 0;
+  /// Adds the residual blocks of `signal` in `experiment`; residuals are multiplied by
+  /// signal.residual_factor() (weight / sigma).
+  virtual void add_residuals(const Experiment& experiment, const SignalSpec& signal, const ScaledParameters& scaling,
+                             const ResidualSink& sink) const = 0;
   /// Measured and predicted `signal` at SI parameters `theta` (table order).
-  virtual SignalComparison compare(const Experiment& experiment, const std::string& signal,
+  virtual SignalComparison compare(const Experiment& experiment, const SignalSpec& signal,
                                    const std::vector<double>& theta) const = 0;
+  /// Whether predictions pass through the signals' sensor filters (SignalSpec::anti_alias_cutoff);
+  /// a fit of a model that does not refuses a configuration that declares one.
+  virtual bool models_sensor_filters() const { return false; }
   /// Parameters searched by an outer 1-D profile (grid, then a finer grid around the best) instead of
   /// by Ceres, because the cost is not smooth in them (e.g. a sampled pure delay).
   virtual std::vector<std::string> profiled_parameters() const { return {}; }

@@ -185,14 +185,15 @@ class FrictionForceBalanceModel final : public FitModel {
             {"minimum_speed", minimum_speed_}};
   }
 
-  void add_residuals(const Experiment& e, const std::string&, double w, const ScaledParameters& scaling,
+  void add_residuals(const Experiment& e, const SignalSpec& signal, const ScaledParameters& scaling,
                      const ResidualSink& sink) const override {
+    const double w = signal.residual_factor();
     const Inputs in = inputs(e);
     for (std::size_t k = 0; k < e.size(); ++k)
       if (used(in, k)) sink.add(Residual::Create(sample(in, k, w, &scaling)));
   }
 
-  SignalComparison compare(const Experiment& e, const std::string&, const std::vector<double>& theta) const override {
+  SignalComparison compare(const Experiment& e, const SignalSpec&, const std::vector<double>& theta) const override {
     const Inputs in = inputs(e);
     const ScaledParameters unit{std::vector<double>(theta.size(), 1.0)};
     SignalComparison c;

@@ -124,11 +124,11 @@ class ValveDynamicsModel final : public FitModel {
   std::map<std::string, bool> effects() const override {
     return {{"slew_rate_limit", settings_.effects.slew_rate_limit}, {"spool_saturation", settings_.effects.spool_saturation}};
   }
-  void add_residuals(const Experiment& e, const std::string&, double w, const ScaledParameters& scaling,
+  void add_residuals(const Experiment& e, const SignalSpec& signal, const ScaledParameters& scaling,
                      const ResidualSink& sink) const override {
-    sink.add(SpoolTrajectoryResidual::Create(e, settings_, w, &scaling));
+    sink.add(SpoolTrajectoryResidual::Create(e, settings_, signal.residual_factor(), &scaling));
   }
-  SignalComparison compare(const Experiment& e, const std::string&, const std::vector<double>& theta) const override {
+  SignalComparison compare(const Experiment& e, const SignalSpec&, const std::vector<double>& theta) const override {
     const ScaledParameters unit{std::vector<double>(theta.size(), 1.0)};
     const SpoolTrajectoryResidual r(e, settings_, 1.0, &unit);
     SignalComparison c;

@@ -103,25 +103,26 @@ class NominalFlowModel final : public FitModel {
   std::vector<std::vector<std::string>> required_inputs(const std::string& signal) const override {
     return {{signal}, {"pS"}, {"pA"}, {"pB"}};
   }
-  void add_residuals(const Experiment& e, const std::string& signal, double w, const ScaledParameters& scaling,
+  void add_residuals(const Experiment& e, const SignalSpec& signal, const ScaledParameters& scaling,
                      const ResidualSink& sink) const override {
-    const Inputs in = inputs(e, signal);
+    const double w = signal.residual_factor();
+    const Inputs in = inputs(e, signal.name);
     for (std::size_t k = 0; k < e.size(); ++k)
-      sink.add(PortFlowResidual::Create(signal == "qA", in.x[k], (*in.p_s)[k], in.p_t[k], (*in.p_a)[k], (*in.p_b)[k],
+      sink.add(PortFlowResidual::Create(signal.name == "qA", in.x[k], (*in.p_s)[k], in.p_t[k], (*in.p_a)[k], (*in.p_b)[k],
                                         (*in.q)[k], w, &scaling));
   }
-  SignalComparison compare(const Experiment& e, const std::string& signal,
+  SignalComparison compare(const Experiment& e, const SignalSpec& signal,
                            const std::vector<double>& theta) const override {
-    const Inputs in = inputs(e, signal);
+    const Inputs in = inputs(e, signal.name);
     const ScaledParameters unit{std::vector<double>(theta.size(), 1.0)};
     SignalComparison c;
     c.input_name = "pressure drop";
     for (std::size_t k = 0; k < e.size(); ++k) {
-      const PortFlowResidual r(signal == "qA", in.x[k], (*in.p_s)[k], in.p_t[k], (*in.p_a)[k], (*in.p_b)[k], 0.0, 1.0,
+      const PortFlowResidual r(signal.name == "qA", in.x[k], (*in.p_s)[k], in.p_t[k], (*in.p_a)[k], (*in.p_b)[k], 0.0, 1.0,
                                &unit);
       c.measured.push_back((*in.q)[k]);
       c.predicted.push_back(r.predicted(theta.data()));
-      c.input.push_back(signal == "qA" ? (*in.p_s)[k] - (*in.p_a)[k] : (*in.p_s)[k] - (*in.p_b)[k]);
+      c.input.push_back(signal.name == "qA" ? (*in.p_s)[k] - (*in.p_a)[k] : (*in.p_s)[k] - (*in.p_b)[k]);
     }
     return c;
   }
@@ -253,13 +254,14 @@ class OpeningTableModel final : public FitModel {
   std::vector<std::vector<std::string>> required_inputs(const std::string&) const override {
     return {{"x"}, {path_.port_a ? "qA" : "qB"}, {pressure_names().first}, {pressure_names().second}};
   }
-  void add_residuals(const Experiment& e, const std::string&, double w, const ScaledParameters& scaling,
+  void add_residuals(const Experiment& e, const SignalSpec& signal, const ScaledParameters& scaling,
                      const ResidualSink& sink) const override {
+    const double w = signal.residual_factor();
     const Inputs in = inputs(e);
     for (std::size_t k = 0; k < e.size(); ++k)
       sink.add(PathFlowResidual::Create(&path_, &breakpoints_, (*in.x)[k], in.dp[k], in.q[k], w, &scaling));
   }
-  SignalComparison compare(const Experiment& e, const std::string&, const std::vector<double>& theta) const override {
+  SignalComparison compare(const Experiment& e, const SignalSpec&, const std::vector<double>& theta) const override {
     const Inputs in = inputs(e);
     const ScaledParameters unit{std::vector<double>(theta.size(), 1.0)};
     SignalComparison c;

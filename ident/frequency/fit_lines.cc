@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "ident/fit/problem_setup.h"
+
 namespace hydroid::frequency::detail {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -57,15 +59,13 @@ std::vector<std::complex<double>> measured_of(const std::vector<Line>& lines) {
 
 
 ceres::Solver::Options solver_options(const FitOptions& o) {
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = o.max_iterations;
-  options.function_tolerance = 1e-14;
-  options.gradient_tolerance = 1e-14;
-  options.parameter_tolerance = 1e-12;
-  options.logging_type = ceres::SILENT;
-  options.minimizer_progress_to_stdout = false;
-  return options;
+  // Tighter than a time-domain fit's defaults: a few dozen lines, each cheap, and the stages chain.
+  fit::SolverSpec spec;
+  spec.max_iterations = o.max_iterations;
+  spec.function_tolerance = 1e-14;
+  spec.gradient_tolerance = 1e-14;
+  spec.parameter_tolerance = 1e-12;
+  return fit::solver_options(spec);
 }
 
 std::optional<Eigen::MatrixXd> covariance_matrix(ceres::Problem& problem, double* block, int size) {

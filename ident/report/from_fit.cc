@@ -23,7 +23,7 @@ ReportData fit_report(const fit::FitJob& job, const fit::FitResult& result, cons
   auto add = [&](const std::vector<Experiment>& list, ExperimentRole role) {
     for (const auto& e : list)
       for (const auto& s : job.signals) {
-        const fit::SignalComparison c = job.model->compare(e, s.name, result.estimate);
+        const fit::SignalComparison c = job.model->compare(e, s, result.estimate);
         if (c.measured.size() != e.time.size()) continue;
         TimeSeriesComparison t;
         t.experiment = e.path;

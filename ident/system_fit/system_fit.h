@@ -120,10 +120,6 @@ struct SystemFitOptions {
   /// Signals that get a free sensor offset parameter "offset.<signal>" (start 0, bounds +-offset_bound x sigma).
   std::vector<std::string> offsets;
   double offset_bound_sigmas = 1e3;  ///< offset bounds in units of the signal's sigma
-  /// Signal -> corner [Hz] of its sensor's anti-alias filter (the signals' "anti_alias_cutoff";
-  /// fit_system fills it from the setup's signals), so that every prediction of the model, also
-  /// through the fit engine's per-signal interface, passes through it.
-  std::map<std::string, double> anti_alias_cutoffs;
 
   Method method = Method::kAutomatic;
   double segment_duration = 0.0;        ///< [s] multiple shooting; 0 = automatic (see choose_method)

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "ident/core/nearest_name.h"
+#include "ident/fit/problem_setup.h"
 #include "ident/fit/uncertainty.h"
 #include "ident/quality/null_space.h"
 #include "ident/simulation/step_choice.h"
@@ -56,10 +57,12 @@ class SystemFitModel final : public SystemModel {
   const std::vector<fit::FitParameter>& parameters() const override { return table_; }
   std::vector<fit::ModelSignal> signals() const override;
   std::vector<std::vector<std::string>> required_inputs(const std::string& signal) const override;
-  void add_residuals(const Experiment& experiment, const std::string& signal, double weight_over_sigma,
+  void add_residuals(const Experiment& experiment, const fit::SignalSpec& signal,
                      const fit::ScaledParameters& scaling, const fit::ResidualSink& sink) const override;
-  fit::SignalComparison compare(const Experiment& experiment, const std::string& signal,
+  fit::SignalComparison compare(const Experiment& experiment, const fit::SignalSpec& signal,
                                 const std::vector<double>& theta) const override;
+  /// Predictions pass through each signal's anti-alias filter (SignalSpec::anti_alias_cutoff).
+  bool models_sensor_filters() const override { return true; }
   std::map<std::string, bool> effects() const override;
   std::map<std::string, std::string> structure() const override;
 
@@ -84,11 +87,6 @@ class SystemFitModel final : public SystemModel {
   std::map<std::string, int> offset_index() const;
 
  private:
-  /// [Hz] the sensor filter of `signal` (options' anti_alias_cutoffs), 0 = none.
-  double anti_alias_cutoff(const std::string& signal) const {
-    const auto it = options_.anti_alias_cutoffs.find(signal);
-    return it == options_.anti_alias_cutoffs.end() ? 0.0 : it->second;
-  }
   SystemFitOptions options_;
   ModeInfo default_mode_;
   std::vector<std::pair<std::string, S>> systems_;  ///< (mode name, instance), one per declared mode
@@ -231,12 +229,9 @@ std::map<std::string, bool> SystemFitModel<S>::effects() const {
 }
 
 template <typename S>
-void SystemFitModel<S>::add_residuals(const Experiment& experiment, const std::string& signal,
-                                      double weight_over_sigma, const fit::ScaledParameters& scaling,
-                                      const fit::ResidualSink& sink) const {
-  fit::SignalSpec spec = signal_spec(signal, 1.0 / weight_over_sigma);
-  spec.anti_alias_cutoff = anti_alias_cutoff(signal);
-  prepared_.push_back(std::make_unique<PreparedExperiment>(prepare(experiment, {spec})));
+void SystemFitModel<S>::add_residuals(const Experiment& experiment, const fit::SignalSpec& signal,
+                                      const fit::ScaledParameters& scaling, const fit::ResidualSink& sink) const {
+  prepared_.push_back(std::make_unique<PreparedExperiment>(prepare(experiment, {signal})));
   auto map = std::make_unique<BlockMap>();
   for (std::size_t i = 0; i < table_.size(); ++i) {
     map->parameter.push_back(i);
@@ -255,14 +250,12 @@ void SystemFitModel<S>::add_residuals(const Experiment& experiment, const std::s
 }
 
 template <typename S>
-fit::SignalComparison SystemFitModel<S>::compare(const Experiment& experiment, const std::string& signal,
+fit::SignalComparison SystemFitModel<S>::compare(const Experiment& experiment, const fit::SignalSpec& signal,
                                                  const std::vector<double>& theta) const {
   fit::SignalComparison c;
   const SystemDeclaration& d = S::declaration();
-  if (!d.find_output(signal) || experiment.find(signal) == nullptr) return c;
-  fit::SignalSpec spec = signal_spec(signal, 1.0);
-  spec.anti_alias_cutoff = anti_alias_cutoff(signal);
-  const PreparedExperiment data = prepare(experiment, {spec});
+  if (!d.find_output(signal.name) || experiment.find(signal.name) == nullptr) return c;
+  const PreparedExperiment data = prepare(experiment, {signal});
   Trajectory<double> out;
   simulate(data, theta, &out);
   const Channel& ch = data.channels.front();
@@ -356,8 +349,6 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   const auto wall_start = std::chrono::steady_clock::now();
   const SystemDeclaration& d = S::declaration();
   SystemFitOptions options = setup.options;
-  for (const auto& s : setup.signals)
-    if (s.anti_alias_cutoff > 0.0) options.anti_alias_cutoffs[s.name] = s.anti_alias_cutoff;
   if (const std::string bad = options.Validate(); !bad.empty()) throw detail::setup_error(setup, "/options", bad);
   if (setup.estimation.empty()) throw detail::setup_error(setup, "/experiments", "a system fit needs at least one estimation experiment");
 
@@ -616,14 +607,6 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
   ceres::Problem::Options problem_options;
   ceres::Problem problem(problem_options);
   ceres::LossFunction* loss = nullptr;
-  auto make_loss = [&]() -> ceres::LossFunction* {
-    switch (setup.loss.kind) {
-      case fit::LossKind::kHuber: return new ceres::HuberLoss(setup.loss.scale);
-      case fit::LossKind::kCauchy: return new ceres::CauchyLoss(setup.loss.scale);
-      case fit::LossKind::kSquared: break;
-    }
-    return nullptr;
-  };
   // Every parameter block (theta, then the segment states s_j in record and segment order) in one
   // buffer, so that their addresses ascend in that order: ceres::Covariance orders the Jacobian's
   // columns by block address (covariance_impl.cc sorts the blocks by pointer), and blocks from the
@@ -688,7 +671,7 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
         std::vector<double*> blocks{theta_block};
         if (has_start) blocks.push_back(starts[j]);
         if (has_next) blocks.push_back(starts[j + 1]);
-        loss = make_loss();
+        loss = fit::make_loss(setup.loss);
         problem.AddResidualBlock(cost, loss, blocks);
         costs.push_back(cost);
         segment_blocks.push_back({has_start ? starts[j] : nullptr, has_next ? starts[j + 1] : nullptr});
@@ -699,39 +682,24 @@ SystemFitOutcome fit_system(const SystemFitSetup& setup) {
     for (const auto& e : estimation) {
       auto* cost = new ShootingCost<S>(model->system(e), e, 0, e.time.size() - 1, false, false, base, map, settings,
                                        &counters);
-      problem.AddResidualBlock(cost, make_loss(), theta_block);
+      problem.AddResidualBlock(cost, fit::make_loss(setup.loss), theta_block);
       costs.push_back(cost);
       segment_blocks.push_back({});
     }
   }
-  for (std::size_t b = 0; b < free.size(); ++b) {
-    const fit::ParameterState& p = job.parameters[free[b]];
-    problem.SetParameterLowerBound(theta_block, static_cast<int>(b), p.lower / p.scale);
-    problem.SetParameterUpperBound(theta_block, static_cast<int>(b), p.upper / p.scale);
-  }
+  for (std::size_t b = 0; b < free.size(); ++b)
+    fit::set_scaled_bounds(&problem, theta_block, static_cast<int>(b), job.parameters[free[b]]);
 
-  ceres::Solver::Options so;
+  // Multiple shooting: segment-state blocks couple only neighbours, a sparse problem.
   const bool sparse = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
                       ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE);
-  if (multiple) {
-    if (sparse) {
-      so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-      so.sparse_linear_algebra_library_type = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)
-                                                  ? ceres::SUITE_SPARSE
-                                                  : ceres::EIGEN_SPARSE;
-    } else {
-      so.linear_solver_type = ceres::DENSE_SCHUR;
-    }
-  } else {
-    so.linear_solver_type = ceres::DENSE_QR;
-  }
+  ceres::Solver::Options so = fit::solver_options(
+      setup.solver, !multiple ? ceres::DENSE_QR : sparse ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_SCHUR);
+  if (multiple && sparse)
+    so.sparse_linear_algebra_library_type = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)
+                                                ? ceres::SUITE_SPARSE
+                                                : ceres::EIGEN_SPARSE;
   report.linear_solver = ceres::LinearSolverTypeToString(so.linear_solver_type);
-  so.max_num_iterations = setup.solver.max_iterations;
-  so.function_tolerance = setup.solver.function_tolerance;
-  so.gradient_tolerance = setup.solver.gradient_tolerance;
-  so.parameter_tolerance = setup.solver.parameter_tolerance;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
 
   // Cost of the plain least-squares problem (no robust loss) at the current blocks.
   auto plain_cost = [&]() {

@@ -111,7 +111,9 @@ TEST(OpeningInterpolationFit, ChoiceReachesTheParameterFileAndSimulate) {
   const SimulationResult simulated =
       simulate_experiment(*system, flat_parameters(system->declaration(), set, false), input, options);
   ASSERT_TRUE(simulated.report.status.ok) << simulated.report.status.message;
-  const fit::SignalComparison fitted = out.job.model->compare(out.job.estimation.front(), "pA", out.result.estimate);
+  fit::SignalSpec pA_spec;
+  pA_spec.name = "pA";
+  const fit::SignalComparison fitted = out.job.model->compare(out.job.estimation.front(), pA_spec, out.result.estimate);
   const Signal* pA = simulated.experiment.find("pA");
   ASSERT_NE(pA, nullptr);
   double largest = 0.0;
