@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -137,9 +138,13 @@ void check_declared_size(const std::string& path, const std::string& mat_path, c
   double bytes = static_cast<double>(Mat_SizeOfClass(var->class_type)) * (var->isComplex ? 2.0 : 1.0);
   for (int i = 0; i < var->rank; ++i) bytes *= static_cast<double>(var->dims[i]);  // double: no overflow
   if (bytes > kMaxDeflateExpansion * static_cast<double>(file_size)) {
-    const double most = static_cast<double>(std::numeric_limits<std::uintmax_t>::max());
+    // In GiB from the double: a claim of 2^64 bytes or more has no integer (converting it was
+    // undefined behaviour, and printed "0 bytes" for two 2^32 - 1 dimensions).
+    constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+    char size[48];
+    std::snprintf(size, sizeof size, "%.3g GiB", bytes / kGiB);
     throw InputError({path, 0, 0}, mat_path + ": declares a " + shape_of(var) + " array (" +
-                                       format_file_size(static_cast<std::uintmax_t>(std::min(bytes, most))) +
+                                       (bytes < kGiB ? format_file_size(static_cast<std::uintmax_t>(bytes)) : size) +
                                        "), more than a file of " + format_file_size(file_size) +
                                        " can hold: the file is corrupt");
   }

@@ -122,7 +122,9 @@ class ClaimCheck {
     for (std::uint64_t at = dims->data_at; at + 4 <= dims->data_at + dims->bytes; at += 4) {
       const auto dim = reader.word(at);
       if (!dim) return;
-      element_count *= static_cast<double>(*dim);
+      // A zero dimension empties the array whatever the others claim (an infinite product times 0
+      // would be NaN: dozens of 2^32 dimensions overflow the double).
+      element_count = *dim == 0 || element_count == 0.0 ? 0.0 : element_count * static_cast<double>(*dim);
     }
     const auto array_name = inside(dims->next, "name element");
     if (!array_name) return;
@@ -153,8 +155,8 @@ class ClaimCheck {
                " bytes (" + std::to_string(field_count) + " fields), more than the " +
                std::to_string(end - name_length_tag->next) + " bytes left in its variable: the file is corrupt");
       }
-      const double stored = element_count * static_cast<double>(field_count);
-      if (stored * kTagBytes > static_cast<double>(end - names->next)) {
+      const double stored = field_count == 0 ? 0.0 : element_count * static_cast<double>(field_count);
+      if (!(stored * kTagBytes <= static_cast<double>(end - names->next))) {
         refuse("struct '" + label + "' declares " + std::to_string(field_count) + " fields in " +
                describe_count(element_count) + " elements, more than the " + std::to_string(end - names->next) +
                " bytes left in its variable can hold (each field takes at least 8): the file is corrupt");
@@ -173,7 +175,7 @@ class ClaimCheck {
         return label + "." + field_names[i % field_names.size()];
       });
     } else if (array_class == kCellClass) {
-      if (element_count * kTagBytes > static_cast<double>(end - at)) {
+      if (!(element_count * kTagBytes <= static_cast<double>(end - at))) {
         refuse("cell array '" + label + "' declares " + describe_count(element_count) + " elements, more than the " +
                std::to_string(end - at) + " bytes left in its variable can hold: the file is corrupt");
       }

@@ -314,6 +314,14 @@ TEST(MatLoader, AVectorDeclaringMoreDataThanTheFileCanHoldIsRefusedBeforeItIsRea
   EXPECT_THAT(message_of(path), HasSubstr("dims_claim.mat: time: declares a 1000000x1 array (7.63 MiB), more than "
                                           "a file of " + std::to_string(bytes.size()) +
                                           " bytes can hold: the file is corrupt"));
+  // Found by fuzz/mat_reader_fuzz.cc (UndefinedBehaviorSanitizer): 4294967295 x 4294967295 doubles
+  // are 2^67 bytes, beyond any integer size; the message converted the claim to one (undefined
+  // behaviour) and said "0 bytes". It is given in GiB from the double now.
+  bytes.replace(at + 8, 8, std::string("\xff\xff\xff\xff\xff\xff\xff\xff", 8));
+  rewrite(path, bytes);
+  EXPECT_THAT(message_of(path), HasSubstr("dims_claim.mat: time: declares a 4294967295x4294967295 array (1.37e+11 "
+                                          "GiB), more than a file of " + std::to_string(bytes.size()) +
+                                          " bytes can hold: the file is corrupt"));
 }
 
 TEST(MatLoader, AStructWithoutDimensionsIsRefusedNotIndexed) {
@@ -339,6 +347,18 @@ TEST(MatLoader, AFieldNameBlockInASmallElementIsRefusedNotReadPastTheFile) {
   EXPECT_THAT(message_of(path), HasSubstr("field_names_small_element.mat: struct 'data1': its field-name block is a "
                                           "small data element declaring 256 bytes, more than the 4 it can hold: "
                                           "the file is corrupt"));
+}
+
+TEST(MatLoader, AStructWhoseDimensionsOverflowADoubleIsCheckedWithoutUndefinedBehaviour) {
+  // Found by fuzz/mat_reader_fuzz.cc (UndefinedBehaviorSanitizer; 1018 bytes, kept as found): a
+  // struct whose dimensions multiply past the largest double and that declares no fields. The claim
+  // check's element count became inf x 0 = NaN and was converted to an integer (undefined
+  // behaviour, seen only under the sanitizers: scripts/sanitize runs this test). Counted without
+  // NaN now, the file goes on to libmatio, which reads no variable from it.
+  const std::string path =
+      std::string(HYDROID_SOURCE_DIR) + "/tests/data/mat_fuzz_cases/struct_dimensions_overflow.mat";
+  EXPECT_THAT(message_of(path), HasSubstr("struct_dimensions_overflow.mat: empty .mat file: expected a struct of "
+                                          "equal-length vectors or vector variables"));
 }
 
 TEST(MatLoader, Version4VectorsLoadAndHeadersClaimingMoreThanTheFileAreRefusedBeforeLibmatioReadsThem) {
