@@ -113,6 +113,14 @@ class ClaimCheck {
     };
     const auto flags = inside(begin, "array-flags element");
     if (!flags) return;  // the data ends here: libmatio meets the same end
+    // libmatio reads the flags as two words and the dimensions' tag right after them, whatever the
+    // flags' tag declares; a walk that followed the declared size would check other dimensions
+    // than libmatio allocates for (a 24-byte flags element hid a 1 x 536870913 struct, for which
+    // libmatio callocs 16 GiB of field pointers).
+    if (flags->small || flags->bytes != 8) {
+      refuse(label + ": its array-flags element declares " + std::to_string(flags->bytes) +
+             " bytes, not the 8 of the format: the file is corrupt");
+    }
     const auto flag_word = reader.word(flags->data_at);
     if (!flag_word) return;
     const std::uint32_t array_class = *flag_word & 0xFF;

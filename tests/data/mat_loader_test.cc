@@ -361,6 +361,18 @@ TEST(MatLoader, AStructWhoseDimensionsOverflowADoubleIsCheckedWithoutUndefinedBe
                                           "equal-length vectors or vector variables"));
 }
 
+TEST(MatLoader, AnArrayFlagsElementOfAnotherSizeThanEightBytesIsRefused) {
+  // Found by fuzz/mat_reader_fuzz.cc (out of memory; 521 bytes, kept as found): the struct's
+  // array-flags element declares 24 bytes. libmatio reads two words of flags and the dimensions'
+  // tag right after them (dimensions 1 x 536870913 here, and callocs 16 GiB of field pointers);
+  // the claim check followed the declared size and checked other dimensions.
+  const std::string path =
+      std::string(HYDROID_SOURCE_DIR) + "/tests/data/mat_fuzz_cases/array_flags_declaring_24_bytes.mat";
+  EXPECT_THAT(message_of(path), HasSubstr("array_flags_declaring_24_bytes.mat: the variable at byte 128: its "
+                                          "array-flags element declares 24 bytes, not the 8 of the format: the "
+                                          "file is corrupt"));
+}
+
 TEST(MatLoader, Version4VectorsLoadAndHeadersClaimingMoreThanTheFileAreRefusedBeforeLibmatioReadsThem) {
   // v4 (no level-5 header; libmatio reads a variable header of five int32 and allocates the name it
   // declares): files libmatio writes, little- and big-endian, still load.
