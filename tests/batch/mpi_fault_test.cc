@@ -5,7 +5,7 @@
 //    --rank-timeout 2 s of silence, retries its item on rank 2, says so in the progress, on stdout and
 //    in the summary's note; every item file is the single-process one (but the run's timings) and
 //    summary.csv is the single-process one but that note;
-//  - mpirun itself terminated mid-batch, then the same command again: the items finished before the
+//  - the job terminated mid-batch (mpirun and its ranks), then the same command again: the items finished before the
 //    interruption are skipped, the rest run, and summary.csv is the single-process one with those
 //    items "skipped" instead of "done".
 // Skipped in a build without MPI.
@@ -206,8 +206,12 @@ TEST_F(MpiFault, InterruptedJobResumesWithTheSameSummary) {
   const std::string m = manifest("resumed");
   const Background job = start(mpirun("-n 3") + m, dir_ / "interrupted.log");
   ASSERT_GT(job.pid, 0);
-  // mpirun ends its ranks about a second after SIGTERM: one or two more items finish meanwhile.
+  // SIGTERM to mpirun and to every rank at once, as a scheduler cancelling the job does: mpirun
+  // alone passes it on about a second later, and items of 0.3-0.4 s on two workers had then all
+  // finished on an idle machine (the test found nothing to resume). At most the two items running
+  // finish now.
   wait_for_results(dir_ / "resumed", 1);
+  for (const pid_t rank : ranks_of(m, -1)) ::kill(rank, SIGTERM);
   ::kill(job.pid, SIGTERM);
   finish(job);
   while (!ranks_of(m, -1).empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
