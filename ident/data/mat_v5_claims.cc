@@ -20,6 +20,8 @@ namespace {
 
 // Data types and array classes of the format that the walk needs.
 constexpr std::uint32_t kMiInt8 = 1;
+constexpr std::uint32_t kMiInt32 = 5;
+constexpr std::uint32_t kMiUint32 = 6;
 constexpr std::uint32_t kMiMatrix = 14;
 constexpr std::uint32_t kMiCompressed = 15;
 constexpr std::uint32_t kCellClass = 1;
@@ -121,11 +123,21 @@ class ClaimCheck {
       refuse(label + ": its array-flags element declares " + std::to_string(flags->bytes) +
              " bytes, not the 8 of the format: the file is corrupt");
     }
+    if (flags->type != kMiUint32) {
+      refuse(label + ": its array-flags element has data type " + std::to_string(flags->type) +
+             ", not miUINT32 (6): the file is corrupt");
+    }
     const auto flag_word = reader.word(flags->data_at);
     if (!flag_word) return;
     const std::uint32_t array_class = *flag_word & 0xFF;
     const auto dims = inside(flags->next, "dimensions element");
     if (!dims) return;
+    // Of another type, libmatio reads the dimensions its own way (a 251-byte file's type-1280
+    // dimensions made it allocate and fill 4 GB).
+    if (dims->type != kMiInt32) {
+      refuse(label + ": its dimensions element has data type " + std::to_string(dims->type) +
+             ", not miINT32 (5): the file is corrupt");
+    }
     double element_count = dims->bytes < 4 ? 0.0 : 1.0;  // double: a product of 32-bit claims must not wrap
     for (std::uint64_t at = dims->data_at; at + 4 <= dims->data_at + dims->bytes; at += 4) {
       const auto dim = reader.word(at);

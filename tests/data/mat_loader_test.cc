@@ -353,12 +353,12 @@ TEST(MatLoader, AStructWhoseDimensionsOverflowADoubleIsCheckedWithoutUndefinedBe
   // Found by fuzz/mat_reader_fuzz.cc (UndefinedBehaviorSanitizer; 1018 bytes, kept as found): a
   // struct whose dimensions multiply past the largest double and that declares no fields. The claim
   // check's element count became inf x 0 = NaN and was converted to an integer (undefined
-  // behaviour, seen only under the sanitizers: scripts/sanitize runs this test). Counted without
-  // NaN now, the file goes on to libmatio, which reads no variable from it.
+  // behaviour, seen only under the sanitizers). The count is NaN-free now; the file itself is
+  // refused before it since its dimensions element is not miINT32 (the next finding's check).
   const std::string path =
       std::string(HYDROID_SOURCE_DIR) + "/tests/data/mat_fuzz_cases/struct_dimensions_overflow.mat";
-  EXPECT_THAT(message_of(path), HasSubstr("struct_dimensions_overflow.mat: empty .mat file: expected a struct of "
-                                          "equal-length vectors or vector variables"));
+  EXPECT_THAT(message_of(path), HasSubstr("struct_dimensions_overflow.mat: the variable at byte 128: its dimensions "
+                                          "element has data type 4096, not miINT32 (5): the file is corrupt"));
 }
 
 TEST(MatLoader, AnArrayFlagsElementOfAnotherSizeThanEightBytesIsRefused) {
@@ -371,6 +371,15 @@ TEST(MatLoader, AnArrayFlagsElementOfAnotherSizeThanEightBytesIsRefused) {
   EXPECT_THAT(message_of(path), HasSubstr("array_flags_declaring_24_bytes.mat: the variable at byte 128: its "
                                           "array-flags element declares 24 bytes, not the 8 of the format: the "
                                           "file is corrupt"));
+}
+
+TEST(MatLoader, DimensionsOfAnotherTypeThanInt32AreRefused) {
+  // Found by fuzz/mat_reader_fuzz.cc (out of memory; 251 bytes, kept as found): a struct whose
+  // dimensions element has data type 1280 instead of miINT32. libmatio read its dimensions its own
+  // way and allocated and filled 4 GB (3.7 s and 4.2 GB resident for `hydroid inspect`, Release).
+  const std::string path = std::string(HYDROID_SOURCE_DIR) + "/tests/data/mat_fuzz_cases/dimensions_of_type_1280.mat";
+  EXPECT_THAT(message_of(path), HasSubstr("dimensions_of_type_1280.mat: the variable at byte 128: its dimensions "
+                                          "element has data type 1280, not miINT32 (5): the file is corrupt"));
 }
 
 TEST(MatLoader, Version4VectorsLoadAndHeadersClaimingMoreThanTheFileAreRefusedBeforeLibmatioReadsThem) {
