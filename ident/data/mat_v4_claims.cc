@@ -11,6 +11,7 @@
 #include <string>
 
 #include "ident/core/input_error.h"
+#include "ident/data/mat_v5_claims.h"
 
 namespace hydroid::data_detail {
 namespace {
@@ -43,20 +44,11 @@ std::optional<Type> type_of(const std::string& contents, std::size_t at) {
   return type;
 }
 
-bool has_level5_header(const std::string& contents) {
-  if (contents.size() < 128) return false;
-  const auto* b = reinterpret_cast<const unsigned char*>(contents.data());
-  const bool as_written = b[126] == 'I' && b[127] == 'M';
-  const bool swapped = b[126] == 'M' && b[127] == 'I';
-  if (!as_written && !swapped) return false;
-  const unsigned version = as_written ? (b[124] | b[125] << 8) : (b[125] | b[124] << 8);
-  return version == 0x0100 || version == 0x0200;
-}
-
 }  // namespace
 
 void check_mat_v4_claims(const std::string& path, const std::string& contents) {
-  if (has_level5_header(contents)) return;
+  const std::optional<MatHeader> header = mat_header(contents);
+  if (header && (header->version == kMatLevel5 || header->version == kMatV73)) return;
   const auto refuse = [&](std::size_t at, const std::string& what) {
     throw InputError({path, 0, 0}, "the v4 variable at byte " + std::to_string(at) + " " + what +
                                        ": the file is corrupt");

@@ -266,16 +266,24 @@ std::vector<unsigned char> inflate_prefix(const unsigned char* data, std::size_t
 
 }  // namespace
 
-void check_mat_v5_claims(const std::string& path, const std::string& contents) {
-  if (contents.size() < kHeaderBytes) return;
+std::optional<MatHeader> mat_header(const std::string& contents) {
+  if (contents.size() < kHeaderBytes) return std::nullopt;
   const auto* bytes = reinterpret_cast<const unsigned char*>(contents.data());
   const bool as_written = bytes[126] == 'I' && bytes[127] == 'M';
   const bool swapped = bytes[126] == 'M' && bytes[127] == 'I';
-  if (!as_written && !swapped) return;  // v4: no header, no structs
-  const std::uint16_t version = as_written ? static_cast<std::uint16_t>(bytes[124] | bytes[125] << 8)
-                                           : static_cast<std::uint16_t>(bytes[125] | bytes[124] << 8);
-  if (version != 0x0100) return;  // 0x0200 is v7.3 (HDF5), read by libmatio through HDF5
-  const bool swap = swapped;  // this check runs on little-endian x86-64: "IM" needs no swap
+  if (!as_written && !swapped) return std::nullopt;
+  MatHeader header;
+  header.swapped = swapped;
+  header.version = as_written ? static_cast<std::uint16_t>(bytes[124] | bytes[125] << 8)
+                              : static_cast<std::uint16_t>(bytes[125] | bytes[124] << 8);
+  return header;
+}
+
+void check_mat_v5_claims(const std::string& path, const std::string& contents) {
+  const std::optional<MatHeader> header = mat_header(contents);
+  if (!header || header->version != kMatLevel5) return;  // v4 (no header, no structs), or v7.3
+  const auto* bytes = reinterpret_cast<const unsigned char*>(contents.data());
+  const bool swap = header->swapped;  // this check runs on little-endian x86-64: "IM" needs no swap
   const ClaimCheck check(path);
   const ElementReader file(bytes, contents.size(), swap);
 
