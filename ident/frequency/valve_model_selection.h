@@ -59,7 +59,7 @@ struct ValveModelFit {
   std::string reason;
   bool free_gain = false;
   /// Parameter names (models/linear tables: valve.natural_frequency, valve.pole_1, valve.delay,
-  /// valve_dc_gain, ...), the gain last when free.
+  /// valve.dc_gain, ...), the gain last when free.
   std::vector<std::string> names;
   std::vector<double> start;  ///< delay scan + linear LS answer
   std::vector<double> value;  ///< Ceres refinement

@@ -14,7 +14,7 @@ namespace hydroid::quality {
 
 struct UnidentifiableDirection {
   double singular_value_ratio = 0.0;  ///< sigma_k / sigma_max of the column-normalised Jacobian
-  std::string direction;              ///< " +0.71*valve_pole_1 -0.71*valve_pole_2"
+  std::string direction;              ///< " +0.71*valve.pole_1 -0.71*valve.pole_2"
 };
 
 /// `jacobian` (residuals x parameters), `names` one per column.

@@ -21,16 +21,16 @@
 
 namespace hydroid::linear {
 
-/// Name, unit, domain of the reduced models' parameters (the delay is valve_delay of
+/// Name, unit, domain of the reduced models' parameters (the delay is valve.delay of
 /// kValveDynamicsTable).
 inline constexpr ParameterInfo kValveLagTable[] = {
-    {"valve_dc_gain", "K", "-", 1.0, 1e-3, 1e3, 1.0, "eq. (17) has K = 1; free with \"dc_gain\": \"free\"",
+    {"valve.dc_gain", "K", "-", 1.0, 1e-3, 1e3, 1.0, "eq. (17) has K = 1; free with \"dc_gain\": \"free\"",
      "static gain x/u of the valve stage"},
-    {"valve_pole", "p", "rad/s", 2.0 * 3.141592653589793 * 50.0, 1e-2, 1e7, 500.0, "first-order lag, assumed",
+    {"valve.pole", "p", "rad/s", 2.0 * 3.141592653589793 * 50.0, 1e-2, 1e7, 500.0, "first-order lag, assumed",
      "pole (corner frequency) of the first-order valve lag"},
-    {"valve_pole_1", "p1", "rad/s", 2.0 * 3.141592653589793 * 10.0, 1e-2, 1e7, 500.0, "real-pole pair, assumed",
+    {"valve.pole_1", "p1", "rad/s", 2.0 * 3.141592653589793 * 10.0, 1e-2, 1e7, 500.0, "real-pole pair, assumed",
      "lower pole of the real-pole-pair valve lag"},
-    {"valve_pole_2", "p2", "rad/s", 2.0 * 3.141592653589793 * 50.0, 1e-2, 1e7, 500.0, "real-pole pair, assumed",
+    {"valve.pole_2", "p2", "rad/s", 2.0 * 3.141592653589793 * 50.0, 1e-2, 1e7, 500.0, "real-pole pair, assumed",
      "upper pole of the real-pole-pair valve lag"},
 };
 

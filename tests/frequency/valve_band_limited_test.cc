@@ -236,6 +236,10 @@ TEST_F(ValveBandLimitedCommand, FitCommandReportsTheCandidatesTheWarningAndRecor
   EXPECT_NEAR(set.value("valve.pole_1"), kPole1, 4.0 * *set.find("valve.pole_1")->standard_error);
   EXPECT_NEAR(set.value("valve.pole_2"), kPole2, 4.0 * *set.find("valve.pole_2")->standard_error);
   EXPECT_NEAR(set.value("valve.dc_gain"), kDcGain, 4.0 * *set.find("valve.dc_gain")->standard_error);
+  // The reduced lag's rows carry their table's unit (models/linear/valve_lag.h), as every other row.
+  EXPECT_EQ(set.find("valve.pole_1")->unit, "rad/s");
+  EXPECT_EQ(set.find("valve.pole_2")->unit, "rad/s");
+  EXPECT_EQ(set.find("valve.dc_gain")->unit, "-");
   // The eq. (17) form for the hydraulic stage: wnv = sqrt(p1 p2), zeta_v = (p1 + p2)/(2 wnv), D = 0.
   EXPECT_FALSE(set.find("valve.natural_frequency")->free);
   EXPECT_NEAR(set.value("valve.natural_frequency"), std::sqrt(set.value("valve.pole_1") * set.value("valve.pole_2")),
