@@ -15,9 +15,9 @@ namespace {
 enum class Cylinder { kSymmetric, kDifferential };
 enum class Flows { kClosed, kMeasured, kValve };
 
-constexpr int kSymmetricRows = 7;
-constexpr int kDifferentialRows = 9;  // the T fields; end_stop_width is a fixed double constant
-constexpr int kValveRows = 8;
+constexpr int kSymmetricRows = static_cast<int>(kSymmetricCylinderFields<double>.size());
+constexpr int kDifferentialRows = static_cast<int>(kDifferentialCylinderFields<double>.size());
+constexpr int kValveRows = static_cast<int>(kDirectionalValveFields<double>.size());
 
 // Input columns of the simulation.
 enum Input : std::size_t { kY, kV, kQA, kQB, kX, kPS, kPT, kInputs };
@@ -57,38 +57,19 @@ class ChamberSystem {
       q_a = in(kQA, t);
       q_b = in(kQB, t);
     } else if (layout_.flows == Flows::kValve) {
-      DirectionalValveParams<T> valve = default_directional_valve_params<T>();
-      const T* vp = p + layout_.valve_offset();
-      valve.nominal_flow_PA = vp[0];
-      valve.nominal_flow_PB = vp[1];
-      valve.nominal_flow_AT = vp[2];
-      valve.nominal_flow_BT = vp[3];
-      valve.null_leakage_PA = vp[4];
-      valve.null_leakage_PB = vp[5];
-      valve.null_leakage_AT = vp[6];
-      valve.null_leakage_BT = vp[7];
+      const DirectionalValveParams<T> valve = params_from_block(kDirectionalValveFields<T>, p + layout_.valve_offset());
       const DirectionalValveFlows<T> f = directional_valve_flows(in(kX, t), in(kPS, t), in(kPT, t), s[0], s[1], valve);
       q_a = f.q_A;
       q_b = f.q_B;
     }
     if (layout_.cylinder == Cylinder::kSymmetric) {
-      SymmetricCylinderParams<T> c{};
-      for (std::size_t i = 0; i < kSymmetricCylinderFields<T>.size(); ++i) c.*kSymmetricCylinderFields<T>[i] = p[i];
+      const SymmetricCylinderParams<T> c = params_from_block(kSymmetricCylinderFields<T>, p);
       // Paper notation: q1 flows INTO side 1, q2 flows OUT of side 2 (q2 = -qB).
       const std::array<T, 2> d = cylinder_pressure_derivatives(q_a, T(-q_b), y, v, s[0], s[1], c);
       sdot[0] = d[0];
       sdot[1] = d[1];
     } else {
-      DifferentialCylinderParams<T> c{};
-      c.area_A = p[0];
-      c.area_B = p[1];
-      c.stroke = p[2];
-      c.dead_volume_A = p[3];
-      c.dead_volume_B = p[4];
-      c.bulk_modulus = p[5];
-      c.internal_leakage = p[6];
-      c.end_stop_stiffness = p[7];
-      c.end_stop_damping = p[8];
+      const DifferentialCylinderParams<T> c = params_from_block(kDifferentialCylinderFields<T>, p);
       const ChamberPressureRates<T> d = chamber_pressure_rates(y, v, s[0], s[1], q_a, q_b, c);
       sdot[0] = d.dp_A;
       sdot[1] = d.dp_B;
@@ -193,15 +174,14 @@ class ChamberPressureModel final : public FitModel {
         table_.push_back(component_parameter("cylinder", row, n == "bulk_modulus" || n == "leakage_coefficient" || n == "bleed_coefficient"));
       }
     } else {
-      for (int i = 0; i < kDifferentialRows; ++i) {
-        const auto& row = kDifferentialCylinderParameterTable[static_cast<std::size_t>(i)];
+      for (const auto& row : kDifferentialCylinderParameters) {
         const std::string n = row.name;
         table_.push_back(component_parameter("cylinder", row, n == "bulk_modulus" || n == "internal_leakage"));
       }
     }
     if (settings.layout.flows == Flows::kValve)
-      for (int i = 0; i < kValveRows; ++i)
-        table_.push_back(component_parameter("valve", kDirectionalValveParameterTable[static_cast<std::size_t>(i)], i >= 4));
+      for (int i = 0; i < kValveRows; ++i)  // the nominal flows fixed, the null leakages free
+        table_.push_back(component_parameter("valve", kDirectionalValveParameters[i], i >= 4));
     table_.push_back({"cylinder.initial_pA", "p_A0", "Pa", 1e7, -1e6, 5e7, 1e6, "pressure in chamber A at the first sample", true});
     table_.push_back({"cylinder.initial_pB", "p_B0", "Pa", 1e7, -1e6, 5e7, 1e6, "pressure in chamber B at the first sample", true});
   }

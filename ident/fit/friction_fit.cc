@@ -27,7 +27,7 @@ struct FrictionLayout {
   static constexpr int kSize = kMass + 4;
 };
 
-/// Rows of kFrictionParameterTable in a branch: all four, or coulomb_force and viscous_coefficient.
+/// Rows of kFrictionParameters in a branch: all four, or coulomb_force and viscous_coefficient.
 template <bool kStribeck>
 constexpr std::array<int, kStribeck ? 4 : 2> kBranchRows() {
   if constexpr (kStribeck)
@@ -39,13 +39,13 @@ constexpr std::array<int, kStribeck ? 4 : 2> kBranchRows() {
 /// Friction coefficients of one branch from the block (offset `first`). Without the Stribeck term
 /// F_s = F_c, so g(v) = F_c for any v_s (kept at 1 m/s, unused): F_f = F_c s(v) + b v.
 template <bool kStribeck, typename T>
-FrictionParams<T> branch_params(const T* z, const ScaledParameters& s, int first, double eps) {
+FrictionParams<T> branch_params(const T* z, const ScaledParameters& s, int first) {
   if constexpr (kStribeck) {
     const T c[4] = {s(z, first), s(z, first + 1), s(z, first + 2), s(z, first + 3)};
-    return friction_params_from_array(c, eps);
+    return params_from_block(kFrictionFields<T>, c);
   } else {
     const T c[4] = {s(z, first), s(z, first), T(1.0), s(z, first + 1)};
-    return friction_params_from_array(c, eps);
+    return params_from_block(kFrictionFields<T>, c);
   }
 }
 
@@ -94,13 +94,13 @@ class FrictionForceBalanceResidual {
   T predicted_friction(const T* z) const {
     const ScaledParameters& s = *x_.scaling;
     const T v(x_.v);
-    const double eps = x_.regularisation_velocity;
-    const FrictionParams<T> positive = branch_params<kStribeck>(z, s, 0, eps);
+    const FrictionSmoothing smoothing{x_.regularisation_velocity};
+    const FrictionParams<T> positive = branch_params<kStribeck>(z, s, 0);
     if constexpr (kAsymmetric) {
-      const AsymmetricFrictionParams<T> p{positive, branch_params<kStribeck>(z, s, Layout::kCoefficients, eps)};
-      return friction_force(v, p);
+      const AsymmetricFrictionParams<T> p{positive, branch_params<kStribeck>(z, s, Layout::kCoefficients)};
+      return friction_force(v, p, smoothing);
     } else {
-      return friction_force(v, positive);
+      return friction_force(v, positive, smoothing);
     }
   }
 
@@ -125,7 +125,7 @@ class FrictionForceBalanceModel final : public FitModel {
     const char* suffix[2] = {"_positive", "_negative"};
     for (int b = 0; b < Layout::kBranches; ++b)
       for (const int i : kBranchRows<kStribeck>()) {
-        const ParameterInfo& info = kFrictionParameterTable[static_cast<std::size_t>(i)];
+        const ParameterInfo& info = kFrictionParameters[static_cast<std::size_t>(i)];
         table_.push_back(component_parameter("friction", info, true, kAsymmetric ? std::string(info.name) + suffix[b] : ""));
       }
     // Force-balance terms (not friction physics): these rows belong to this fit.
@@ -134,8 +134,8 @@ class FrictionForceBalanceModel final : public FitModel {
     table_.push_back({"load.force_offset", "F_0", "N", 0.0, -1.0e5, 1.0e5, 1.0e3,
                       "constant force: sensor offset or constant load", false});
     // Piston areas from the cylinder's table (used only when F is computed from pA, pB).
-    table_.push_back(component_parameter("cylinder", kDifferentialCylinderParameterTable[0], false));
-    table_.push_back(component_parameter("cylinder", kDifferentialCylinderParameterTable[1], false));
+    table_.push_back(component_parameter("cylinder", kDifferentialCylinderParameters[0], false));
+    table_.push_back(component_parameter("cylinder", kDifferentialCylinderParameters[1], false));
   }
 
   std::string name() const override { return "friction_force_balance"; }
@@ -154,7 +154,7 @@ class FrictionForceBalanceModel final : public FitModel {
   std::string unknown_parameter_hint(const std::string& name) const override {
     if (kStribeck) return "";
     for (const int i : {0, 2}) {
-      const std::string row = std::string("friction.") + kFrictionParameterTable[static_cast<std::size_t>(i)].name;
+      const std::string row = std::string("friction.") + kFrictionParameters[static_cast<std::size_t>(i)].name;
       if (name.rfind(row, 0) == 0)
         return "; \"" + name + "\" belongs to the Stribeck term, which \"stribeck\": false (/options/stribeck) removes";
     }

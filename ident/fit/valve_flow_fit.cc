@@ -12,16 +12,9 @@ constexpr int kValveFlowParameters = 8;  // Qn_PA Qn_PB Qn_AT Qn_BT L_PA L_PB L_
 
 template <typename T>
 DirectionalValveParams<T> valve_params_from(const T* z, const ScaledParameters& s) {
-  DirectionalValveParams<T> p = default_directional_valve_params<T>();
-  p.nominal_flow_PA = s(z, 0);
-  p.nominal_flow_PB = s(z, 1);
-  p.nominal_flow_AT = s(z, 2);
-  p.nominal_flow_BT = s(z, 3);
-  p.null_leakage_PA = s(z, 4);
-  p.null_leakage_PB = s(z, 5);
-  p.null_leakage_AT = s(z, 6);
-  p.null_leakage_BT = s(z, 7);
-  return p;
+  T values[kValveFlowParameters];
+  for (int i = 0; i < kValveFlowParameters; ++i) values[i] = s(z, i);
+  return params_from_block(kDirectionalValveFields<T>, values);
 }
 
 /// One sample: measured port flow against directional_valve_flows.
@@ -92,7 +85,7 @@ class NominalFlowModel final : public FitModel {
  public:
   explicit NominalFlowModel(Constants c) : c_(c) {
     for (int i = 0; i < kValveFlowParameters; ++i)
-      table_.push_back(component_parameter("valve", kDirectionalValveParameterTable[static_cast<std::size_t>(i)], i < 4));
+      table_.push_back(component_parameter("valve", kDirectionalValveParameters[static_cast<std::size_t>(i)], i < 4));
   }
   std::string name() const override { return "nominal_flow"; }
   std::string parameter_set_model() const override { return "directional_valve"; }
@@ -156,7 +149,7 @@ struct PathInfo {
   bool rising;        ///< opens for x > 0
   bool port_a;        ///< measured at port A (else B)
   double sign;        ///< path flow = sign · port flow
-  int nominal_index;  ///< row of kDirectionalValveParameterTable
+  int nominal_index;  ///< row of kDirectionalValveParameters
   const OpeningTable* report_table;
 };
 
@@ -198,9 +191,8 @@ class PathFlowResidual {
       : path_(path), breakpoints_(breakpoints), x_(x), dp_(dp), q_(q), w_(weight_over_sigma), scaling_(scaling) {}
   template <typename T>
   T predicted(const T* z) const {
-    const DirectionalValveParams<T> p = default_directional_valve_params<T>();
     const T opening = cumulative_opening(z, *scaling_, *breakpoints_, path_->rising, x_);
-    return valve_path_flow((*scaling_)(z, 0), opening, T(dp_), p);
+    return valve_path_flow((*scaling_)(z, 0), opening, T(dp_));
   }
   template <typename T>
   bool operator()(T const* const* blocks, T* residual) const {
@@ -227,7 +219,7 @@ class OpeningTableModel final : public FitModel {
  public:
   OpeningTableModel(PathInfo path, std::vector<double> breakpoints, double tank_pressure)
       : path_(std::move(path)), breakpoints_(std::move(breakpoints)), tank_pressure_(tank_pressure) {
-    table_.push_back(component_parameter("valve", kDirectionalValveParameterTable[static_cast<std::size_t>(path_.nominal_index)], false));
+    table_.push_back(component_parameter("valve", kDirectionalValveParameters[static_cast<std::size_t>(path_.nominal_index)], false));
     // Start: increments of the report's table at these breakpoints (floor 1e-6 for flat parts).
     const std::size_t n = breakpoints_.size();
     std::vector<double> o(n);

@@ -31,12 +31,12 @@
 #include <cmath>
 #include <cstddef>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 #include "models/numerics/smooth.h"
 
 namespace hydroid {
 
-/// Accumulator / power-pack parameters (SI). Field order = kAccumulatorParameters.
+/// Accumulator / power-pack parameters (SI); one row each in kAccumulatorParameters (parameter_fields.h).
 template <typename T>
 struct AccumulatorParams {
   T supply_pressure;       ///< Ps [Pa], > 0; relief cracking pressure; paper Table 2 (275 bar), eq. (20)
@@ -65,10 +65,11 @@ inline constexpr ParameterInfo kAccumulatorParameters[] = {
 };
 
 template <typename T>
-inline constexpr std::array<T AccumulatorParams<T>::*, 5> kAccumulatorFields = {
-    &AccumulatorParams<T>::supply_pressure, &AccumulatorParams<T>::accumulator_volume,
-    &AccumulatorParams<T>::precharge_pressure, &AccumulatorParams<T>::polytropic_index,
-    &AccumulatorParams<T>::pump_flow};
+inline constexpr ParameterFields<AccumulatorParams<T>, T, 5> kAccumulatorFields = {
+    HYDROID_FIELD(AccumulatorParams<T>, supply_pressure), HYDROID_FIELD(AccumulatorParams<T>, accumulator_volume),
+    HYDROID_FIELD(AccumulatorParams<T>, precharge_pressure), HYDROID_FIELD(AccumulatorParams<T>, polytropic_index),
+    HYDROID_FIELD(AccumulatorParams<T>, pump_flow)};
+static_assert(fields_match_table(kAccumulatorFields<double>, kAccumulatorParameters));
 
 template <typename T>
 AccumulatorParams<T> accumulator_defaults();
@@ -99,10 +100,7 @@ T accumulator_full_gate(const T& d, double width);
 
 template <typename T>
 AccumulatorParams<T> accumulator_defaults() {
-  AccumulatorParams<T> p{};
-  for (std::size_t i = 0; i < kAccumulatorFields<T>.size(); ++i)
-    p.*kAccumulatorFields<T>[i] = T(kAccumulatorParameters[i].default_value);
-  return p;
+  return params_from_defaults(kAccumulatorFields<T>, kAccumulatorParameters);
 }
 
 template <typename T>

@@ -20,38 +20,42 @@
 
 #include <array>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 #include "models/valve/valve_dynamics.h"
 
 namespace hydroid {
 
-/// P-controller parameters.
+/// P-controller parameters; one row each in kPControllerParameters.
 template <typename T>
 struct PControllerParams {
   T proportional_gain;  ///< Kp [1/rad], any sign (< 0 stabilises the boom system); report §Controller tuning
-  /// eps_u [-], FIXED numerical constant: corner width of the smooth output saturation.
-  double saturation_corner_width = 0.01;
 };
 
-inline constexpr std::array<ParameterInfo, 2> kPControllerParameterTable{{
+/// Regularisation width (numerical, fixed, not fitted).
+struct PControllerSmoothing {
+  double saturation_corner_width = 0.01;  ///< eps_u [-]: corner width of the smooth output saturation
+};
+
+inline constexpr ParameterInfo kPControllerParameters[] = {
     {"proportional_gain", "K_p", "1/rad", -8.036, -1.0e3, 1.0e3, 10.0,
      "report §Controller tuning (-0.14025, read as per degree)", "P gain from joint-angle error to valve command"},
-    {"saturation_corner_width", "eps_u", "-", 0.01, 0.01, 0.01, 0.01, "numerical constant, fixed",
-     "corner width of the smooth command saturation"},
-}};
+};
 
 template <typename T>
-PControllerParams<T> default_p_controller_params() {
-  PControllerParams<T> p;
-  p.proportional_gain = T(kPControllerParameterTable[0].default_value);
-  p.saturation_corner_width = kPControllerParameterTable[1].default_value;
-  return p;
+inline constexpr ParameterFields<PControllerParams<T>, T, 1> kPControllerFields = {
+    HYDROID_FIELD(PControllerParams<T>, proportional_gain)};
+static_assert(fields_match_table(kPControllerFields<double>, kPControllerParameters));
+
+template <typename T>
+PControllerParams<T> p_controller_defaults() {
+  return params_from_defaults(kPControllerFields<T>, kPControllerParameters);
 }
 
 /// Valve command u = sat(Kp (theta_ref - theta)) in [-1, 1].
 template <typename T>
-T p_controller_output(const T& theta_ref, const T& theta, const PControllerParams<T>& p) {
-  return smooth_unit_saturation(T(p.proportional_gain * (theta_ref - theta)), p.saturation_corner_width);
+T p_controller_output(const T& theta_ref, const T& theta, const PControllerParams<T>& p,
+                      const PControllerSmoothing& smoothing = {}) {
+  return smooth_unit_saturation(T(p.proportional_gain * (theta_ref - theta)), smoothing.saturation_corner_width);
 }
 
 }  // namespace hydroid

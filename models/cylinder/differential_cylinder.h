@@ -43,7 +43,7 @@
 #include <array>
 #include <cmath>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 #include "models/numerics/smooth.h"
 
 namespace hydroid {
@@ -52,7 +52,7 @@ namespace hydroid {
 // Declarations
 // ----------------------------------------------------------------------------------------------
 
-/// Cylinder parameters (SI). Order of fields = kDifferentialCylinderParameterTable.
+/// Cylinder parameters (SI); one row each in kDifferentialCylinderParameters.
 template <typename T>
 struct DifferentialCylinderParams {
   T area_A;               ///< A_A [m^2], > 0; piston (cap-side) area; assumed (bore 100 mm)
@@ -64,11 +64,14 @@ struct DifferentialCylinderParams {
   T internal_leakage;     ///< C_L [m^3/(s Pa)], >= 0; leakage coefficient across the piston; assumed
   T end_stop_stiffness;   ///< k_es [N/m], > 0; stiffness of the end stops; assumed
   T end_stop_damping;     ///< c_es [N s/m], >= 0; damping of the end stops in contact; assumed
-  /// w [m], FIXED numerical constant: smoothing width of the end-stop contact (see header).
-  double end_stop_width = 1.0e-6;
 };
 
-inline constexpr std::array<ParameterInfo, 10> kDifferentialCylinderParameterTable{{
+/// Regularisation width (numerical, fixed, not fitted; see the header comment for the error).
+struct DifferentialCylinderSmoothing {
+  double end_stop_width = 1.0e-6;  ///< w [m]: band over which the end-stop contact is smoothed
+};
+
+inline constexpr ParameterInfo kDifferentialCylinderParameters[] = {
     {"area_A", "A_A", "m^2", 7.854e-3, 1e-5, 1e-1, 7.854e-3, "assumed (bore 100 mm)", "piston (cap-side) area"},
     {"area_B", "A_B", "m^2", 5.027e-3, 1e-5, 1e-1, 5.027e-3, "assumed (bore 100 mm, rod 60 mm)",
      "annulus (rod-side) area"},
@@ -81,9 +84,20 @@ inline constexpr std::array<ParameterInfo, 10> kDifferentialCylinderParameterTab
     {"end_stop_stiffness", "k_es", "N/m", 1.0e9, 1e6, 1e11, 1e9, "assumed (steel stop)", "end-stop stiffness"},
     {"end_stop_damping", "c_es", "N s/m", 3.0e6, 0.0, 1e9, 1e6,
      "assumed (~0.4 of critical for 1e4 kg at 1e9 N/m)", "end-stop damping while in contact"},
-    {"end_stop_width", "w", "m", 1.0e-6, 1.0e-6, 1.0e-6, 1.0e-6, "numerical constant (smoothing), fixed",
-     "width over which the end-stop contact is smoothed"},
-}};
+};
+
+template <typename T>
+inline constexpr ParameterFields<DifferentialCylinderParams<T>, T, 9> kDifferentialCylinderFields = {
+    HYDROID_FIELD(DifferentialCylinderParams<T>, area_A),
+    HYDROID_FIELD(DifferentialCylinderParams<T>, area_B),
+    HYDROID_FIELD(DifferentialCylinderParams<T>, stroke),
+    HYDROID_FIELD(DifferentialCylinderParams<T>, dead_volume_A),
+    HYDROID_FIELD(DifferentialCylinderParams<T>, dead_volume_B),
+    HYDROID_FIELD(DifferentialCylinderParams<T>, bulk_modulus),
+    HYDROID_FIELD(DifferentialCylinderParams<T>, internal_leakage),
+    HYDROID_FIELD(DifferentialCylinderParams<T>, end_stop_stiffness),
+    HYDROID_FIELD(DifferentialCylinderParams<T>, end_stop_damping)};
+static_assert(fields_match_table(kDifferentialCylinderFields<double>, kDifferentialCylinderParameters));
 
 /// Structural switch (effect "internal_leakage").
 struct DifferentialCylinderEffects {
@@ -103,7 +117,7 @@ struct ChamberPressureRates {
 };
 
 template <typename T>
-DifferentialCylinderParams<T> default_differential_cylinder_params();
+DifferentialCylinderParams<T> differential_cylinder_defaults();
 
 /// Chamber volumes at piston position x [m].
 template <typename T>
@@ -126,27 +140,16 @@ T hydraulic_force(const T& p_A, const T& p_B, const DifferentialCylinderParams<T
 
 /// End-stop force on the piston [N], positive extending (pushes back from the retracted stop).
 template <typename T>
-T end_stop_force(const T& x, const T& v, const DifferentialCylinderParams<T>& p);
+T end_stop_force(const T& x, const T& v, const DifferentialCylinderParams<T>& p,
+                 const DifferentialCylinderSmoothing& smoothing = {});
 
 // ----------------------------------------------------------------------------------------------
 // Implementation
 // ----------------------------------------------------------------------------------------------
 
 template <typename T>
-DifferentialCylinderParams<T> default_differential_cylinder_params() {
-  const auto& t = kDifferentialCylinderParameterTable;
-  DifferentialCylinderParams<T> p;
-  p.area_A = T(t[0].default_value);
-  p.area_B = T(t[1].default_value);
-  p.stroke = T(t[2].default_value);
-  p.dead_volume_A = T(t[3].default_value);
-  p.dead_volume_B = T(t[4].default_value);
-  p.bulk_modulus = T(t[5].default_value);
-  p.internal_leakage = T(t[6].default_value);
-  p.end_stop_stiffness = T(t[7].default_value);
-  p.end_stop_damping = T(t[8].default_value);
-  p.end_stop_width = t[9].default_value;
-  return p;
+DifferentialCylinderParams<T> differential_cylinder_defaults() {
+  return params_from_defaults(kDifferentialCylinderFields<T>, kDifferentialCylinderParameters);
 }
 
 template <typename T>
@@ -177,8 +180,9 @@ T hydraulic_force(const T& p_A, const T& p_B, const DifferentialCylinderParams<T
 }
 
 template <typename T>
-T end_stop_force(const T& x, const T& v, const DifferentialCylinderParams<T>& p) {
-  const double w = p.end_stop_width;
+T end_stop_force(const T& x, const T& v, const DifferentialCylinderParams<T>& p,
+                 const DifferentialCylinderSmoothing& smoothing) {
+  const double w = smoothing.end_stop_width;
   const T d_s = smooth_positive(T(x - p.stroke), w);  // beyond the extended stop
   const T d_0 = smooth_positive(T(-x), w);            // beyond the retracted stop
   const T g_s = d_s * d_s / (d_s * d_s + T(w * w));

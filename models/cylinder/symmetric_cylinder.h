@@ -44,7 +44,7 @@
 #include <array>
 #include <cstddef>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 #include "models/numerics/smooth.h"
 
 namespace hydroid {
@@ -92,11 +92,14 @@ inline constexpr ParameterInfo kSymmetricCylinderParameters[] = {
 };
 
 template <typename T>
-inline constexpr std::array<T SymmetricCylinderParams<T>::*, 7> kSymmetricCylinderFields = {
-    &SymmetricCylinderParams<T>::piston_area,         &SymmetricCylinderParams<T>::half_volume,
-    &SymmetricCylinderParams<T>::bulk_modulus,        &SymmetricCylinderParams<T>::leakage_coefficient,
-    &SymmetricCylinderParams<T>::bleed_coefficient,   &SymmetricCylinderParams<T>::minimum_volume,
-    &SymmetricCylinderParams<T>::cavitation_pressure};
+inline constexpr ParameterFields<SymmetricCylinderParams<T>, T, 7> kSymmetricCylinderFields = {
+    HYDROID_FIELD(SymmetricCylinderParams<T>, piston_area), HYDROID_FIELD(SymmetricCylinderParams<T>, half_volume),
+    HYDROID_FIELD(SymmetricCylinderParams<T>, bulk_modulus),
+    HYDROID_FIELD(SymmetricCylinderParams<T>, leakage_coefficient),
+    HYDROID_FIELD(SymmetricCylinderParams<T>, bleed_coefficient),
+    HYDROID_FIELD(SymmetricCylinderParams<T>, minimum_volume),
+    HYDROID_FIELD(SymmetricCylinderParams<T>, cavitation_pressure)};
+static_assert(fields_match_table(kSymmetricCylinderFields<double>, kSymmetricCylinderParameters));
 
 template <typename T>
 SymmetricCylinderParams<T> symmetric_cylinder_defaults();
@@ -139,10 +142,7 @@ T hydraulic_stiffness(const SymmetricCylinderParams<T>& p);
 
 template <typename T>
 SymmetricCylinderParams<T> symmetric_cylinder_defaults() {
-  SymmetricCylinderParams<T> p{};
-  for (std::size_t i = 0; i < kSymmetricCylinderFields<T>.size(); ++i)
-    p.*kSymmetricCylinderFields<T>[i] = T(kSymmetricCylinderParameters[i].default_value);
-  return p;
+  return params_from_defaults(kSymmetricCylinderFields<T>, kSymmetricCylinderParameters);
 }
 
 template <typename T>

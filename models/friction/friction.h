@@ -39,7 +39,7 @@
 #include <array>
 #include <cmath>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 #include "models/numerics/smooth.h"
 
 namespace hydroid {
@@ -48,27 +48,28 @@ namespace hydroid {
 // Declarations
 // ----------------------------------------------------------------------------------------------
 
-/// Stribeck friction map parameters (symmetric). Order of fields = order of kFrictionParameterTable.
+/// Stribeck friction map parameters (symmetric); one row each in kFrictionParameters.
 template <typename T>
 struct FrictionParams {
   T static_force;         ///< F_s [N], >= coulomb_force; breakaway force at v -> 0; report §2.2.1 (5-10 % of F_max)
   T coulomb_force;        ///< F_c [N], >= 0; sliding friction level; report §2.2.1 (10-40 % below F_s)
   T stribeck_velocity;    ///< v_s [m/s], > 0; width of the Stribeck drop from F_s to F_c; assumed (not in report)
   T viscous_coefficient;  ///< b [N s/m], >= 0; viscous friction slope; assumed (not in report)
-  /// eps [m/s], > 0, FIXED numerical constant (not identified): width of the smooth sign; see header.
-  double regularisation_velocity = 1e-3;
 };
 
 /// Asymmetric Stribeck map: one coefficient set for extension (v > 0), one for retraction (v < 0).
 template <typename T>
 struct AsymmetricFrictionParams {
-  FrictionParams<T> positive;  ///< coefficients used for v > 0 (extension); its regularisation_velocity is used
-  FrictionParams<T> negative;  ///< coefficients used for v < 0 (retraction); its regularisation_velocity is ignored
+  FrictionParams<T> positive;  ///< coefficients used for v > 0 (extension)
+  FrictionParams<T> negative;  ///< coefficients used for v < 0 (retraction)
 };
 
-/// Parameter table of FrictionParams (one row per field, same order). The regularisation_velocity row
-/// has lower == upper == default: a fixed numerical constant, never a fit parameter.
-inline constexpr std::array<ParameterInfo, 5> kFrictionParameterTable{{
+/// Regularisation width (numerical, fixed, not fitted; see the header comment for the error).
+struct FrictionSmoothing {
+  double regularisation_velocity = 1e-3;  ///< eps [m/s], > 0: width of the smooth sign
+};
+
+inline constexpr ParameterInfo kFrictionParameters[] = {
     {"static_force", "F_s", "N", 8.0e3, 0.0, 5.0e4, 1.0e4, "report §2.2.1 (5-10 % of max. force); assumed value",
      "breakaway (static) friction force"},
     {"coulomb_force", "F_c", "N", 6.0e3, 0.0, 5.0e4, 1.0e4, "report §2.2.1 (10-40 % below F_s); assumed value",
@@ -77,18 +78,17 @@ inline constexpr std::array<ParameterInfo, 5> kFrictionParameterTable{{
      "velocity scale of the drop from static to Coulomb friction"},
     {"viscous_coefficient", "b", "N s/m", 2.0e4, 0.0, 1.0e6, 1.0e4, "assumed (not in report)",
      "viscous friction coefficient"},
-    {"regularisation_velocity", "eps_v", "m/s", 1.0e-3, 1.0e-3, 1.0e-3, 1.0e-3,
-     "numerical constant (smooth_sign width), fixed", "velocity below which the friction sign is smoothed"},
-}};
+};
+
+template <typename T>
+inline constexpr ParameterFields<FrictionParams<T>, T, 4> kFrictionFields = {
+    HYDROID_FIELD(FrictionParams<T>, static_force), HYDROID_FIELD(FrictionParams<T>, coulomb_force),
+    HYDROID_FIELD(FrictionParams<T>, stribeck_velocity), HYDROID_FIELD(FrictionParams<T>, viscous_coefficient)};
+static_assert(fields_match_table(kFrictionFields<double>, kFrictionParameters));
 
 /// Parameters at the table defaults.
 template <typename T>
-FrictionParams<T> default_friction_params();
-
-/// Parameters from an array in table order (e.g. a Ceres parameter block of 4 entries; the fixed
-/// regularisation velocity is taken from the table, or from `regularisation_velocity`).
-template <typename T>
-FrictionParams<T> friction_params_from_array(const T* x, double regularisation_velocity = 1e-3);
+FrictionParams<T> friction_defaults();
 
 /// Stribeck magnitude g(v) = Fc + (Fs - Fc) exp(-(v/vs)^2) [N], even in v, g(0) = Fs.
 template <typename T>
@@ -96,36 +96,19 @@ T stribeck_magnitude(const T& v, const FrictionParams<T>& p);
 
 /// Friction force F(v) [N] (opposes v; the piston sees -F): g(v)·smooth_sign(v, eps) + b·v.
 template <typename T>
-T friction_force(const T& v, const FrictionParams<T>& p);
+T friction_force(const T& v, const FrictionParams<T>& p, const FrictionSmoothing& smoothing = {});
 
 /// Asymmetric friction force [N]: smooth blend of the positive and negative branch (see header).
 template <typename T>
-T friction_force(const T& v, const AsymmetricFrictionParams<T>& p);
+T friction_force(const T& v, const AsymmetricFrictionParams<T>& p, const FrictionSmoothing& smoothing = {});
 
 // ----------------------------------------------------------------------------------------------
 // Implementation
 // ----------------------------------------------------------------------------------------------
 
 template <typename T>
-FrictionParams<T> default_friction_params() {
-  FrictionParams<T> p;
-  p.static_force = T(kFrictionParameterTable[0].default_value);
-  p.coulomb_force = T(kFrictionParameterTable[1].default_value);
-  p.stribeck_velocity = T(kFrictionParameterTable[2].default_value);
-  p.viscous_coefficient = T(kFrictionParameterTable[3].default_value);
-  p.regularisation_velocity = kFrictionParameterTable[4].default_value;
-  return p;
-}
-
-template <typename T>
-FrictionParams<T> friction_params_from_array(const T* x, double regularisation_velocity) {
-  FrictionParams<T> p;
-  p.static_force = x[0];
-  p.coulomb_force = x[1];
-  p.stribeck_velocity = x[2];
-  p.viscous_coefficient = x[3];
-  p.regularisation_velocity = regularisation_velocity;
-  return p;
+FrictionParams<T> friction_defaults() {
+  return params_from_defaults(kFrictionFields<T>, kFrictionParameters);
 }
 
 template <typename T>
@@ -136,13 +119,13 @@ T stribeck_magnitude(const T& v, const FrictionParams<T>& p) {
 }
 
 template <typename T>
-T friction_force(const T& v, const FrictionParams<T>& p) {
-  return stribeck_magnitude(v, p) * smooth_sign(v, p.regularisation_velocity) + p.viscous_coefficient * v;
+T friction_force(const T& v, const FrictionParams<T>& p, const FrictionSmoothing& smoothing) {
+  return stribeck_magnitude(v, p) * smooth_sign(v, smoothing.regularisation_velocity) + p.viscous_coefficient * v;
 }
 
 template <typename T>
-T friction_force(const T& v, const AsymmetricFrictionParams<T>& p) {
-  const T s = smooth_sign(v, p.positive.regularisation_velocity);
+T friction_force(const T& v, const AsymmetricFrictionParams<T>& p, const FrictionSmoothing& smoothing) {
+  const T s = smooth_sign(v, smoothing.regularisation_velocity);
   const T w = T(0.5) * (T(1.0) + s);
   const T f_pos = stribeck_magnitude(v, p.positive) * s + p.positive.viscous_coefficient * v;
   const T f_neg = stribeck_magnitude(v, p.negative) * s + p.negative.viscous_coefficient * v;

@@ -30,7 +30,7 @@
 #include <array>
 #include <cmath>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 #include "models/friction/friction.h"
 #include "models/numerics/smooth.h"
 
@@ -40,7 +40,7 @@ namespace hydroid {
 // Declarations
 // ----------------------------------------------------------------------------------------------
 
-/// LuGre parameters. Order of fields = order of kLuGreParameterTable.
+/// LuGre parameters; one row each in kLuGreParameters.
 template <typename T>
 struct LuGreParams {
   T static_force;        ///< F_s [N], >= coulomb_force; breakaway force; report §2.2.1 (5-10 % of F_max)
@@ -49,11 +49,14 @@ struct LuGreParams {
   T viscous_coefficient; ///< sigma_2 [N s/m], >= 0; viscous friction; assumed
   T bristle_stiffness;   ///< sigma_0 [N/m], > 0; presliding stiffness (breakaway at ~F_s/sigma_0); assumed
   T bristle_damping;     ///< sigma_1 [N s/m], >= 0; micro-damping of the bristles; assumed
-  /// eps [m/s], > 0, FIXED numerical constant: regularisation of |v| (see header).
-  double regularisation_velocity = 1e-6;
 };
 
-inline constexpr std::array<ParameterInfo, 7> kLuGreParameterTable{{
+/// Regularisation width (numerical, fixed, not fitted; see the header comment).
+struct LuGreSmoothing {
+  double regularisation_velocity = 1e-6;  ///< eps [m/s], > 0: width of the smooth |v|
+};
+
+inline constexpr ParameterInfo kLuGreParameters[] = {
     {"static_force", "F_s", "N", 8.0e3, 0.0, 5.0e4, 1.0e4, "report §2.2.1 (5-10 % of max. force); assumed value",
      "breakaway (static) friction force"},
     {"coulomb_force", "F_c", "N", 6.0e3, 0.0, 5.0e4, 1.0e4, "report §2.2.1 (10-40 % below F_s); assumed value",
@@ -63,67 +66,69 @@ inline constexpr std::array<ParameterInfo, 7> kLuGreParameterTable{{
     {"bristle_stiffness", "sigma_0", "N/m", 1.0e8, 1.0e5, 1.0e10, 1.0e8,
      "assumed (breakaway displacement F_s/sigma_0 = 80 um)", "presliding (bristle) stiffness"},
     {"bristle_damping", "sigma_1", "N s/m", 1.0e5, 0.0, 1.0e7, 1.0e5, "assumed", "bristle micro-damping"},
-    {"regularisation_velocity", "eps_v", "m/s", 1.0e-6, 1.0e-6, 1.0e-6, 1.0e-6,
-     "numerical constant (smooth_abs width), fixed", "velocity below which |v| is smoothed"},
-}};
+};
 
 template <typename T>
-LuGreParams<T> default_lugre_params();
+inline constexpr ParameterFields<LuGreParams<T>, T, 6> kLuGreFields = {
+    HYDROID_FIELD(LuGreParams<T>, static_force),        HYDROID_FIELD(LuGreParams<T>, coulomb_force),
+    HYDROID_FIELD(LuGreParams<T>, stribeck_velocity),   HYDROID_FIELD(LuGreParams<T>, viscous_coefficient),
+    HYDROID_FIELD(LuGreParams<T>, bristle_stiffness),   HYDROID_FIELD(LuGreParams<T>, bristle_damping)};
+static_assert(fields_match_table(kLuGreFields<double>, kLuGreParameters));
 
-/// The static Stribeck map that LuGre reproduces in steady sliding (same Fs, Fc, vs, sigma2, eps).
+template <typename T>
+LuGreParams<T> lugre_defaults();
+
+/// The static Stribeck map that LuGre reproduces in steady sliding (same Fs, Fc, vs, sigma2; with
+/// lugre_static_map_smoothing, the same eps).
 template <typename T>
 FrictionParams<T> lugre_static_map(const LuGreParams<T>& p);
 
+/// The static map's smoothing with LuGre's eps.
+inline FrictionSmoothing lugre_static_map_smoothing(const LuGreSmoothing& smoothing = {}) {
+  return FrictionSmoothing{smoothing.regularisation_velocity};
+}
+
 /// dz/dt [m/s] of the bristle state.
 template <typename T>
-T lugre_bristle_rate(const T& z, const T& v, const LuGreParams<T>& p);
+T lugre_bristle_rate(const T& z, const T& v, const LuGreParams<T>& p, const LuGreSmoothing& smoothing = {});
 
 /// Friction force F [N] (opposes v; the piston sees -F).
 template <typename T>
-T lugre_force(const T& z, const T& v, const LuGreParams<T>& p);
+T lugre_force(const T& z, const T& v, const LuGreParams<T>& p, const LuGreSmoothing& smoothing = {});
 
 /// Steady-sliding bristle deflection z_ss(v) [m] (dz/dt = 0); use it as a consistent initial state.
 template <typename T>
-T lugre_steady_bristle(const T& v, const LuGreParams<T>& p);
+T lugre_steady_bristle(const T& v, const LuGreParams<T>& p, const LuGreSmoothing& smoothing = {});
 
 // ----------------------------------------------------------------------------------------------
 // Implementation
 // ----------------------------------------------------------------------------------------------
 
 template <typename T>
-LuGreParams<T> default_lugre_params() {
-  LuGreParams<T> p;
-  p.static_force = T(kLuGreParameterTable[0].default_value);
-  p.coulomb_force = T(kLuGreParameterTable[1].default_value);
-  p.stribeck_velocity = T(kLuGreParameterTable[2].default_value);
-  p.viscous_coefficient = T(kLuGreParameterTable[3].default_value);
-  p.bristle_stiffness = T(kLuGreParameterTable[4].default_value);
-  p.bristle_damping = T(kLuGreParameterTable[5].default_value);
-  p.regularisation_velocity = kLuGreParameterTable[6].default_value;
-  return p;
+LuGreParams<T> lugre_defaults() {
+  return params_from_defaults(kLuGreFields<T>, kLuGreParameters);
 }
 
 template <typename T>
 FrictionParams<T> lugre_static_map(const LuGreParams<T>& p) {
-  return FrictionParams<T>{p.static_force, p.coulomb_force, p.stribeck_velocity, p.viscous_coefficient,
-                           p.regularisation_velocity};
+  return FrictionParams<T>{p.static_force, p.coulomb_force, p.stribeck_velocity, p.viscous_coefficient};
 }
 
 template <typename T>
-T lugre_bristle_rate(const T& z, const T& v, const LuGreParams<T>& p) {
+T lugre_bristle_rate(const T& z, const T& v, const LuGreParams<T>& p, const LuGreSmoothing& smoothing) {
   const T g = stribeck_magnitude(v, lugre_static_map(p));
-  return v - p.bristle_stiffness * smooth_abs(v, p.regularisation_velocity) * z / g;
+  return v - p.bristle_stiffness * smooth_abs(v, smoothing.regularisation_velocity) * z / g;
 }
 
 template <typename T>
-T lugre_force(const T& z, const T& v, const LuGreParams<T>& p) {
-  return p.bristle_stiffness * z + p.bristle_damping * lugre_bristle_rate(z, v, p) + p.viscous_coefficient * v;
+T lugre_force(const T& z, const T& v, const LuGreParams<T>& p, const LuGreSmoothing& smoothing) {
+  return p.bristle_stiffness * z + p.bristle_damping * lugre_bristle_rate(z, v, p, smoothing) + p.viscous_coefficient * v;
 }
 
 template <typename T>
-T lugre_steady_bristle(const T& v, const LuGreParams<T>& p) {
+T lugre_steady_bristle(const T& v, const LuGreParams<T>& p, const LuGreSmoothing& smoothing) {
   const T g = stribeck_magnitude(v, lugre_static_map(p));
-  return g * v / (p.bristle_stiffness * smooth_abs(v, p.regularisation_velocity));
+  return g * v / (p.bristle_stiffness * smooth_abs(v, smoothing.regularisation_velocity));
 }
 
 }  // namespace hydroid

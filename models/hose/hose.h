@@ -36,7 +36,7 @@
 #include <array>
 #include <cmath>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 #include "models/numerics/smooth.h"
 
 namespace hydroid {
@@ -45,29 +45,36 @@ namespace hydroid {
 // Declarations
 // ----------------------------------------------------------------------------------------------
 
-/// Hose parameters (SI). Order of fields = kHoseParameterTable.
+/// Hose parameters (SI); one row each in kHoseParameters.
 template <typename T>
 struct HoseParams {
   T volume;            ///< V_h [m^3], > 0; hose volume; assumed (3 m of 19 mm hose)
   T bulk_modulus;      ///< B_h [Pa], > 0; effective bulk modulus of oil and hose wall; assumed
   T flow_coefficient;  ///< K_h [m^3/(s Pa^0.5)], > 0; hose resistance q = K_h ssqrt(dp); assumed
-  /// dp_t [Pa], FIXED numerical constant: laminar transition pressure of the orifice's signed_sqrt.
-  double laminar_transition_pressure = 5.0e4;
 };
 
-inline constexpr std::array<ParameterInfo, 4> kHoseParameterTable{{
+/// Regularisation width (numerical, fixed, not fitted; see the header comment).
+struct HoseSmoothing {
+  double laminar_transition_pressure = 5.0e4;  ///< dp_t [Pa]: laminar region of the orifice's signed_sqrt
+};
+
+inline constexpr ParameterInfo kHoseParameters[] = {
     {"volume", "V_h", "m^3", 8.5e-4, 1e-6, 1e-2, 1e-3, "assumed (3 m of 19 mm hose; report gives no data)",
      "oil volume of the hose"},
     {"bulk_modulus", "B_h", "Pa", 7.0e8, 1e7, 2.0e9, 1e9, "assumed (reinforced rubber hose, effective)",
      "effective bulk modulus of oil and hose wall"},
     {"flow_coefficient", "K_h", "m^3/(s Pa^0.5)", 3.727e-6, 1e-8, 1e-3, 3.727e-6,
      "assumed (2 bar at 100 L/min)", "flow resistance of the hose, q = K_h sqrt(dp)"},
-    {"laminar_transition_pressure", "dp_t", "Pa", 5.0e4, 5.0e4, 5.0e4, 5.0e4,
-     "numerical constant (signed_sqrt width), fixed", "pressure below which the hose loss is laminar-like"},
-}};
+};
 
 template <typename T>
-HoseParams<T> default_hose_params();
+inline constexpr ParameterFields<HoseParams<T>, T, 3> kHoseFields = {
+    HYDROID_FIELD(HoseParams<T>, volume), HYDROID_FIELD(HoseParams<T>, bulk_modulus),
+    HYDROID_FIELD(HoseParams<T>, flow_coefficient)};
+static_assert(fields_match_table(kHoseFields<double>, kHoseParameters));
+
+template <typename T>
+HoseParams<T> hose_defaults();
 
 /// dp_h/dt [Pa/s] = B_h / V_h (q_in - q_out).
 template <typename T>
@@ -75,7 +82,7 @@ T hose_pressure_rate(const T& q_in, const T& q_out, const HoseParams<T>& p);
 
 /// Orifice flow from the hose volume (p_h) to the downstream end (p_c) [m^3/s].
 template <typename T>
-T hose_outflow(const T& p_h, const T& p_c, const HoseParams<T>& p);
+T hose_outflow(const T& p_h, const T& p_c, const HoseParams<T>& p, const HoseSmoothing& smoothing = {});
 
 /// Pressure drop p_h - p_c [Pa] that carries the flow q through the hose orifice (inverse of
 /// hose_outflow for the regularised law; used for consistent initial states). A fixed 30 Newton
@@ -83,20 +90,15 @@ T hose_outflow(const T& p_h, const T& p_c, const HoseParams<T>& p);
 /// one side) from the turbulent (|dp| > dp_t) or laminar estimate; no convergence test, so the Jet
 /// derivative is that of the converged root (implicit-function derivative).
 template <typename T>
-T hose_pressure_drop(const T& q, const HoseParams<T>& p);
+T hose_pressure_drop(const T& q, const HoseParams<T>& p, const HoseSmoothing& smoothing = {});
 
 // ----------------------------------------------------------------------------------------------
 // Implementation
 // ----------------------------------------------------------------------------------------------
 
 template <typename T>
-HoseParams<T> default_hose_params() {
-  HoseParams<T> p;
-  p.volume = T(kHoseParameterTable[0].default_value);
-  p.bulk_modulus = T(kHoseParameterTable[1].default_value);
-  p.flow_coefficient = T(kHoseParameterTable[2].default_value);
-  p.laminar_transition_pressure = kHoseParameterTable[3].default_value;
-  return p;
+HoseParams<T> hose_defaults() {
+  return params_from_defaults(kHoseFields<T>, kHoseParameters);
 }
 
 template <typename T>
@@ -105,15 +107,15 @@ T hose_pressure_rate(const T& q_in, const T& q_out, const HoseParams<T>& p) {
 }
 
 template <typename T>
-T hose_outflow(const T& p_h, const T& p_c, const HoseParams<T>& p) {
-  return p.flow_coefficient * signed_sqrt(T(p_h - p_c), p.laminar_transition_pressure);
+T hose_outflow(const T& p_h, const T& p_c, const HoseParams<T>& p, const HoseSmoothing& smoothing) {
+  return p.flow_coefficient * signed_sqrt(T(p_h - p_c), smoothing.laminar_transition_pressure);
 }
 
 template <typename T>
-T hose_pressure_drop(const T& q, const HoseParams<T>& p) {
+T hose_pressure_drop(const T& q, const HoseParams<T>& p, const HoseSmoothing& smoothing) {
   using std::abs;
   using std::sqrt;
-  const double dpt = p.laminar_transition_pressure;
+  const double dpt = smoothing.laminar_transition_pressure;
   const T r = q / p.flow_coefficient;  // target signed_sqrt(dp) [Pa^0.5]
   // Start: turbulent inverse r|r| where that is beyond the transition, laminar r sqrt(dp_t) otherwise.
   T dp = r * abs(r);

@@ -29,7 +29,7 @@
 #include <array>
 #include <cstddef>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 
 namespace hydroid {
 
@@ -67,11 +67,14 @@ inline constexpr ParameterInfo kActuatorComplianceParameters[] = {
 };
 
 template <typename T>
-inline constexpr std::array<T ActuatorComplianceParams<T>::*, 7> kActuatorComplianceFields = {
-    &ActuatorComplianceParams<T>::mount_stiffness,   &ActuatorComplianceParams<T>::mount_damping,
-    &ActuatorComplianceParams<T>::body_mass,         &ActuatorComplianceParams<T>::piston_mass,
-    &ActuatorComplianceParams<T>::pushrod_stiffness, &ActuatorComplianceParams<T>::pushrod_damping,
-    &ActuatorComplianceParams<T>::table_mass_share};
+inline constexpr ParameterFields<ActuatorComplianceParams<T>, T, 7> kActuatorComplianceFields = {
+    HYDROID_FIELD(ActuatorComplianceParams<T>, mount_stiffness),
+    HYDROID_FIELD(ActuatorComplianceParams<T>, mount_damping),
+    HYDROID_FIELD(ActuatorComplianceParams<T>, body_mass), HYDROID_FIELD(ActuatorComplianceParams<T>, piston_mass),
+    HYDROID_FIELD(ActuatorComplianceParams<T>, pushrod_stiffness),
+    HYDROID_FIELD(ActuatorComplianceParams<T>, pushrod_damping),
+    HYDROID_FIELD(ActuatorComplianceParams<T>, table_mass_share)};
+static_assert(fields_match_table(kActuatorComplianceFields<double>, kActuatorComplianceParameters));
 
 /// Mechanical state, in this order: ym, ym', ya, ya', yt, yt' [m, m/s].
 enum ActuatorMechanicsIndex : std::size_t { kYm = 0, kYmDot, kYa, kYaDot, kYt, kYtDot, kActuatorMechanicsSize };
@@ -113,10 +116,7 @@ std::array<T, 2> relative_piston_motion(const ActuatorMechanicsState<T>& s);
 
 template <typename T>
 ActuatorComplianceParams<T> actuator_compliance_defaults() {
-  ActuatorComplianceParams<T> p{};
-  for (std::size_t i = 0; i < kActuatorComplianceFields<T>.size(); ++i)
-    p.*kActuatorComplianceFields<T>[i] = T(kActuatorComplianceParameters[i].default_value);
-  return p;
+  return params_from_defaults(kActuatorComplianceFields<T>, kActuatorComplianceParameters);
 }
 
 template <typename T>

@@ -47,7 +47,7 @@
 #include <array>
 #include <cmath>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 
 namespace hydroid {
 
@@ -55,7 +55,7 @@ namespace hydroid {
 // Declarations
 // ----------------------------------------------------------------------------------------------
 
-/// Mechanism parameters (SI). Order of fields = kBoomMechanismParameterTable.
+/// Mechanism parameters (SI); one row each in kBoomMechanismParameters.
 template <typename T>
 struct BoomMechanismParams {
   T boom_point_x;         ///< a_x [m]; cylinder base pin on the boom, world x from the joint; assumed
@@ -67,11 +67,13 @@ struct BoomMechanismParams {
   T arm_mass;             ///< m [kg], > 0; arm + bucket mass; assumed (500-1500 kg class)
   T arm_inertia;          ///< I_J [kg m^2], > m |c|^2; inertia about the joint; assumed
   T cylinder_min_length;  ///< L_0 [m], > 0; pin-to-pin length at x = 0 (fully retracted); assumed
-  /// g [m/s^2], FIXED: standard gravity, along -y (report: "gravity vector along negative y-axis").
-  double gravity = 9.80665;
 };
 
-inline constexpr std::array<ParameterInfo, 10> kBoomMechanismParameterTable{{
+/// g [m/s^2]: standard gravity, along -y (report: "gravity vector along negative y-axis"). A constant
+/// of nature here, not a parameter.
+inline constexpr double kStandardGravity = 9.80665;
+
+inline constexpr ParameterInfo kBoomMechanismParameters[] = {
     {"boom_point_x", "a_x", "m", -2.20, -10.0, 10.0, 1.0, "assumed geometry", "cylinder base pin on the boom, x"},
     {"boom_point_y", "a_y", "m", 0.55, -10.0, 10.0, 1.0, "assumed geometry", "cylinder base pin on the boom, y"},
     {"arm_point_x", "b_x", "m", -0.55, -5.0, 5.0, 0.5, "assumed geometry", "cylinder rod pin on the arm, x (arm frame)"},
@@ -84,9 +86,16 @@ inline constexpr std::array<ParameterInfo, 10> kBoomMechanismParameterTable{{
      "moment of inertia of arm and bucket about the joint"},
     {"cylinder_min_length", "L_0", "m", 1.75, 0.1, 10.0, 1.0, "assumed geometry",
      "cylinder pin-to-pin length when fully retracted"},
-    {"gravity", "g", "m/s^2", 9.80665, 9.80665, 9.80665, 9.80665, "standard gravity, fixed",
-     "gravitational acceleration (along -y)"},
-}};
+};
+
+template <typename T>
+inline constexpr ParameterFields<BoomMechanismParams<T>, T, 9> kBoomMechanismFields = {
+    HYDROID_FIELD(BoomMechanismParams<T>, boom_point_x), HYDROID_FIELD(BoomMechanismParams<T>, boom_point_y),
+    HYDROID_FIELD(BoomMechanismParams<T>, arm_point_x),  HYDROID_FIELD(BoomMechanismParams<T>, arm_point_y),
+    HYDROID_FIELD(BoomMechanismParams<T>, arm_cg_x),     HYDROID_FIELD(BoomMechanismParams<T>, arm_cg_y),
+    HYDROID_FIELD(BoomMechanismParams<T>, arm_mass),     HYDROID_FIELD(BoomMechanismParams<T>, arm_inertia),
+    HYDROID_FIELD(BoomMechanismParams<T>, cylinder_min_length)};
+static_assert(fields_match_table(kBoomMechanismFields<double>, kBoomMechanismParameters));
 
 /// Cylinder kinematics at a joint state.
 template <typename T>
@@ -100,7 +109,7 @@ struct CylinderKinematics {
 };
 
 template <typename T>
-BoomMechanismParams<T> default_boom_mechanism_params();
+BoomMechanismParams<T> boom_mechanism_defaults();
 
 /// Cylinder length, piston position, velocity and lever at joint angle theta [rad], rate omega [rad/s].
 template <typename T>
@@ -123,20 +132,8 @@ T arm_angular_acceleration(const T& theta, const T& F, const BoomMechanismParams
 // ----------------------------------------------------------------------------------------------
 
 template <typename T>
-BoomMechanismParams<T> default_boom_mechanism_params() {
-  const auto& t = kBoomMechanismParameterTable;
-  BoomMechanismParams<T> p;
-  p.boom_point_x = T(t[0].default_value);
-  p.boom_point_y = T(t[1].default_value);
-  p.arm_point_x = T(t[2].default_value);
-  p.arm_point_y = T(t[3].default_value);
-  p.arm_cg_x = T(t[4].default_value);
-  p.arm_cg_y = T(t[5].default_value);
-  p.arm_mass = T(t[6].default_value);
-  p.arm_inertia = T(t[7].default_value);
-  p.cylinder_min_length = T(t[8].default_value);
-  p.gravity = t[9].default_value;
-  return p;
+BoomMechanismParams<T> boom_mechanism_defaults() {
+  return params_from_defaults(kBoomMechanismFields<T>, kBoomMechanismParameters);
 }
 
 template <typename T>
@@ -175,7 +172,7 @@ T gravity_joint_torque(const T& theta, const BoomMechanismParams<T>& p) {
   using std::sin;
   const T r_gx = cos(theta) * p.arm_cg_x - sin(theta) * p.arm_cg_y;
   // (r_G x (0, -m g))_z = r_G,x (-m g) - r_G,y 0.
-  return -p.arm_mass * T(p.gravity) * r_gx;
+  return -p.arm_mass * T(kStandardGravity) * r_gx;
 }
 
 template <typename T>

@@ -24,7 +24,7 @@
 #include <array>
 #include <cstddef>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 #include "models/numerics/smooth.h"
 
 namespace hydroid {
@@ -46,16 +46,17 @@ struct JointFrictionSmoothing {
 };
 
 inline constexpr ParameterInfo kJointFrictionParameters[] = {
-    {"joint_preload_torque", "T0", "N m", 50.0, 0.0, 5e3, 50.0, "paper Sec. 3.3 (constant torque); value assumed",
+    {"preload_torque", "T0", "N m", 50.0, 0.0, 5e3, 50.0, "paper Sec. 3.3 (constant torque); value assumed",
      "constant ball-joint friction torque"},
-    {"joint_force_coefficient", "k_F", "m", 1.0e-3, 0.0, 0.05, 1e-3,
+    {"force_coefficient", "k_F", "m", 1.0e-3, 0.0, 0.05, 1e-3,
      "paper Sec. 3.3 (suggested improvement); assumed (mu 0.02 x ball radius 0.05 m)",
      "ball-joint friction torque per unit joint force"},
 };
 
 template <typename T>
-inline constexpr std::array<T JointFrictionParams<T>::*, 2> kJointFrictionFields = {
-    &JointFrictionParams<T>::preload_torque, &JointFrictionParams<T>::force_coefficient};
+inline constexpr ParameterFields<JointFrictionParams<T>, T, 2> kJointFrictionFields = {
+    HYDROID_FIELD(JointFrictionParams<T>, preload_torque), HYDROID_FIELD(JointFrictionParams<T>, force_coefficient)};
+static_assert(fields_match_table(kJointFrictionFields<double>, kJointFrictionParameters));
 
 template <typename T>
 JointFrictionParams<T> joint_friction_defaults();
@@ -76,10 +77,7 @@ std::array<T, 3> joint_friction_torque(const std::array<T, 3>& w, const T& joint
 
 template <typename T>
 JointFrictionParams<T> joint_friction_defaults() {
-  JointFrictionParams<T> p{};
-  for (std::size_t i = 0; i < kJointFrictionFields<T>.size(); ++i)
-    p.*kJointFrictionFields<T>[i] = T(kJointFrictionParameters[i].default_value);
-  return p;
+  return params_from_defaults(kJointFrictionFields<T>, kJointFrictionParameters);
 }
 
 template <typename T>

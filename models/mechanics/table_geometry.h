@@ -42,7 +42,7 @@
 #include <cmath>
 #include <cstddef>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 
 namespace hydroid {
 
@@ -69,20 +69,22 @@ struct TableParams {
 };
 
 inline constexpr ParameterInfo kTableParameters[] = {
-    {"table_mass", "Mt", "kg", 23000.0, 1000.0, 1e6, 23000.0, "paper Table 2", "table and specimen mass"},
-    {"table_inertia_xx", "Ixx", "kg m^2", 71e3, 1e2, 1e7, 71e3, "paper Table 2", "roll moment of inertia"},
-    {"table_inertia_yy", "Iyy", "kg m^2", 48e3, 1e2, 1e7, 48e3, "paper Table 2", "pitch moment of inertia"},
-    {"table_inertia_zz", "Izz", "kg m^2", 97e3, 1e2, 1e7, 97e3, "paper Table 2", "yaw moment of inertia"},
-    {"table_centroid_z", "z_c", "m", -0.25, -3.0, 3.0, 0.25, "paper Table 2", "height of the centroid"},
+    {"mass", "Mt", "kg", 23000.0, 1000.0, 1e6, 23000.0, "paper Table 2", "table and specimen mass"},
+    {"inertia_xx", "Ixx", "kg m^2", 71e3, 1e2, 1e7, 71e3, "paper Table 2", "roll moment of inertia"},
+    {"inertia_yy", "Iyy", "kg m^2", 48e3, 1e2, 1e7, 48e3, "paper Table 2", "pitch moment of inertia"},
+    {"inertia_zz", "Izz", "kg m^2", 97e3, 1e2, 1e7, 97e3, "paper Table 2", "yaw moment of inertia"},
+    {"centroid_z", "z_c", "m", -0.25, -3.0, 3.0, 0.25, "paper Table 2", "height of the centroid"},
     {"vertical_spacing", "Lv", "m", 1.75, 0.1, 10.0, 1.75, "paper Table 2, eq. (38)", "vertical actuator half spacing"},
     {"horizontal_spacing", "Lh", "m", 2.8, 0.1, 10.0, 2.8, "paper Table 2, eq. (38)", "x actuator half spacing"},
 };
 
 template <typename T>
-inline constexpr std::array<T TableParams<T>::*, 7> kTableFields = {
-    &TableParams<T>::mass,       &TableParams<T>::inertia_xx,       &TableParams<T>::inertia_yy,
-    &TableParams<T>::inertia_zz, &TableParams<T>::centroid_z,       &TableParams<T>::vertical_spacing,
-    &TableParams<T>::horizontal_spacing};
+inline constexpr ParameterFields<TableParams<T>, T, 7> kTableFields = {
+    HYDROID_FIELD(TableParams<T>, mass), HYDROID_FIELD(TableParams<T>, inertia_xx),
+    HYDROID_FIELD(TableParams<T>, inertia_yy), HYDROID_FIELD(TableParams<T>, inertia_zz),
+    HYDROID_FIELD(TableParams<T>, centroid_z), HYDROID_FIELD(TableParams<T>, vertical_spacing),
+    HYDROID_FIELD(TableParams<T>, horizontal_spacing)};
+static_assert(fields_match_table(kTableFields<double>, kTableParameters));
 
 template <typename T>
 using TableJacobian = Eigen::Matrix<T, 7, 6>;
@@ -125,9 +127,7 @@ Vector7<T> actuator_lengths(const Vector6<T>& pose, const Eigen::Matrix<T, 3, 1>
 
 template <typename T>
 TableParams<T> table_defaults() {
-  TableParams<T> p{};
-  for (std::size_t i = 0; i < kTableFields<T>.size(); ++i) p.*kTableFields<T>[i] = T(kTableParameters[i].default_value);
-  return p;
+  return params_from_defaults(kTableFields<T>, kTableParameters);
 }
 
 template <typename T>

@@ -18,6 +18,7 @@
 //
 // See models/system/system.h for the system concept that uses a declaration.
 
+#include <array>
 #include <bitset>
 #include <cstddef>
 #include <deque>
@@ -29,7 +30,7 @@
 #include <string>
 #include <vector>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 
 namespace hydroid {
 
@@ -181,6 +182,22 @@ struct SystemDeclaration {
   /// Every system's test should EXPECT_EQ(S::declaration().Validate(), "").
   std::string Validate() const;
 };
+
+/// A component's table rows under the system's names "prefix.field" (models/core/parameter_fields.h).
+template <std::size_t N>
+void declare_component(std::vector<ParameterInfo>* rows, const std::string& prefix, const ParameterInfo (&table)[N]) {
+  for (const ParameterInfo& row : table) rows->push_back(renamed(row, prefix + "." + row.name));
+}
+
+/// Where each of a component's fields sits in the declaration's parameters ("prefix.field"), for
+/// params_from_vector. Throws std::out_of_range for an undeclared one (a programmer error).
+template <typename Params, typename T, std::size_t N>
+std::array<std::size_t, N> component_parameter_indices(const SystemDeclaration& d, const std::string& prefix,
+                                                        const ParameterFields<Params, T, N>& fields) {
+  std::array<std::size_t, N> index{};
+  for (std::size_t i = 0; i < N; ++i) index[i] = d.parameter_index(prefix + "." + fields[i].name);
+  return index;
+}
 
 /// Which effects are on. Fixed when a system is constructed; systems test it with has().
 class EffectSet {

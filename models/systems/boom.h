@@ -198,20 +198,16 @@ namespace boom_detail {
 /// Parameter indices in declaration order, resolved once by name.
 struct ParameterIndex {
   std::size_t wn, zeta, delay;
-  std::array<std::size_t, 8> valve;     // nominal_flow_PA..BT, null_leakage_PA..BT
-  std::array<std::size_t, 3> hose_A, hose_B;  // volume, bulk_modulus, flow_coefficient
-  std::size_t supply;                          // flow_coefficient
-  std::array<std::size_t, 9> cylinder;  // area_A .. end_stop_damping
-  std::array<std::size_t, 4> friction;  // static, coulomb, stribeck velocity, viscous
-  std::array<std::size_t, 9> arm;       // boom_point_x .. cylinder_min_length
-  std::size_t gain, initial_angle;
+  // Components' fields in their kXFields order.
+  std::array<std::size_t, 8> valve;
+  std::array<std::size_t, 3> hose_A, hose_B;
+  std::size_t supply;  // supply.flow_coefficient
+  std::array<std::size_t, 9> cylinder;
+  std::array<std::size_t, 4> friction;
+  std::array<std::size_t, 9> arm;
+  std::array<std::size_t, 1> controller;
+  std::size_t initial_angle;
 };
-
-template <std::size_t N>
-void add_component(std::vector<ParameterInfo>* rows, const std::string& prefix, const std::array<ParameterInfo, N>& table,
-                   std::size_t count) {
-  for (std::size_t i = 0; i < count; ++i) rows->push_back(renamed(table[i], prefix + "." + table[i].name));
-}
 
 inline const ParameterIndex& parameter_index();
 
@@ -219,7 +215,6 @@ inline const ParameterIndex& parameter_index();
 
 inline const SystemDeclaration& BoomSystem::declaration() {
   static const SystemDeclaration d = [] {
-    using boom_detail::add_component;
     SystemDeclaration d;
     d.name = "boom";
     d.description = "excavator arm: supply, 4/3 proportional valve, hoses, differential cylinder with friction, "
@@ -253,13 +248,13 @@ inline const SystemDeclaration& BoomSystem::declaration() {
     P.push_back(renamed(kReportValveDynamicsParameters[0], "valve.natural_frequency"));
     P.push_back(renamed(kReportValveDynamicsParameters[1], "valve.damping_ratio"));
     P.push_back(renamed(kReportValveDynamicsParameters[2], "valve.delay"));
-    add_component(&P, "valve", kDirectionalValveParameterTable, 8);  // without the two fixed constants
-    add_component(&P, "hose_A", kHoseParameterTable, 3);
-    add_component(&P, "hose_B", kHoseParameterTable, 3);
-    add_component(&P, "cylinder", kDifferentialCylinderParameterTable, 9);
-    add_component(&P, "friction", kFrictionParameterTable, 4);
-    add_component(&P, "arm", kBoomMechanismParameterTable, 9);
-    P.push_back(renamed(kPControllerParameterTable[0], "controller.proportional_gain"));
+    declare_component(&P, "valve", kDirectionalValveParameters);
+    declare_component(&P, "hose_A", kHoseParameters);
+    declare_component(&P, "hose_B", kHoseParameters);
+    declare_component(&P, "cylinder", kDifferentialCylinderParameters);
+    declare_component(&P, "friction", kFrictionParameters);
+    declare_component(&P, "arm", kBoomMechanismParameters);
+    declare_component(&P, "controller", kPControllerParameters);
     P.push_back({"arm.initial_angle", "theta_0", "rad", -50.0 * M_PI / 180.0, -M_PI, M_PI, 1.0,
                  "report step references (-50 deg)", "joint angle at t0 in open loop (closed loop: near theta_ref)"});
     P.push_back({"supply.flow_coefficient", "K_s", "m^3/(s Pa^0.5)", 1.667e-6, 1e-9, 1e-3, 1.667e-6,
@@ -300,18 +295,14 @@ inline const boom_detail::ParameterIndex& boom_detail::parameter_index() {
     ix.wn = at("valve.natural_frequency");
     ix.zeta = at("valve.damping_ratio");
     ix.delay = at("valve.delay");
-    for (std::size_t i = 0; i < 8; ++i) ix.valve[i] = at(std::string("valve.") + kDirectionalValveParameterTable[i].name);
-    for (std::size_t i = 0; i < 3; ++i) {
-      ix.hose_A[i] = at(std::string("hose_A.") + kHoseParameterTable[i].name);
-      ix.hose_B[i] = at(std::string("hose_B.") + kHoseParameterTable[i].name);
-    }
+    ix.valve = component_parameter_indices(d, "valve", kDirectionalValveFields<double>);
+    ix.hose_A = component_parameter_indices(d, "hose_A", kHoseFields<double>);
+    ix.hose_B = component_parameter_indices(d, "hose_B", kHoseFields<double>);
     ix.supply = at("supply.flow_coefficient");
-    for (std::size_t i = 0; i < 9; ++i) {
-      ix.cylinder[i] = at(std::string("cylinder.") + kDifferentialCylinderParameterTable[i].name);
-      ix.arm[i] = at(std::string("arm.") + kBoomMechanismParameterTable[i].name);
-    }
-    for (std::size_t i = 0; i < 4; ++i) ix.friction[i] = at(std::string("friction.") + kFrictionParameterTable[i].name);
-    ix.gain = at("controller.proportional_gain");
+    ix.cylinder = component_parameter_indices(d, "cylinder", kDifferentialCylinderFields<double>);
+    ix.friction = component_parameter_indices(d, "friction", kFrictionFields<double>);
+    ix.arm = component_parameter_indices(d, "arm", kBoomMechanismFields<double>);
+    ix.controller = component_parameter_indices(d, "controller", kPControllerFields<double>);
     ix.initial_angle = at("arm.initial_angle");
     return ix;
   }();
@@ -336,31 +327,12 @@ BoomSystem::Components<T> BoomSystem::components(const T* p) const {
   c.valve_dynamics.delay = p[ix.delay];
   c.valve_dynamics.slew_rate_limit = T(1.0);  // not read: slew limit off
   c.delay = p[ix.delay];
-  c.valve = default_directional_valve_params<T>();
-  c.valve.nominal_flow_PA = p[ix.valve[0]];
-  c.valve.nominal_flow_PB = p[ix.valve[1]];
-  c.valve.nominal_flow_AT = p[ix.valve[2]];
-  c.valve.nominal_flow_BT = p[ix.valve[3]];
-  c.valve.null_leakage_PA = p[ix.valve[4]];
-  c.valve.null_leakage_PB = p[ix.valve[5]];
-  c.valve.null_leakage_AT = p[ix.valve[6]];
-  c.valve.null_leakage_BT = p[ix.valve[7]];
-  c.cylinder = default_differential_cylinder_params<T>();
-  c.cylinder.area_A = p[ix.cylinder[0]];
-  c.cylinder.area_B = p[ix.cylinder[1]];
-  c.cylinder.stroke = p[ix.cylinder[2]];
-  c.cylinder.dead_volume_A = p[ix.cylinder[3]];
-  c.cylinder.dead_volume_B = p[ix.cylinder[4]];
-  c.cylinder.bulk_modulus = p[ix.cylinder[5]];
-  c.cylinder.internal_leakage = p[ix.cylinder[6]];
-  c.cylinder.end_stop_stiffness = p[ix.cylinder[7]];
-  c.cylinder.end_stop_damping = p[ix.cylinder[8]];
+  c.valve = params_from_vector(kDirectionalValveFields<T>, p, ix.valve);
+  c.cylinder = params_from_vector(kDifferentialCylinderFields<T>, p, ix.cylinder);
   const bool compliant = effects_.has(Effect::hose_compliance);
   auto hose = [&](const std::array<std::size_t, 3>& i) {
-    HoseParams<T> h = default_hose_params<T>();
-    h.volume = p[i[0]];
-    h.bulk_modulus = compliant ? p[i[1]] : c.cylinder.bulk_modulus;
-    h.flow_coefficient = p[i[2]];
+    HoseParams<T> h = params_from_vector(kHoseFields<T>, p, i);
+    if (!compliant) h.bulk_modulus = c.cylinder.bulk_modulus;
     return h;
   };
   c.hose_A = hose(ix.hose_A);
@@ -368,24 +340,12 @@ BoomSystem::Components<T> BoomSystem::components(const T* p) const {
   c.supply_coefficient = p[ix.supply];
   // Friction terms switched off by their effects (see header): Coulomb off -> Fc = 0; Stribeck off ->
   // Fs = Fc (no drop); viscous off -> b = 0.
-  c.friction = default_friction_params<T>();
-  const T Fc = effects_.has(Effect::coulomb_friction) ? p[ix.friction[1]] : T(0.0);
-  c.friction.coulomb_force = Fc;
-  c.friction.static_force = effects_.has(Effect::stribeck_friction) ? p[ix.friction[0]] : Fc;
-  c.friction.stribeck_velocity = p[ix.friction[2]];
-  c.friction.viscous_coefficient = effects_.has(Effect::viscous_friction) ? p[ix.friction[3]] : T(0.0);
-  c.arm = default_boom_mechanism_params<T>();
-  c.arm.boom_point_x = p[ix.arm[0]];
-  c.arm.boom_point_y = p[ix.arm[1]];
-  c.arm.arm_point_x = p[ix.arm[2]];
-  c.arm.arm_point_y = p[ix.arm[3]];
-  c.arm.arm_cg_x = p[ix.arm[4]];
-  c.arm.arm_cg_y = p[ix.arm[5]];
-  c.arm.arm_mass = p[ix.arm[6]];
-  c.arm.arm_inertia = p[ix.arm[7]];
-  c.arm.cylinder_min_length = p[ix.arm[8]];
-  c.controller = default_p_controller_params<T>();
-  c.controller.proportional_gain = p[ix.gain];
+  c.friction = params_from_vector(kFrictionFields<T>, p, ix.friction);
+  if (!effects_.has(Effect::coulomb_friction)) c.friction.coulomb_force = T(0.0);
+  if (!effects_.has(Effect::stribeck_friction)) c.friction.static_force = c.friction.coulomb_force;
+  if (!effects_.has(Effect::viscous_friction)) c.friction.viscous_coefficient = T(0.0);
+  c.arm = params_from_vector(kBoomMechanismFields<T>, p, ix.arm);
+  c.controller = params_from_vector(kPControllerFields<T>, p, ix.controller);
   c.initial_angle = p[ix.initial_angle];
   return c;
 }

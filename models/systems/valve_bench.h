@@ -106,10 +106,7 @@ inline const SystemDeclaration& ValveBenchSystem::declaration() {
     P.push_back(renamed(kReportValveDynamicsParameters[0], "valve.natural_frequency"));
     P.push_back(renamed(kReportValveDynamicsParameters[1], "valve.damping_ratio"));
     P.push_back(renamed(kReportValveDynamicsParameters[2], "valve.delay"));
-    static constexpr const char* kValveNames[8] = {
-        "valve.nominal_flow_PA", "valve.nominal_flow_PB", "valve.nominal_flow_AT", "valve.nominal_flow_BT",
-        "valve.null_leakage_PA", "valve.null_leakage_PB", "valve.null_leakage_AT", "valve.null_leakage_BT"};
-    for (std::size_t i = 0; i < 8; ++i) P.push_back(renamed(kDirectionalValveParameterTable[i], kValveNames[i]));
+    declare_component(&P, "valve", kDirectionalValveParameters);  // kQnPA.. kLBT
     d.effects = {
         {Effect::transport_delay, {"valve.delay"}, "spool follows u(t - D), report Fig. 2"},
         {Effect::valve_null_leakage,
@@ -135,16 +132,8 @@ T ValveBenchSystem::delayed_command(T t, const T* p, const InputSource<T>& in) c
 
 template <typename T>
 DirectionalValveParams<T> ValveBenchSystem::valve(const T* p) const {
-  DirectionalValveParams<T> v = default_directional_valve_params<T>();
-  v.nominal_flow_PA = p[kQnPA];
-  v.nominal_flow_PB = p[kQnPB];
-  v.nominal_flow_AT = p[kQnAT];
-  v.nominal_flow_BT = p[kQnBT];
-  v.null_leakage_PA = p[kLPA];
-  v.null_leakage_PB = p[kLPB];
-  v.null_leakage_AT = p[kLAT];
-  v.null_leakage_BT = p[kLBT];
-  return v;
+  // The valve's eight fields sit in table order from kQnPA (declare_component above).
+  return params_from_block(kDirectionalValveFields<T>, p + kQnPA);
 }
 
 template <typename T>

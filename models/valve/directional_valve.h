@@ -53,7 +53,7 @@
 #include <cmath>
 #include <optional>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 #include "models/numerics/smooth.h"
 #include "models/valve/opening_table.h"
 #include "models/valve/series_orifice.h"
@@ -65,7 +65,7 @@ namespace hydroid {
 // Declarations
 // ----------------------------------------------------------------------------------------------
 
-/// Flow-path parameters of the 4/3 valve (SI). Order of fields = kDirectionalValveParameterTable.
+/// Flow-path parameters of the 4/3 valve (SI); one row each in kDirectionalValveParameters.
 template <typename T>
 struct DirectionalValveParams {
   T nominal_flow_PA;  ///< Qn_PA [m^3/s], > 0; flow P->A at dpn, full opening; report §Flow Paths (value assumed)
@@ -76,17 +76,22 @@ struct DirectionalValveParams {
   T null_leakage_PB;  ///< L_PB [-], in [0, 1); relative opening of P->B at null and above; report lookupopenPB
   T null_leakage_AT;  ///< L_AT [-], in [0, 1); relative opening of A->T at null and above; report lookupopenAT
   T null_leakage_BT;  ///< L_BT [-], in [0, 1); relative opening of B->T at null and below; report lookupopenBT
-  /// dpn [Pa], FIXED: nominal pressure difference of Qn; report §Flow Paths ("0.5 MPa").
-  double nominal_pressure_difference = 5.0e5;
-  /// dp_t [Pa], FIXED numerical constant: laminar transition pressure of signed_sqrt (see header).
-  double laminar_transition_pressure = 1.0e4;
 };
 
-/// Parameter table (fields in struct order; the two fixed constants last, lower == upper == default).
-/// Nominal flows: the report reads them off graphs of data 4 and 5 that the text does not contain;
-/// assumed 40 L/min at 5 bar per path (6.667e-4 m^3/s), which gives ~0.2 m/s extension of the 100 mm
-/// bore arm cylinder at ~10 MPa valve pressure drop.
-inline constexpr std::array<ParameterInfo, 10> kDirectionalValveParameterTable{{
+/// dpn [Pa]: the pressure difference at which the nominal flows are given, report §Flow Paths
+/// ("0.5 MPa"). A convention of the parameterisation, not a parameter: another dpn only rescales every
+/// Qn by sqrt(dpn'/dpn).
+inline constexpr double kValveNominalPressureDifference = 5.0e5;
+
+/// Regularisation width (numerical, fixed, not fitted; see the header comment for the error).
+struct DirectionalValveSmoothing {
+  double laminar_transition_pressure = 1.0e4;  ///< dp_t [Pa]: laminar region of the paths' signed_sqrt
+};
+
+/// Parameter table. Nominal flows: the report reads them off graphs of data 4 and 5 that the text does
+/// not contain; assumed 40 L/min at 5 bar per path (6.667e-4 m^3/s), which gives ~0.2 m/s extension of
+/// the 100 mm bore arm cylinder at ~10 MPa valve pressure drop.
+inline constexpr ParameterInfo kDirectionalValveParameters[] = {
     {"nominal_flow_PA", "Qn_PA", "m^3/s", 6.667e-4, 1e-6, 1e-2, 6.667e-4, "report §Flow Paths; value assumed",
      "nominal flow P->A at 0.5 MPa, full opening"},
     {"nominal_flow_PB", "Qn_PB", "m^3/s", 6.667e-4, 1e-6, 1e-2, 6.667e-4, "report §Flow Paths; value assumed",
@@ -103,11 +108,15 @@ inline constexpr std::array<ParameterInfo, 10> kDirectionalValveParameterTable{{
      "relative opening A->T of the closed spool"},
     {"null_leakage_BT", "L_BT", "-", 1.15e-3, 0.0, 0.05, 1e-3, "report lookupopenBT (smallest value)",
      "relative opening B->T of the closed spool"},
-    {"nominal_pressure_difference", "dp_n", "Pa", 5.0e5, 5.0e5, 5.0e5, 5.0e5, "report §Flow Paths (0.5 MPa), fixed",
-     "pressure difference at which the nominal flows are given"},
-    {"laminar_transition_pressure", "dp_t", "Pa", 1.0e4, 1.0e4, 1.0e4, 1.0e4,
-     "numerical constant (signed_sqrt width), fixed", "pressure below which orifice flow is laminar-like"},
-}};
+};
+
+template <typename T>
+inline constexpr ParameterFields<DirectionalValveParams<T>, T, 8> kDirectionalValveFields = {
+    HYDROID_FIELD(DirectionalValveParams<T>, nominal_flow_PA), HYDROID_FIELD(DirectionalValveParams<T>, nominal_flow_PB),
+    HYDROID_FIELD(DirectionalValveParams<T>, nominal_flow_AT), HYDROID_FIELD(DirectionalValveParams<T>, nominal_flow_BT),
+    HYDROID_FIELD(DirectionalValveParams<T>, null_leakage_PA), HYDROID_FIELD(DirectionalValveParams<T>, null_leakage_PB),
+    HYDROID_FIELD(DirectionalValveParams<T>, null_leakage_AT), HYDROID_FIELD(DirectionalValveParams<T>, null_leakage_BT)};
+static_assert(fields_match_table(kDirectionalValveFields<double>, kDirectionalValveParameters));
 
 /// The four relative-opening tables (spool position -> opening, each monotone).
 struct DirectionalValveTables {
@@ -145,7 +154,7 @@ struct DirectionalValveFlows {
 };
 
 template <typename T>
-DirectionalValveParams<T> default_directional_valve_params();
+DirectionalValveParams<T> directional_valve_defaults();
 
 /// Command saturation of report Fig. 2 (before delay and 2nd-order lag): smooth clamp to [-1, 1],
 /// smooth_unit_saturation of valve_dynamics.h with corner width eps (default 0.01: error <= 0.005).
@@ -159,14 +168,15 @@ ValveOpenings<T> valve_openings(const T& x, const DirectionalValveParams<T>& p, 
 
 /// Flow through one path: Qn · o · ssqrt(dp) / sqrt(dpn) [m^3/s].
 template <typename T>
-T valve_path_flow(const T& nominal_flow, const T& opening, const T& dp, const DirectionalValveParams<T>& p);
+T valve_path_flow(const T& nominal_flow, const T& opening, const T& dp, const DirectionalValveSmoothing& smoothing = {});
 
 /// All flows at spool position x and port pressures p_S (supply), p_T (tank), p_A, p_B [Pa].
 template <typename T>
 DirectionalValveFlows<T> directional_valve_flows(const T& x, const T& p_S, const T& p_T, const T& p_A, const T& p_B,
                                                  const DirectionalValveParams<T>& p,
                                                  const DirectionalValveTables& tables = report_opening_tables(),
-                                                 const DirectionalValveEffects& effects = {});
+                                                 const DirectionalValveEffects& effects = {},
+                                                 const DirectionalValveSmoothing& smoothing = {});
 
 /// Line restrictions in series with ports A, B (the boom's hoses) and P (its supply line)
 /// [m^3/(s Pa^0.5)]; an empty one is a lossless line.
@@ -184,7 +194,8 @@ template <typename T>
 DirectionalValveFlows<T> directional_valve_flows(const T& x, const T& p_S, const T& p_T, const T& p_A, const T& p_B,
                                                  const DirectionalValveParams<T>& p, const PortRestrictions<T>& lines,
                                                  const DirectionalValveTables& tables = report_opening_tables(),
-                                                 const DirectionalValveEffects& effects = {});
+                                                 const DirectionalValveEffects& effects = {},
+                                                 const DirectionalValveSmoothing& smoothing = {});
 
 // ----------------------------------------------------------------------------------------------
 // Implementation
@@ -222,20 +233,8 @@ inline const DirectionalValveTables& report_opening_tables(OpeningInterpolation 
 }
 
 template <typename T>
-DirectionalValveParams<T> default_directional_valve_params() {
-  const auto& t = kDirectionalValveParameterTable;
-  DirectionalValveParams<T> p;
-  p.nominal_flow_PA = T(t[0].default_value);
-  p.nominal_flow_PB = T(t[1].default_value);
-  p.nominal_flow_AT = T(t[2].default_value);
-  p.nominal_flow_BT = T(t[3].default_value);
-  p.null_leakage_PA = T(t[4].default_value);
-  p.null_leakage_PB = T(t[5].default_value);
-  p.null_leakage_AT = T(t[6].default_value);
-  p.null_leakage_BT = T(t[7].default_value);
-  p.nominal_pressure_difference = t[8].default_value;
-  p.laminar_transition_pressure = t[9].default_value;
-  return p;
+DirectionalValveParams<T> directional_valve_defaults() {
+  return params_from_defaults(kDirectionalValveFields<T>, kDirectionalValveParameters);
 }
 
 template <typename T>
@@ -264,35 +263,37 @@ ValveOpenings<T> valve_openings(const T& x, const DirectionalValveParams<T>& p, 
 }
 
 template <typename T>
-T valve_path_flow(const T& nominal_flow, const T& opening, const T& dp, const DirectionalValveParams<T>& p) {
+T valve_path_flow(const T& nominal_flow, const T& opening, const T& dp, const DirectionalValveSmoothing& smoothing) {
   using std::sqrt;
-  return nominal_flow * opening * signed_sqrt(dp, p.laminar_transition_pressure) /
-         T(sqrt(p.nominal_pressure_difference));
+  return nominal_flow * opening * signed_sqrt(dp, smoothing.laminar_transition_pressure) /
+         T(sqrt(kValveNominalPressureDifference));
 }
 
 template <typename T>
 DirectionalValveFlows<T> directional_valve_flows(const T& x, const T& p_S, const T& p_T, const T& p_A, const T& p_B,
                                                  const DirectionalValveParams<T>& p,
                                                  const DirectionalValveTables& tables,
-                                                 const DirectionalValveEffects& effects) {
-  return directional_valve_flows(x, p_S, p_T, p_A, p_B, p, PortRestrictions<T>{}, tables, effects);
+                                                 const DirectionalValveEffects& effects,
+                                                 const DirectionalValveSmoothing& smoothing) {
+  return directional_valve_flows(x, p_S, p_T, p_A, p_B, p, PortRestrictions<T>{}, tables, effects, smoothing);
 }
 
 template <typename T>
 DirectionalValveFlows<T> directional_valve_flows(const T& x, const T& p_S, const T& p_T, const T& p_A, const T& p_B,
                                                  const DirectionalValveParams<T>& p, const PortRestrictions<T>& lines,
                                                  const DirectionalValveTables& tables,
-                                                 const DirectionalValveEffects& effects) {
+                                                 const DirectionalValveEffects& effects,
+                                                 const DirectionalValveSmoothing& smoothing) {
   using std::sqrt;
   const ValveOpenings<T> o = valve_openings(x, p, tables, effects);
   // Path Qn o ssqrt(dp) / sqrt(dpn), or with restrictions: (Qn o / sqrt(dpn)) in series with each.
   auto path = [&](const T& nominal_flow, const T& opening, const std::optional<T>& port,
                   const std::optional<T>& supply, const T& dp) {
-    if (!port && !supply) return valve_path_flow(nominal_flow, opening, dp, p);
-    T K = nominal_flow * opening / T(sqrt(p.nominal_pressure_difference));
+    if (!port && !supply) return valve_path_flow(nominal_flow, opening, dp, smoothing);
+    T K = nominal_flow * opening / T(sqrt(kValveNominalPressureDifference));
     if (supply) K = series_coefficient(K, *supply);
     if (port) K = series_coefficient(K, *port);
-    return T(K * signed_sqrt(dp, p.laminar_transition_pressure));
+    return T(K * signed_sqrt(dp, smoothing.laminar_transition_pressure));
   };
   const std::optional<T> none;
   DirectionalValveFlows<T> f;

@@ -63,7 +63,7 @@
 #include <cmath>
 #include <cstddef>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 #include "models/numerics/smooth.h"
 #include "models/valve/series_orifice.h"
 
@@ -95,11 +95,11 @@ struct ServovalveSmoothing {
 };
 
 inline constexpr ParameterInfo kServovalveParameters[] = {
-    {"valve_flow_coefficient", "Kv", "m^3/(s Pa^0.5)", 4.0e-6, 1.0e-7, 1.0e-4, 4.0e-6,
+    {"flow_coefficient", "Kv", "m^3/(s Pa^0.5)", 4.0e-6, 1.0e-7, 1.0e-4, 4.0e-6,
      "paper eqs. (10)-(13); value assumed (paper value unreadable)", "servovalve land flow coefficient"},
-    {"valve_overlap", "L", "-", 0.02, 0.0, 0.2, 0.02, "paper eqs. (7)-(9), Fig. 5; value assumed",
+    {"overlap", "L", "-", 0.02, 0.0, 0.2, 0.02, "paper eqs. (7)-(9), Fig. 5; value assumed",
      "width of the spool overlap region (normalised stroke)"},
-    {"valve_null_opening", "x_n", "-", 1.0e-3, 0.0, 0.05, 1.0e-3, "assumed (null leakage, not in paper)",
+    {"null_opening", "x_n", "-", 1.0e-3, 0.0, 0.05, 1.0e-3, "assumed (null leakage, not in paper)",
      "equivalent opening of every land at null (valve_null_leakage effect)"},
     {"valve_body_coefficient", "Kb", "m^3/(s Pa^0.5)", 3.78e-6, 1.0e-7, 1.0e-4, 3.78e-6,
      "paper eqs. (14)-(15), Table 2", "valve body pressure-loss flow coefficient"},
@@ -109,10 +109,11 @@ inline constexpr ParameterInfo kServovalveParameters[] = {
 };
 
 template <typename T>
-inline constexpr std::array<T ServovalveParams<T>::*, 6> kServovalveFields = {
-    &ServovalveParams<T>::flow_coefficient,       &ServovalveParams<T>::overlap,
-    &ServovalveParams<T>::null_opening,           &ServovalveParams<T>::valve_body_coefficient,
-    &ServovalveParams<T>::manifold_coefficient,   &ServovalveParams<T>::return_pressure};
+inline constexpr ParameterFields<ServovalveParams<T>, T, 6> kServovalveFields = {
+    HYDROID_FIELD(ServovalveParams<T>, flow_coefficient), HYDROID_FIELD(ServovalveParams<T>, overlap),
+    HYDROID_FIELD(ServovalveParams<T>, null_opening), HYDROID_FIELD(ServovalveParams<T>, valve_body_coefficient),
+    HYDROID_FIELD(ServovalveParams<T>, manifold_coefficient), HYDROID_FIELD(ServovalveParams<T>, return_pressure)};
+static_assert(fields_match_table(kServovalveFields<double>, kServovalveParameters));
 
 template <typename T>
 ServovalveParams<T> servovalve_defaults();
@@ -150,9 +151,7 @@ ServovalveFlows<T> servovalve_flows(const T& x, const T& pa, const T& p1, const 
 
 template <typename T>
 ServovalveParams<T> servovalve_defaults() {
-  ServovalveParams<T> p{};
-  for (std::size_t i = 0; i < kServovalveFields<T>.size(); ++i) p.*kServovalveFields<T>[i] = T(kServovalveParameters[i].default_value);
-  return p;
+  return params_from_defaults(kServovalveFields<T>, kServovalveParameters);
 }
 
 template <typename T>

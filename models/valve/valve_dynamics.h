@@ -47,7 +47,7 @@
 #include <array>
 #include <cstddef>
 
-#include "models/core/parameter_info.h"
+#include "models/core/parameter_fields.h"
 #include "models/numerics/smooth.h"
 
 namespace hydroid {
@@ -104,9 +104,11 @@ inline constexpr ParameterInfo kReportValveDynamicsParameters[] = {
 
 /// Field order of the tables above (for generic parameter-vector access).
 template <typename T>
-inline constexpr std::array<T ValveDynamicsParams<T>::*, 4> kValveDynamicsFields = {
-    &ValveDynamicsParams<T>::natural_frequency, &ValveDynamicsParams<T>::damping_ratio,
-    &ValveDynamicsParams<T>::delay, &ValveDynamicsParams<T>::slew_rate_limit};
+inline constexpr ParameterFields<ValveDynamicsParams<T>, T, 4> kValveDynamicsFields = {
+    HYDROID_FIELD(ValveDynamicsParams<T>, natural_frequency), HYDROID_FIELD(ValveDynamicsParams<T>, damping_ratio),
+    HYDROID_FIELD(ValveDynamicsParams<T>, delay), HYDROID_FIELD(ValveDynamicsParams<T>, slew_rate_limit)};
+static_assert(fields_match_table(kValveDynamicsFields<double>, kValveDynamicsParameters));
+static_assert(fields_match_table(kValveDynamicsFields<double>, kReportValveDynamicsParameters));
 
 /// Parameters from a table's default values (kValveDynamicsParameters by default).
 template <typename T>
@@ -146,9 +148,7 @@ ValveDynamicsDerivative<T> valve_dynamics_derivative(const T& u_delayed, const T
 
 template <typename T>
 ValveDynamicsParams<T> valve_dynamics_defaults(const ParameterInfo (&table)[4]) {
-  ValveDynamicsParams<T> p{};
-  for (std::size_t i = 0; i < kValveDynamicsFields<T>.size(); ++i) p.*kValveDynamicsFields<T>[i] = T(table[i].default_value);
-  return p;
+  return params_from_defaults(kValveDynamicsFields<T>, table);
 }
 
 template <typename T>

@@ -363,7 +363,7 @@ TEST(FrictionFit, RelativeErrorIsTheResidualNormOverTheActuatorForceNorm) {
   const auto& pb = e.require("pB", "test");
   const double fc = theta[job.index("friction.coulomb_force")], b = theta[job.index("friction.viscous_coefficient")];
   const double coefficients[4] = {fc, fc, 1.0, b};  // F_s = F_c: no Stribeck drop
-  const FrictionParams<double> p = friction_params_from_array(coefficients, 1e-3);
+  const FrictionParams<double> p = params_from_block(kFrictionFields<double>, coefficients);  // eps = 1e-3
   double error = 0.0, norm = 0.0;
   std::size_t used = 0;
   for (std::size_t k = 0; k < e.size(); ++k) {

@@ -16,7 +16,7 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 TEST(BoomMechanism, LengthMatchesLawOfCosines) {
-  const auto p = default_boom_mechanism_params<double>();
+  const auto p = boom_mechanism_defaults<double>();
   const double ra = std::hypot(-2.20, 0.55), rb = std::hypot(-0.55, 0.05);
   const double phi_a = std::atan2(0.55, -2.20), phi_b = std::atan2(0.05, -0.55);
   for (double deg : {-155.0, -115.0, -90.0, -50.0, -25.0, 0.0, 30.0}) {
@@ -37,7 +37,7 @@ TEST(BoomMechanism, LengthMatchesLawOfCosines) {
 }
 
 TEST(BoomMechanism, ReportStepAnglesAreReachableWithinStroke) {
-  const auto p = default_boom_mechanism_params<double>();
+  const auto p = boom_mechanism_defaults<double>();
   const double stroke = 1.0;  // models/cylinder default
   for (double deg : {-50.0, -115.0}) {
     const auto k = cylinder_kinematics(deg * kDeg, 0.0, p);
@@ -57,7 +57,7 @@ TEST(BoomMechanism, ReportStepAnglesAreReachableWithinStroke) {
 }
 
 TEST(BoomMechanism, TorqueIsCrossProductAndVirtualWorkHolds) {
-  const auto p = default_boom_mechanism_params<double>();
+  const auto p = boom_mechanism_defaults<double>();
   for (double deg : {-140.0, -115.0, -80.0, -50.0, -30.0}) {
     const double th = deg * kDeg, omega = 0.7, F = 4.0e4;
     const auto k = cylinder_kinematics(th, omega, p);
@@ -76,7 +76,7 @@ TEST(BoomMechanism, TorqueIsCrossProductAndVirtualWorkHolds) {
 }
 
 TEST(BoomMechanism, GravityTorqueAndAcceleration) {
-  const auto p = default_boom_mechanism_params<double>();
+  const auto p = boom_mechanism_defaults<double>();
   // tau_g = -m g c_x cos(theta): zero with the arm hanging straight down, -m g c_x horizontal forward.
   EXPECT_NEAR(gravity_joint_torque(-90.0 * kDeg, p), 0.0, 1e-9);
   EXPECT_NEAR(gravity_joint_torque(0.0, p), -1100.0 * 9.80665 * 1.4, 1e-9);
@@ -93,7 +93,7 @@ TEST(BoomMechanism, GravityTorqueAndAcceleration) {
   EXPECT_GT(F_hold, -2.5e4);
   // Inertia consistent with a slender arm about the joint: I_J >= m |c|^2.
   EXPECT_GE(p.arm_inertia, p.arm_mass * p.arm_cg_x * p.arm_cg_x);
-  for (const auto& row : kBoomMechanismParameterTable) {
+  for (const auto& row : kBoomMechanismParameters) {
     EXPECT_LE(row.lower, row.default_value) << row.name;
     EXPECT_GE(row.upper, row.default_value) << row.name;
   }
@@ -102,7 +102,7 @@ TEST(BoomMechanism, GravityTorqueAndAcceleration) {
 TEST(BoomMechanism, DerivativesMatchFiniteDifferencesOnGrid) {
   auto f = [](const auto* in, auto* out) {
     using T = std::decay_t<decltype(in[0])>;
-    BoomMechanismParams<T> q{in[3], in[4], in[5], in[6], in[7], in[8], in[9], in[10], in[11], 9.80665};
+    BoomMechanismParams<T> q{in[3], in[4], in[5], in[6], in[7], in[8], in[9], in[10], in[11]};
     const auto k = cylinder_kinematics(in[0], in[1], q);
     out[0] = k.length;
     out[1] = k.velocity;

@@ -13,10 +13,10 @@ namespace hydroid {
 namespace {
 
 TEST(DifferentialCylinder, DefaultAreasAreBore100Rod60) {
-  const auto p = default_differential_cylinder_params<double>();
+  const auto p = differential_cylinder_defaults<double>();
   EXPECT_NEAR(p.area_A, M_PI / 4.0 * 0.1 * 0.1, 1e-6);
   EXPECT_NEAR(p.area_B, M_PI / 4.0 * (0.1 * 0.1 - 0.06 * 0.06), 1e-6);
-  for (const auto& row : kDifferentialCylinderParameterTable) {
+  for (const auto& row : kDifferentialCylinderParameters) {
     EXPECT_LE(row.lower, row.default_value) << row.name;
     EXPECT_GE(row.upper, row.default_value) << row.name;
     EXPECT_GT(row.scale, 0.0) << row.name;
@@ -24,7 +24,7 @@ TEST(DifferentialCylinder, DefaultAreasAreBore100Rod60) {
 }
 
 TEST(DifferentialCylinder, VolumesForceAndPressureRatesByHand) {
-  const auto p = default_differential_cylinder_params<double>();
+  const auto p = differential_cylinder_defaults<double>();
   const auto v0 = chamber_volumes(0.0, p);
   EXPECT_DOUBLE_EQ(v0.V_A, 5e-4);
   EXPECT_NEAR(v0.V_B, 5e-4 + 5.027e-3, 1e-15);
@@ -47,7 +47,7 @@ TEST(DifferentialCylinder, VolumesForceAndPressureRatesByHand) {
 }
 
 TEST(DifferentialCylinder, InternalLeakage) {
-  const auto p = default_differential_cylinder_params<double>();
+  const auto p = differential_cylinder_defaults<double>();
   // 100 bar across the piston: q_L = 1e-13 · 1e7 = 1e-6 m^3/s (0.06 L/min) from A to B.
   EXPECT_NEAR(internal_leakage_flow(12e6, 2e6, p), 1e-6, 1e-18);
   EXPECT_EQ(internal_leakage_flow(12e6, 2e6, p, DifferentialCylinderEffects{false}), 0.0);
@@ -59,8 +59,8 @@ TEST(DifferentialCylinder, InternalLeakage) {
 }
 
 TEST(DifferentialCylinder, EndStops) {
-  const auto p = default_differential_cylinder_params<double>();
-  ASSERT_DOUBLE_EQ(p.end_stop_width, 1e-6);
+  const auto p = differential_cylinder_defaults<double>();
+  ASSERT_DOUBLE_EQ(DifferentialCylinderSmoothing{}.end_stop_width, 1e-6);
   // Inside the stroke, 1 mm from a stop: spring part k w^2/(4d) = 1e9 · 1e-12 / 4e-3 = 0.25 N.
   EXPECT_NEAR(end_stop_force(0.5, 0.0, p), 0.0, 1e-3);
   EXPECT_NEAR(end_stop_force(p.stroke - 1e-3, 0.0, p), -0.25, 1e-3);
@@ -96,7 +96,7 @@ TEST(DifferentialCylinder, EndStops) {
 TEST(DifferentialCylinder, DerivativesMatchFiniteDifferencesOnGrid) {
   auto chambers = [](const auto* in, auto* out) {
     using T = std::decay_t<decltype(in[0])>;
-    DifferentialCylinderParams<T> q{in[6], in[7], in[8], in[9], in[10], in[11], in[12], in[13], in[14], 1e-6};
+    DifferentialCylinderParams<T> q{in[6], in[7], in[8], in[9], in[10], in[11], in[12], in[13], in[14]};  // w = 1e-6 m
     const auto r = chamber_pressure_rates(in[0], in[1], in[2], in[3], in[4], in[5], q);
     out[0] = r.dp_A;
     out[1] = r.dp_B;
@@ -104,7 +104,7 @@ TEST(DifferentialCylinder, DerivativesMatchFiniteDifferencesOnGrid) {
   };
   auto stops = [](const auto* in, auto* out) {
     using T = std::decay_t<decltype(in[0])>;
-    DifferentialCylinderParams<T> q{in[6], in[7], in[8], in[9], in[10], in[11], in[12], in[13], in[14], 1e-6};
+    DifferentialCylinderParams<T> q{in[6], in[7], in[8], in[9], in[10], in[11], in[12], in[13], in[14]};  // w = 1e-6 m
     out[0] = end_stop_force(in[0], in[1], q);
   };
   for (double x : {-2e-6, 0.0, 1e-6, 3e-5, 0.3, 0.99997, 0.999999, 1.0, 1.000002}) {
@@ -123,11 +123,10 @@ TEST(DifferentialCylinder, DerivativesMatchFiniteDifferencesOnGrid) {
         } else {
           ceres::Jet<double, 1> xj(x, 0);
           DifferentialCylinderParams<ceres::Jet<double, 1>> q{};
-          const auto pd = default_differential_cylinder_params<double>();
+          const auto pd = differential_cylinder_defaults<double>();
           q.stroke = ceres::Jet<double, 1>(pd.stroke);
           q.end_stop_stiffness = ceres::Jet<double, 1>(pd.end_stop_stiffness);
           q.end_stop_damping = ceres::Jet<double, 1>(pd.end_stop_damping);
-          q.end_stop_width = pd.end_stop_width;
           const auto f = end_stop_force(xj, ceres::Jet<double, 1>(v), q);
           EXPECT_LT(std::abs(f.a), 1e-2) << what;
           EXPECT_TRUE(std::isfinite(f.v[0])) << what;

@@ -104,7 +104,7 @@ TEST(OpeningTable, HandComputedHermiteValue) {
 TEST(DirectionalValve, NominalFlowAtNominalPressureDropAndFullOpening) {
   // x = 1: o_PA = o_BT = 1. dp = dpn: ssqrt(dpn)/sqrt(dpn) = (1 + (dp_t/dpn)^2)^(-1/4) = (1 + 4e-4)^(-1/4)
   // = 0.99990001: Q = Qn to 1e-4 (relative), the stated accuracy of the regularisation.
-  const auto p = default_directional_valve_params<double>();
+  const auto p = directional_valve_defaults<double>();
   const double pT = 1e5, pA = 5e6, pS = pA + 5e5, pB = pT + 5e5;
   const auto f = directional_valve_flows(1.0, pS, pT, pA, pB, p);
   const double reg = std::pow(1.0 + 4e-4, -0.25);
@@ -120,12 +120,12 @@ TEST(DirectionalValve, NominalFlowAtNominalPressureDropAndFullOpening) {
 }
 
 TEST(DirectionalValve, SquareRootLawAndNullLeakage) {
-  const auto p = default_directional_valve_params<double>();
+  const auto p = directional_valve_defaults<double>();
   // Four times the nominal drop doubles the flow (turbulent law), within the 0.25 (dp_t/dp)^2 error.
-  const double q1 = valve_path_flow(p.nominal_flow_PA, 0.5, 5e5, p);
-  const double q4 = valve_path_flow(p.nominal_flow_PA, 0.5, 2e6, p);
+  const double q1 = valve_path_flow(p.nominal_flow_PA, 0.5, 5e5);
+  const double q4 = valve_path_flow(p.nominal_flow_PA, 0.5, 2e6);
   EXPECT_NEAR(q4 / q1, 2.0, 2.0 * 1e-4);
-  EXPECT_NEAR(valve_path_flow(p.nominal_flow_PA, 0.5, -5e5, p), -q1, 1e-18);
+  EXPECT_NEAR(valve_path_flow(p.nominal_flow_PA, 0.5, -5e5), -q1, 1e-18);
   // Closed spool (x = 0): only the leakage openings. p_S = 20 MPa, p_A = p_B = 10 MPa, p_T = 0:
   // Q_PA = Qn L_PA sqrt(10e6/0.5e6) (1 + 1e-12)^(-1/4) = 6.667e-4 · 5.86e-4 · 4.4721 = 1.7471e-6 m^3/s.
   const auto f = directional_valve_flows(0.0, 20e6, 0.0, 10e6, 10e6, p);
@@ -147,7 +147,7 @@ TEST(DirectionalValve, SquareRootLawAndNullLeakage) {
 }
 
 TEST(DirectionalValve, OpeningsReproduceReportTablesWithDefaultLeakage) {
-  const auto p = default_directional_valve_params<double>();
+  const auto p = directional_valve_defaults<double>();
   const auto& t = report_opening_tables();
   for (double x : {-1.0, -0.7, -0.45, 0.0, 0.3, 0.5, 0.8, 1.0}) {
     const auto o = valve_openings(x, p, t);

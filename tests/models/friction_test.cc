@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iterator>
 #include <string>
 
 #include "tests/support/derivative_check.h"
@@ -19,7 +20,6 @@ FrictionParams<double> test_params() {
   p.coulomb_force = 6000.0;
   p.stribeck_velocity = 0.01;
   p.viscous_coefficient = 2.0e4;
-  p.regularisation_velocity = 1e-3;
   return p;
 }
 
@@ -37,9 +37,7 @@ TEST(Friction, ApproachesStaticForceJustAboveZero) {
   // part b v = +4 N: |F - Fs| < 12 N.
   const auto p = test_params();
   const double v = 2e-4;
-  auto q = p;
-  q.regularisation_velocity = 1e-5;
-  EXPECT_NEAR(friction_force(v, q), q.static_force, 12.0);
+  EXPECT_NEAR(friction_force(v, p, FrictionSmoothing{1e-5}), p.static_force, 12.0);
   // With the default eps = 1e-3 the same velocity lies in the creep band: 0 < F < Fs.
   EXPECT_LT(friction_force(v, p), p.static_force);
   EXPECT_GT(friction_force(v, p), 0.0);
@@ -66,14 +64,14 @@ TEST(Friction, SlopeAtZeroIsStaticOverEpsPlusViscous) {
   const auto p = test_params();
   auto f = [&](const auto* in, auto* out) {
     using T = std::decay_t<decltype(in[0])>;
-    FrictionParams<T> q{T(p.static_force), T(p.coulomb_force), T(p.stribeck_velocity), T(p.viscous_coefficient),
-                        p.regularisation_velocity};
+    FrictionParams<T> q{T(p.static_force), T(p.coulomb_force), T(p.stribeck_velocity), T(p.viscous_coefficient)};
     out[0] = friction_force(in[0], q);
   };
   ceres::Jet<double, 1> v(0.0, 0);
   ceres::Jet<double, 1> out;
   f(&v, &out);
-  EXPECT_NEAR(out.v[0], p.static_force / p.regularisation_velocity + p.viscous_coefficient, 1e-6);
+  const double eps = FrictionSmoothing{}.regularisation_velocity;
+  EXPECT_NEAR(out.v[0], p.static_force / eps + p.viscous_coefficient, 1e-6);
 }
 
 TEST(Friction, AsymmetricUsesBranchPerDirection) {
@@ -93,24 +91,23 @@ TEST(Friction, AsymmetricUsesBranchPerDirection) {
 }
 
 TEST(Friction, TableMatchesStructAndIsConsistent) {
-  const auto d = default_friction_params<double>();
-  EXPECT_EQ(std::string(kFrictionParameterTable[0].name), "static_force");
-  EXPECT_EQ(std::string(kFrictionParameterTable[4].name), "regularisation_velocity");
-  EXPECT_DOUBLE_EQ(d.static_force, kFrictionParameterTable[0].default_value);
-  EXPECT_DOUBLE_EQ(d.regularisation_velocity, 1e-3);
+  const auto d = friction_defaults<double>();
+  EXPECT_EQ(std::string(kFrictionParameters[0].name), "static_force");
+  EXPECT_EQ(std::size(kFrictionParameters), 4u);  // the fixed eps is FrictionSmoothing's, not a row
+  EXPECT_DOUBLE_EQ(d.static_force, kFrictionParameters[0].default_value);
+  EXPECT_DOUBLE_EQ(FrictionSmoothing{}.regularisation_velocity, 1e-3);
   EXPECT_GE(d.static_force, d.coulomb_force);  // report: Fc is 10-40 % below Fs
   EXPECT_LE(d.coulomb_force, 0.9 * d.static_force);
   EXPECT_GE(d.coulomb_force, 0.6 * d.static_force);
-  for (const auto& row : kFrictionParameterTable) {
+  for (const auto& row : kFrictionParameters) {
     EXPECT_LE(row.lower, row.default_value) << row.name;
     EXPECT_GE(row.upper, row.default_value) << row.name;
     EXPECT_GT(row.scale, 0.0) << row.name;
   }
   const double x[4] = {1.0, 2.0, 3.0, 4.0};
-  const auto q = friction_params_from_array(x, 2e-3);
+  const auto q = params_from_block(kFrictionFields<double>, x);
   EXPECT_EQ(q.coulomb_force, 2.0);
   EXPECT_EQ(q.viscous_coefficient, 4.0);
-  EXPECT_EQ(q.regularisation_velocity, 2e-3);
 }
 
 // Grid over velocity (including v = 0 and the regularisation band) and parameters: finite values
@@ -120,14 +117,14 @@ TEST(Friction, TableMatchesStructAndIsConsistent) {
 TEST(Friction, DerivativesMatchFiniteDifferencesOnGrid) {
   auto symmetric = [](const auto* in, auto* out) {
     using T = std::decay_t<decltype(in[0])>;
-    FrictionParams<T> q{in[1], in[2], in[3], in[4], 1e-3};
+    FrictionParams<T> q{in[1], in[2], in[3], in[4]};  // eps = 1e-3, FrictionSmoothing{}
     out[0] = friction_force(in[0], q);
   };
   auto asymmetric = [](const auto* in, auto* out) {
     using T = std::decay_t<decltype(in[0])>;
     AsymmetricFrictionParams<T> q;
-    q.positive = {in[1], in[2], in[3], in[4], 1e-3};
-    q.negative = {T(0.7) * in[1], T(0.6) * in[2], T(2.0) * in[3], T(0.5) * in[4], 1e-3};
+    q.positive = {in[1], in[2], in[3], in[4]};
+    q.negative = {T(0.7) * in[1], T(0.6) * in[2], T(2.0) * in[3], T(0.5) * in[4]};
     out[0] = friction_force(in[0], q);
   };
   for (double v : {-0.5, -0.02, -1e-3, -1e-4, 0.0, 1e-4, 1e-3, 0.01, 0.3}) {

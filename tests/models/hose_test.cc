@@ -13,7 +13,7 @@ namespace hydroid {
 namespace {
 
 TEST(Hose, PressureBuildUpRateIsBulkModulusOverVolume) {
-  const auto p = default_hose_params<double>();
+  const auto p = hose_defaults<double>();
   // 1 L/min net inflow: dp/dt = 7e8 / 8.5e-4 · 1.6667e-5 = 1.37255e7 Pa/s (hand value).
   const double q = 1.0e-3 / 60.0;
   EXPECT_NEAR(hose_pressure_rate(q, 0.0, p), 7e8 / 8.5e-4 * q, 1e-6);
@@ -29,7 +29,7 @@ TEST(Hose, PressureBuildUpRateIsBulkModulusOverVolume) {
 TEST(Hose, OrificeLossAtNominalFlow) {
   // Defaults: 2 bar at 100 L/min. Exact regularised value K 2e5 / (4e10 + 2.5e9)^(1/4); it is within
   // the stated 0.25 (dp_t/dp)^2 = 1.56 % (plus 5e-5 rounding of K_h) of the turbulent 100 L/min.
-  const auto p = default_hose_params<double>();
+  const auto p = hose_defaults<double>();
   const double q = hose_outflow(10e6 + 2e5, 10e6, p);
   EXPECT_NEAR(q, p.flow_coefficient * 2e5 / std::pow(4.25e10, 0.25), 1e-15);
   EXPECT_NEAR(q, 100.0e-3 / 60.0, 0.0157 * 100.0e-3 / 60.0);
@@ -41,13 +41,13 @@ TEST(Hose, OrificeLossAtNominalFlow) {
   // Laminar near zero: slope K / sqrt(dp_t).
   ceres::Jet<double, 1> dp(0.0, 0);
   HoseParams<ceres::Jet<double, 1>> pj{ceres::Jet<double, 1>(p.volume), ceres::Jet<double, 1>(p.bulk_modulus),
-                                       ceres::Jet<double, 1>(p.flow_coefficient), p.laminar_transition_pressure};
+                                       ceres::Jet<double, 1>(p.flow_coefficient)};
   const auto qj = hose_outflow(dp, ceres::Jet<double, 1>(0.0), pj);
   EXPECT_NEAR(qj.v[0], p.flow_coefficient / std::sqrt(5e4), 1e-15);
 }
 
 TEST(Hose, PressureDropInvertsOutflow) {
-  const auto p = default_hose_params<double>();
+  const auto p = hose_defaults<double>();
   for (double q : {-3e-3, -1e-4, -1e-7, 0.0, 1e-8, 2e-6, 5e-5, 1.6667e-3, 4e-3}) {
     const double dp = hose_pressure_drop(q, p);
     EXPECT_NEAR(hose_outflow(dp, 0.0, p), q, 1e-12 * (1e-6 + std::abs(q))) << q;
@@ -55,20 +55,20 @@ TEST(Hose, PressureDropInvertsOutflow) {
 }
 
 TEST(Hose, TableAndDefaults) {
-  EXPECT_EQ(std::string(kHoseParameterTable[0].name), "volume");
-  for (const auto& row : kHoseParameterTable) {
+  EXPECT_EQ(std::string(kHoseParameters[0].name), "volume");
+  for (const auto& row : kHoseParameters) {
     EXPECT_LE(row.lower, row.default_value) << row.name;
     EXPECT_GE(row.upper, row.default_value) << row.name;
     EXPECT_GT(row.scale, 0.0) << row.name;
   }
   // Default volume = pi/4 · 0.019^2 · 3 m = 8.505e-4 m^3 (the stated hose).
-  EXPECT_NEAR(default_hose_params<double>().volume, M_PI / 4.0 * 0.019 * 0.019 * 3.0, 1e-6);
+  EXPECT_NEAR(hose_defaults<double>().volume, M_PI / 4.0 * 0.019 * 0.019 * 3.0, 1e-6);
 }
 
 TEST(Hose, DerivativesMatchFiniteDifferencesOnGrid) {
   auto f = [](const auto* in, auto* out) {
     using T = std::decay_t<decltype(in[0])>;
-    HoseParams<T> q{in[4], in[5], in[6], 5e4};
+    HoseParams<T> q{in[4], in[5], in[6]};  // dp_t = 5e4 Pa, HoseSmoothing{}
     const T q_out = hose_outflow(in[0], in[1], q);
     out[0] = q_out;
     out[1] = hose_pressure_rate(in[2], q_out, q);

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <string>
 
 #include "tests/support/derivative_check.h"
@@ -31,25 +32,25 @@ double rk4(const std::function<double(double, double)>& f, double z, double t0, 
 }
 
 TEST(LuGre, SteadyStateIsStaticMapAlgebraically) {
-  const auto p = default_lugre_params<double>();
+  const auto p = lugre_defaults<double>();
   const auto map = lugre_static_map(p);
   for (double v : {-0.3, -0.01, -1e-4, -1e-6, 0.0, 1e-6, 1e-4, 2e-3, 0.01, 0.3}) {
     const double z = lugre_steady_bristle(v, p);
     EXPECT_NEAR(lugre_bristle_rate(z, v, p), 0.0, 1e-15 + 1e-12 * std::abs(v)) << v;
-    EXPECT_NEAR(lugre_force(z, v, p), friction_force(v, map), 1e-9 * p.static_force) << v;
+    EXPECT_NEAR(lugre_force(z, v, p), friction_force(v, map, lugre_static_map_smoothing()), 1e-9 * p.static_force) << v;
   }
 }
 
 TEST(LuGre, IntegratedSteadySlidingReproducesStribeckMap) {
   // Constant velocity from z = 0: z -> z_ss with rate a = sigma0 |v| / g. Integrate over 15/a
   // (residual e^-15 = 3e-7 of the transient) with RK4 at h = 0.1/a (local error ~ (0.1)^5/120 of z).
-  const auto p = default_lugre_params<double>();
+  const auto p = lugre_defaults<double>();
   const auto map = lugre_static_map(p);
   for (double v : {1e-4, 1e-3, 5e-3, 0.01, 0.03, 0.2, -0.02}) {
     const double a = p.bristle_stiffness * std::abs(v) / stribeck_magnitude(v, map);
     const double z = rk4([&](double, double zz) { return lugre_bristle_rate(zz, v, p); }, 0.0, 0.0, 15.0 / a, 0.1 / a);
     // Tolerance: e^-15 of the transient (|F| <= Fs) -> 2.5e-3 N; use 0.01 N.
-    EXPECT_NEAR(lugre_force(z, v, p), friction_force(v, map), 0.01) << "v = " << v;
+    EXPECT_NEAR(lugre_force(z, v, p), friction_force(v, map, lugre_static_map_smoothing()), 0.01) << "v = " << v;
   }
   // Hand value at v = vs: Fc + (Fs - Fc)/e + sigma2 vs = 6000 + 735.7589 + 200 (eps = 1e-6: sign error 5e-9).
   const double v = 0.01;
@@ -62,7 +63,7 @@ TEST(LuGre, PreslidingIsSpringLikeBelowBreakaway) {
   // Slow displacement ramp x = v t from rest (z = 0). With g ≈ const the bristle obeys
   // dz/dx = 1 - sigma0 z / g  =>  z = (g/sigma0)(1 - exp(-sigma0 x / g)),
   // F = g (1 - exp(-sigma0 x / g)) + sigma1 dz/dt + sigma2 v.
-  auto p = default_lugre_params<double>();
+  auto p = lugre_defaults<double>();
   const double v = 1e-4;  // (v/vs)^2 = 1e-4: g = Fs - 0.2 N; |v|_eps error 5e-5 relative
   const double g = stribeck_magnitude(v, lugre_static_map(p));
   auto rate = [&](double, double zz) { return lugre_bristle_rate(zz, v, p); };
@@ -96,11 +97,12 @@ TEST(LuGre, PreslidingIsSpringLikeBelowBreakaway) {
 }
 
 TEST(LuGre, TableAndDefaults) {
-  const auto p = default_lugre_params<double>();
-  EXPECT_EQ(std::string(kLuGreParameterTable[4].name), "bristle_stiffness");
+  const auto p = lugre_defaults<double>();
+  EXPECT_EQ(std::string(kLuGreParameters[4].name), "bristle_stiffness");
   EXPECT_DOUBLE_EQ(p.bristle_stiffness, 1e8);
-  EXPECT_DOUBLE_EQ(p.regularisation_velocity, 1e-6);
-  for (const auto& row : kLuGreParameterTable) {
+  EXPECT_EQ(std::size(kLuGreParameters), 6u);  // the fixed eps is LuGreSmoothing's, not a row
+  EXPECT_DOUBLE_EQ(LuGreSmoothing{}.regularisation_velocity, 1e-6);
+  for (const auto& row : kLuGreParameters) {
     EXPECT_LE(row.lower, row.default_value) << row.name;
     EXPECT_GE(row.upper, row.default_value) << row.name;
     EXPECT_GT(row.scale, 0.0) << row.name;
@@ -112,7 +114,7 @@ TEST(LuGre, TableAndDefaults) {
 TEST(LuGre, DerivativesMatchFiniteDifferencesOnGrid) {
   auto f = [](const auto* in, auto* out) {
     using T = std::decay_t<decltype(in[0])>;
-    LuGreParams<T> q{in[2], in[3], in[4], in[5], in[6], in[7], 1e-6};
+    LuGreParams<T> q{in[2], in[3], in[4], in[5], in[6], in[7]};  // eps = 1e-6, LuGreSmoothing{}
     out[0] = lugre_bristle_rate(in[0], in[1], q);
     out[1] = lugre_force(in[0], in[1], q);
   };

@@ -223,7 +223,7 @@ TEST(LinearOpeningTable, InterpolationNamesRoundTrip) {
 TEST(LinearOpeningTable, ValveOpeningsFollowTheTables) {
   // The valve's openings o = L + (1 - L) shape read the linear tables: at x = 0.3 (midpoint of
   // PA's 0.2..0.4) the shape is the straight line's.
-  const auto p = default_directional_valve_params<double>();
+  const auto p = directional_valve_defaults<double>();
   const auto& tables = report_opening_tables(OpeningInterpolation::linear);
   const ValveOpenings<double> o = valve_openings(0.3, p, tables);
   const double shape = (0.5 * (0.0329 + 0.1003) - 5.86e-4) / (1.0 - 5.86e-4);

@@ -25,7 +25,7 @@ TEST(PController, LinearInsideAndSaturatedOutside) {
     const double u = p_controller_output(e, 0.0, p);
     EXPECT_LE(std::abs(u), 1.0) << e;
   }
-  const auto d = default_p_controller_params<double>();
+  const auto d = p_controller_defaults<double>();
   EXPECT_NEAR(d.proportional_gain, -0.14025 * 180.0 / M_PI, 1e-3);
 }
 

@@ -260,7 +260,7 @@ TEST(Boom, EffectsChangeWhatTheyShould) {
   const double valve_side_A = out.state(k, BoomSystem::kPA) + q * std::abs(q) / (K_hose_A * K_hose_A);
   const double valve_side_B = out.state(k, BoomSystem::kPB) + qB * std::abs(qB) / (K_hose_B * K_hose_B);
   EXPECT_GT(valve_side_A - out.state(k, BoomSystem::kPA), 1e5);  // > 1 bar hose drop at > 60 L/min
-  DirectionalValveParams<double> valve = default_directional_valve_params<double>();
+  DirectionalValveParams<double> valve = directional_valve_defaults<double>();
   valve.nominal_flow_PA = p[param("valve.nominal_flow_PA")];
   valve.nominal_flow_PB = p[param("valve.nominal_flow_PB")];
   valve.nominal_flow_AT = p[param("valve.nominal_flow_AT")];
