@@ -208,23 +208,14 @@ inline const SystemDeclaration& ActuatorSystem::declaration() {
                  {"qB", "m^3/s", "valve flow out of chamber 2 (q2, the paper's sign)"},
                  {"pS", "Pa", "supply pressure at the valve (pa)"}};
     auto& P = d.parameters;
-    P.push_back(renamed(kValveDynamicsParameters[0], "valve.natural_frequency"));
-    P.push_back(renamed(kValveDynamicsParameters[1], "valve.damping_ratio"));
-    P.push_back(renamed(kValveDynamicsParameters[2], "valve.delay"));
-    P.push_back(renamed(kValveDynamicsParameters[3], "valve.slew_rate_limit"));
+    declare_component(&P, "valve", kValveDynamicsParameters);  // kWn .. kSlew
     P.push_back(renamed(kServovalveParameters[0], "valve.flow_coefficient"));
     P.push_back(renamed(kServovalveParameters[1], "valve.overlap"));
     P.push_back(renamed(kServovalveParameters[2], "valve.null_opening"));
     P.push_back(renamed(kServovalveParameters[3], "valve.body_coefficient"));
     P.push_back(renamed(kServovalveParameters[4], "manifold.flow_coefficient"));
     P.push_back(renamed(kServovalveParameters[5], "supply.return_pressure"));
-    P.push_back(renamed(kSymmetricCylinderParameters[0], "cylinder.piston_area"));
-    P.push_back(renamed(kSymmetricCylinderParameters[1], "cylinder.half_volume"));
-    P.push_back(renamed(kSymmetricCylinderParameters[2], "cylinder.bulk_modulus"));
-    P.push_back(renamed(kSymmetricCylinderParameters[3], "cylinder.leakage_coefficient"));
-    P.push_back(renamed(kSymmetricCylinderParameters[4], "cylinder.bleed_coefficient"));
-    P.push_back(renamed(kSymmetricCylinderParameters[5], "cylinder.minimum_volume"));
-    P.push_back(renamed(kSymmetricCylinderParameters[6], "cylinder.cavitation_pressure"));
+    declare_component(&P, "cylinder", kSymmetricCylinderParameters);  // kArea .. kPvap
     P.push_back(renamed(kActuatorComplianceParameters[0], "mount.stiffness"));
     P.push_back(renamed(kActuatorComplianceParameters[1], "mount.damping"));
     P.push_back(renamed(kActuatorComplianceParameters[2], "mount.body_mass"));
@@ -288,9 +279,9 @@ inline ActuatorSystem::ActuatorSystem(const EffectSet& effects) : effects_(effec
 template <typename T>
 ActuatorSystem::Components<T> ActuatorSystem::components(const T* p) const {
   Components<T> c;
-  c.valve_dynamics = {p[kWn], p[kZeta], p[kDelay], p[kSlew]};
+  c.valve_dynamics = params_from_block(kValveDynamicsFields<T>, p + kWn);
   c.valve = {p[kKv], p[kOverlap], p[kNullOpening], p[kKb], p[kKf], p[kPr]};
-  c.cylinder = {p[kArea], p[kHalfVolume], p[kBulk], p[kCl], p[kCb], p[kMinVolume], p[kPvap]};
+  c.cylinder = params_from_block(kSymmetricCylinderFields<T>, p + kArea);
   c.mechanics = {p[kKm], p[kCm], p[kMc], p[kMp], p[kKp], p[kCp], p[kMt]};
   c.supply = {p[kPs], p[kV0], p[kP0], p[kN], p[kQp]};
   c.coulomb_force = effects_.has(Effect::coulomb_friction) ? p[kFc] : T(0.0);
